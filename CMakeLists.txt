@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.22)
+project(CTRGuide VERSION 0.1.0 LANGUAGES CXX)
+
+# CTRGuide: safe guidance of unstable concentric tube robots (see docs/architecture.md).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CTR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
+option(CTR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CTR_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(CTR_WITH_MPI "Build the MPI roadmap builder (ctrguide-mpi)" ON)
+set(CTR_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread'")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CtrModule)
+
+# Third-party packages, all from Debian 12 (scripts/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+if(CTR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Modules, in dependency order. Each has src/<module>/CMakeLists.txt defining ctr_<module>.
+set(CTR_MODULES kinematics config anatomy scene roadmap ik haptics app)
+foreach(m IN LISTS CTR_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
+    add_subdirectory(src/${m})
+  endif()
+endforeach()
+
+if(CTR_BUILD_TESTS)
+  foreach(m IN LISTS CTR_MODULES)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${m}/CMakeLists.txt)
+      add_subdirectory(tests/${m})
+    endif()
+  endforeach()
+endif()
+
+if(CTR_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,40 @@
+# Shared build settings for every CTRGuide target.
+# ctr_target_defaults(<target>): warnings (errors when CTR_WARNINGS_AS_ERRORS), sanitizers.
+function(ctr_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  if(CTR_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(CTR_SANITIZER STREQUAL "address")
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  elseif(CTR_SANITIZER STREQUAL "thread")
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
+  endif()
+endfunction()
+
+# ctr_add_module(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Defines the library ctr_<name> (alias ctr::<name>) with include/ as its public include dir.
+function(ctr_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(ctr_${name} STATIC ${M_SOURCES})
+  add_library(ctr::${name} ALIAS ctr_${name})
+  target_include_directories(ctr_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(ctr_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  set_target_properties(ctr_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  ctr_target_defaults(ctr_${name})
+endfunction()
+
+# ctr_add_test(<name> SOURCES ... DEPS ...): one GoogleTest executable registered with CTest.
+function(ctr_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  ctr_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}"
+                       ENVIRONMENT "CTR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()

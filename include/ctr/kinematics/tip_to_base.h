@@ -1,0 +1,93 @@
+#pragma once
+// The torsionally compliant kinematics (SPEC 1.2-1.3): one tip-to-base pass from tip angles,
+// carrying the variational equations for J_TB = d alpha^B / d alpha^T, then the shape from the
+// base outwards. Model is shared and const; KinematicsData is per thread (MuJoCo's mjData).
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctr/kinematics/robot_model.h"
+
+namespace ctr::kinematics {
+
+/// Options of one pass.
+struct PassOptions {
+  double arc_step = 1e-3;     ///< eps_Arc: largest integration step [m]
+  bool jacobian = true;       ///< carry the variational equations (J_TB, S)
+  bool shape = true;          ///< integrate the centre line (points, radii, tip pose)
+  bool frames = false;        ///< also store the frame R_BC at every centre-line point
+};
+
+/// Per-thread scratch and results. Sized once for a model and the smallest arc step it will
+/// be used with; passes never allocate.
+class KinematicsData {
+ public:
+  KinematicsData(const RobotModel& model, double min_arc_step = 1e-4);
+
+  // --- results of the last pass ---
+  Eigen::VectorXd s_end;       ///< distal-end positions used [m]
+  Eigen::VectorXd alpha_tip;   ///< tip angles alpha^T [rad]
+  Eigen::VectorXd alpha_base;  ///< base (actuator) angles alpha^B [rad]
+  Eigen::MatrixXd J_TB;        ///< d alpha^B / d alpha^T (numTubes x numTubes)
+  double S = 0;                ///< det(J_TB): > 0 locally stable (Gilbert et al. 2016)
+  Eigen::Vector3d p_BTip = Eigen::Vector3d::Zero();  ///< distal tip position in base frame [m]
+  Eigen::Matrix3d R_BTip = Eigen::Matrix3d::Identity();  ///< distal tip frame (Bishop)
+
+  // Centre line from s = 0 to the distal tip, num_points samples (shape passes only).
+  int num_points = 0;
+  std::vector<double> s;                ///< arc length of each point [m]
+  std::vector<Eigen::Vector3d> p_BC;    ///< centre-line points in base frame [m]
+  std::vector<Eigen::Matrix3d> R_BC;    ///< frames (only with PassOptions::frames)
+  std::vector<double> radius;           ///< outer radius of the outermost tube there [m]
+
+  // --- scratch (implementation detail) ---
+  struct Node {
+    double s;
+    double ux, uy;  // bending curvature in the Bishop frame (right of the node)
+  };
+  std::vector<double> breaks;
+  std::vector<Node> nodes;
+  int capacity = 0;
+};
+
+/// Tip-to-base pass. s_end: distal-end positions (numTubes, m); alpha_tip: tip angles (rad).
+/// Preconditions: model.checkTubeEnds(s_end) is empty; data was made for this model.
+void solveTipToBase(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                    const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, const PassOptions& options,
+                    KinematicsData& data);
+
+/// Base-to-tip boundary-value solve (SPEC 1.3): Newton on the tip angles with J_TB.
+struct BvpOptions {
+  double arc_step = 1e-3;       ///< eps_Arc [m]
+  int max_iterations = 40;      ///< Newton iterations per start
+  double tolerance = 1e-10;     ///< |alpha^B(alpha^T) - alpha^B| [rad], max norm
+  bool shape = true;            ///< leave the shape of the chosen root in data
+  bool explore_all_roots = false;  ///< run every restart to tell whether the root is unique
+};
+
+/// Outcome of a base-to-tip solve.
+struct BvpResult {
+  bool converged = false;   ///< a root was found
+  bool stable = false;      ///< chosen root has S > 0
+  bool unique = true;       ///< no other distinct root found (meaningful with explore_all_roots)
+  int start_index = -1;     ///< which start found it: 0 warm/cold start, k>0 restart k
+  int iterations = 0;       ///< Newton iterations over all starts
+  int roots_found = 0;      ///< distinct roots found
+  double residual = 0;      ///< final max-norm residual [rad]
+};
+
+/// Solves alpha^B(alpha^T) = alpha_base. warm_tip (numTubes) may be empty: then alpha^T =
+/// alpha^B starts. Restarts from relative tip offsets {0, +-pi/2, pi} when Newton fails or lands
+/// on a root with S <= 0; keeps a converged root with S > 0. data holds the chosen root.
+BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                         const Eigen::Ref<const Eigen::VectorXd>& alpha_base,
+                         const Eigen::Ref<const Eigen::VectorXd>& warm_tip,
+                         const BvpOptions& options, KinematicsData& data);
+
+/// Wraps an angle to (-pi, pi].
+double wrapPi(double a);
+/// Wraps an angle to [0, 2 pi).
+double wrapTwoPi(double a);
+
+}  // namespace ctr::kinematics

@@ -1,0 +1,46 @@
+#pragma once
+// A scene: robot, anatomy, base pose, targets and thresholds (config/scenes/*.yaml).
+// CONTRACT shared with the roadmap, IK and haptics modules: extend, do not break.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "ctr/anatomy/anatomy.h"
+#include "ctr/kinematics/robot_model.h"
+
+namespace ctr::scene {
+
+/// Acceptance thresholds of (7) and discretisations (SI).
+struct Thresholds {
+  double d_col = 1e-3;                     ///< d_col^thres [m]
+  double d_sta = 5.0 * 3.14159265358979323846 / 180.0;  ///< d_sta^thres [rad]
+  double arc_step_fk = 1e-3;               ///< eps_Arc,FK [m]
+  double arc_step_sta = 2e-3;              ///< eps_Arc,Sta [m]
+  double angle_step_sta = 3.14159265358979323846 / 180.0;  ///< eps_alpha,Sta [rad]
+  double lattice_step = 1e-3;              ///< eps_Lat [m]
+};
+
+struct Scene {
+  std::string name;
+  std::string source;  ///< file it came from, or "<embedded default>"
+  std::shared_ptr<const kinematics::RobotModel> robot;
+  std::shared_ptr<const anatomy::Anatomy> anatomy;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< robot base in world [m]
+  std::vector<Eigen::Vector3d> targets_W;                  ///< ordered task targets [m]
+  Thresholds thresholds;
+  /// Hash of everything that changes roadmap validity (robot, anatomy, X_WB, thresholds).
+  std::uint64_t hash = 0;
+};
+
+/// Loads and validates a scene file; throws std::runtime_error naming file, key and reason.
+Scene loadScene(const std::string& path);
+/// The embedded default scene: the paper's robot in a procedurally generated hydrocephalic
+/// ventricle; needs no file outside the project.
+Scene defaultScene();
+
+}  // namespace ctr::scene

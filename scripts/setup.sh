@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages CTRGuide needs. Idempotent; safe to re-run.
+# As root it calls apt-get directly; otherwise through sudo (without root or sudo, ask an
+# administrator to install the packages listed below, then run scripts/build.sh).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev            # kinematics, everywhere
+  libyaml-cpp-dev          # robot, scene and haptics configuration files
+  libcli11-dev             # the ctrguide command line
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libassimp-dev            # mesh loading (STL, OBJ, PLY)
+  libnanoflann-dev         # 3-d tree over the anatomy vertices
+  libfcl-dev               # exact mesh distance, test reference
+  libopenvdb-dev libtbb-dev  # procedural ventricles (volume to mesh), parallel loops
+  libnlopt-cxx-dev         # inverse kinematics optimisers
+  libxxhash-dev            # roadmap file checksums
+  libopenmpi-dev openmpi-bin  # distributed roadmap builds
+  libboost-dev             # Boost.Asio serial port, lock-free queues
+  socat                    # out-of-process pseudo-terminal pairs for device tests
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "setup: not root and no sudo; install these packages first: ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get -o DPkg::Lock::Timeout=600 update -qq
+$SUDO apt-get -o DPkg::Lock::Timeout=600 install -y -q --no-install-recommends "${missing[@]}"
