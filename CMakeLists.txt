@@ -30,7 +30,10 @@ if(CTR_BUILD_TESTS)
 endif()
 
 # Modules, in dependency order. Each has src/<module>/CMakeLists.txt defining ctr_<module>.
-set(CTR_MODULES kinematics config anatomy scene roadmap ik haptics app)
+# CTR_MODULES may be narrowed on the command line (-DCTR_MODULES="kinematics;config") to build
+# a subset while other modules are being worked on.
+set(CTR_MODULES kinematics config anatomy scene roadmap ik haptics app CACHE STRING
+    "Modules to build, in dependency order")
 foreach(m IN LISTS CTR_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
