@@ -1,0 +1,170 @@
+// Mesh files: assimp for reading (STL ASCII/binary, OBJ, PLY, ...), a small binary STL writer.
+// assimp stays in this file (STYLE: heavy third-party headers only in .cpp files).
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/stat.h>
+
+#include "ctr/anatomy/anatomy.h"
+
+namespace ctr::anatomy {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& reason) {
+  throw std::runtime_error(path + ": " + reason);
+}
+
+std::string formatMm(double metres) {
+  std::ostringstream os;
+  os.precision(4);
+  os << metres * 1e3 << " mm";
+  return os.str();
+}
+
+// A binary STL's size is fixed by its face count: 84 + 50 n. assimp accepts some truncated
+// files silently (it reads what is there), so check it here with a precise message.
+void checkBinaryStl(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[84];
+  in.read(head, 84);
+  const std::streamsize got = in.gcount();
+  if (got >= 5 && std::strncmp(head, "solid", 5) == 0) {
+    // ASCII STL (or a binary one whose header starts with "solid": tell them apart by size).
+    in.seekg(0, std::ios::end);
+    const auto size = static_cast<std::uint64_t>(in.tellg());
+    if (size >= 84) {
+      std::uint32_t n = 0;
+      std::memcpy(&n, head + 80, 4);
+      if (84 + 50ull * n == size) return;  // binary after all, and complete
+    }
+    return;  // ASCII: assimp parses and reports
+  }
+  if (got < 84) fail(path, "truncated binary STL: " + std::to_string(got) + " bytes, header needs 84");
+  std::uint32_t n = 0;
+  std::memcpy(&n, head + 80, 4);
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  const std::uint64_t want = 84 + 50ull * n;
+  if (size < want) {
+    fail(path, "truncated binary STL: header announces " + std::to_string(n) + " triangles (" +
+                   std::to_string(want) + " bytes), file has " + std::to_string(size) + " bytes");
+  }
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+LengthUnit parseLengthUnit(const std::string& text) {
+  if (text == "mm") return LengthUnit::kMillimetre;
+  if (text == "m") return LengthUnit::kMetre;
+  throw std::invalid_argument("unknown length unit '" + text + "' (expected mm or m)");
+}
+
+double metresPerUnit(LengthUnit unit) { return unit == LengthUnit::kMillimetre ? 1e-3 : 1.0; }
+
+TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* report) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(path, "cannot open (no such file)");
+  if (st.st_size == 0) fail(path, "empty file");
+  if (endsWith(path, ".stl")) checkBinaryStl(path);
+
+  Assimp::Importer importer;
+  // No post-processing that hides defects (degenerate removal, validation fixes): we report
+  // them ourselves. Triangulate polygons from OBJ/PLY; points and lines are dropped below.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
+  if (scene == nullptr) fail(path, std::string("cannot read mesh: ") + importer.GetErrorString());
+
+  const double scale = metresPerUnit(units);
+  std::vector<Eigen::Vector3d> soup;
+  std::vector<Eigen::Vector3i> tris;
+  int non_finite = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const int base = static_cast<int>(soup.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D& a = mesh->mVertices[v];
+      Eigen::Vector3d p(a.x, a.y, a.z);
+      if (!p.allFinite()) ++non_finite;
+      soup.push_back(p * scale);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      tris.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                        base + static_cast<int>(face.mIndices[1]),
+                        base + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  if (tris.empty()) fail(path, "no triangles (empty mesh)");
+  if (non_finite > 0) {
+    fail(path, std::to_string(non_finite) + " vertices have non-finite (NaN or inf) coordinates");
+  }
+  TriangleMesh welded = weldByPosition(soup, tris);
+  MeshReport r = analyseMesh(welded, static_cast<int>(soup.size()));
+  const double extent = (r.bbox_max - r.bbox_min).maxCoeff();
+  if (extent > 1.0) {
+    const char* hint = units == LengthUnit::kMetre
+                           ? "; the file is probably in millimetres: set `units: mm`"
+                           : "; check the file's units (expected millimetres)";
+    fail(path, "bounding box extent " + std::to_string(extent) + " m exceeds 1 m" + hint);
+  }
+  if (extent < 1e-3) {
+    const char* hint = units == LengthUnit::kMillimetre
+                           ? "; the file is probably in metres: set `units: m`"
+                           : "; check the file's units";
+    fail(path, "bounding box extent " + formatMm(extent) + " is below 1 mm" + hint);
+  }
+  if (report != nullptr) *report = r;
+  return welded;
+}
+
+void writeStl(const TriangleMesh& mesh, const std::string& path, LengthUnit units) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  char header[80] = {};
+  std::snprintf(header, sizeof header, "CTRGuide mesh, units %s",
+                units == LengthUnit::kMillimetre ? "mm" : "m");
+  out.write(header, 80);
+  const auto n = static_cast<std::uint32_t>(mesh.triangles.size());
+  out.write(reinterpret_cast<const char*>(&n), 4);
+  const double inv = 1.0 / metresPerUnit(units);
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d& b = mesh.vertices[t[1]];
+    const Eigen::Vector3d& c = mesh.vertices[t[2]];
+    Eigen::Vector3d nrm = (b - a).cross(c - a);
+    if (nrm.norm() > 0) nrm.normalize();
+    float rec[12];
+    for (int k = 0; k < 3; ++k) {
+      rec[k] = static_cast<float>(nrm[k]);
+      rec[3 + k] = static_cast<float>(a[k] * inv);
+      rec[6 + k] = static_cast<float>(b[k] * inv);
+      rec[9 + k] = static_cast<float>(c[k] * inv);
+    }
+    out.write(reinterpret_cast<const char*>(rec), sizeof rec);
+    const std::uint16_t attr = 0;
+    out.write(reinterpret_cast<const char*>(&attr), 2);
+  }
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace ctr::anatomy
