@@ -1,0 +1,50 @@
+#pragma once
+// The whole build on one machine: sample (resumable through OUT.journal), compute centre lines,
+// plan edges, write OUT atomically, remove the journal. The MPI coordinator (ctrguide-mpi)
+// replaces the sampling step and reuses finishRoadmap.
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "ctr/roadmap/builder.h"
+#include "ctr/roadmap/roadmap.h"
+
+namespace ctr::roadmap {
+
+struct BuildRequest {
+  std::string out_path;             ///< FILE.rmap; the journal is FILE.rmap.journal
+  std::vector<StageSpec> stages;
+  RandomParams random;              ///< entropy drawn by the caller when not seeded
+  EdgeParams edges;
+  int threads = 0;                  ///< 0: all cores
+  double sync_interval_s = 1.0;
+  ProgressFn progress;
+  std::function<void(const std::string&)> log;  ///< phase messages (may be empty)
+  const std::atomic<bool>* stop = nullptr;
+  bool force = false;               ///< rebuild even if OUT already holds this build
+  int ranks = 1;                    ///< recorded in the file
+};
+
+struct BuildReport {
+  bool complete = false;       ///< OUT written (or already there)
+  bool already_done = false;   ///< OUT already held this build; nothing done
+  std::uint64_t blocks_resumed = 0;
+  std::vector<StageStats> stats;
+  BuildInfo info;
+  std::uint64_t vertices = 0, edges = 0;
+};
+
+std::string journalPath(const std::string& out_path);
+
+/// True if out_path is a valid roadmap for this problem and these parameters.
+bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request);
+
+BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request);
+
+/// Centre lines, edges, file, journal removal, given the sampled vertices.
+BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& request,
+                          const VertexSet& vertices, const std::vector<StageStats>& stats,
+                          BuildInfo info);
+
+}  // namespace ctr::roadmap

@@ -1,0 +1,113 @@
+#pragma once
+// The local planner of SPEC 3 / paper III-B: candidates within eps_max of a vertex's tip (k-d
+// tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant of (p_k - p_j), and
+// an undirected CSR graph in which an edge {j, k} is kept iff each endpoint selected the other
+// ([decision] mutual selection: it keeps the graph undirected with at most 8 k_E edges per
+// vertex, the bound the paper states; the union of selections has no degree bound).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctr/roadmap/sampler.h"
+#include "ctr/roadmap/types.h"
+
+namespace ctr::roadmap {
+
+/// Centre lines of all vertices, resampled every `step` metres from the base plane to the tip,
+/// quantised to int16 per coordinate (resolution max_reach / 32767, 4.6 um for a 150 mm
+/// reach). Held in memory during local planning only; the file does not store them (they are
+/// recomputed from the joint values: one shape pass per vertex).
+struct Centrelines {
+  double step = 1e-3;       ///< arc-length spacing [m]
+  double scale = 0;         ///< metres per quantisation unit
+  std::vector<std::uint64_t> offsets;   ///< n + 1 point offsets
+  std::vector<std::int16_t> xyz;        ///< 3 per point
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  int count(std::size_t i) const { return static_cast<int>(offsets[i + 1] - offsets[i]); }
+  const std::int16_t* points(std::size_t i) const { return xyz.data() + 3 * offsets[i]; }
+  Eigen::Vector3d point(std::size_t i, int j) const;
+};
+
+/// Computes the centre lines of every vertex with per-thread evaluators (threads 0: all cores).
+Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& vertices,
+                               int threads);
+
+/// Octant of d = p_k - p_j: bit 0 x >= 0, bit 1 y >= 0, bit 2 z >= 0.
+inline int octantOf(const double* d) {
+  return (d[0] >= 0 ? 1 : 0) | (d[1] >= 0 ? 2 : 0) | (d[2] >= 0 ? 4 : 0);
+}
+
+/// h_cl: RMS distance of the two centre lines walked in step, the shorter repeating its tip.
+double centrelineRms(const Centrelines& c, std::size_t j, std::size_t k);
+
+/// Full evaluation of a candidate edge (tests and diagnostics).
+struct EdgeCheck {
+  bool ok = false;         ///< meets (8)
+  double f_ee = 0;         ///< tip distance [m]
+  double h_cl = 0;         ///< [m]
+  double weight = 0;       ///< (9), EdgeParams units
+  int octant = 0;          ///< octant of p_k - p_j
+};
+EdgeCheck checkEdge(const VertexSet& v, const Centrelines& c, std::size_t j, std::size_t k,
+                    const EdgeParams& params);
+
+/// Per-vertex selections: for vertex j, slots [j * 8 k_E, (j + 1) * 8 k_E), octant o's k_E
+/// cheapest first at slot o * k_E; empty slots hold kNoVertex.
+struct Selection {
+  static constexpr std::uint32_t kNoVertex = 0xFFFFFFFFu;
+  int k_e = 2;
+  std::size_t first = 0;            ///< first vertex of this (partial) selection
+  std::vector<std::uint32_t> ids;
+  std::vector<float> weights;
+};
+
+struct PlannerStats {
+  std::uint64_t candidates = 0;     ///< pairs within eps_max (both directions)
+  std::uint64_t passed = 0;         ///< of those, meeting (8)
+  std::uint64_t selected = 0;       ///< directed selections (the paper counts these, we think)
+  std::uint64_t edges = 0;          ///< undirected edges kept (mutual)
+  double select_s = 0, csr_s = 0;
+};
+
+/// Undirected weighted graph in CSR form; each edge appears in both endpoints' rows.
+struct CsrGraph {
+  std::vector<std::uint64_t> offsets;     ///< n + 1
+  std::vector<std::uint32_t> neighbours;  ///< sorted per row
+  std::vector<float> weights;             ///< (9) per entry
+  std::uint64_t numEdges() const { return neighbours.size() / 2; }
+};
+
+/// A k-d tree over the tips (opaque; build once, query from many threads).
+class TipIndex {
+ public:
+  explicit TipIndex(const VertexSet& vertices);
+  ~TipIndex();
+  TipIndex(const TipIndex&) = delete;
+  TipIndex& operator=(const TipIndex&) = delete;
+  /// Indices within radius [m] of point p (unsorted).
+  void radius(const double* p, double radius, std::vector<std::uint32_t>& out) const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+/// Selects the k_E cheapest per octant for vertices [first, last) (threads 0: all cores).
+Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIndex& index,
+                           const EdgeParams& params, std::size_t first, std::size_t last,
+                           int threads, PlannerStats* stats = nullptr);
+/// Mutual selections -> CSR (needs the selection of every vertex).
+CsrGraph mutualGraph(const Selection& selection, std::size_t num_vertices,
+                     PlannerStats* stats = nullptr);
+/// Everything: index, selection, CSR.
+CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params,
+                   int threads, PlannerStats* stats = nullptr);
+
+/// Connected components (labels 0..count-1) of a CSR graph given by raw arrays.
+std::vector<std::uint32_t> componentLabels(std::size_t n, const std::uint64_t* offsets,
+                                           const std::uint32_t* neighbours,
+                                           std::uint32_t* count);
+
+}  // namespace ctr::roadmap

@@ -1,0 +1,123 @@
+#include "ctr/roadmap/build.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+namespace ctr::roadmap {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+std::vector<StageStats> specsAsStats(const std::vector<StageSpec>& stages) {
+  std::vector<StageStats> out;
+  for (const auto& s : stages) {
+    StageStats st;
+    st.gamma = s.gamma;
+    st.thresholds = s.thresholds;
+    st.target = s.count;
+    out.push_back(st);
+  }
+  return out;
+}
+}  // namespace
+
+std::string journalPath(const std::string& out_path) { return out_path + ".journal"; }
+
+bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request) {
+  if (access(request.out_path.c_str(), F_OK) != 0) return false;
+  try {
+    auto r = Roadmap::open(request.out_path, {problem.robot_hash, problem.scene_hash});
+    // Seeded builds are identified by their parameters; unseeded ones cannot be compared
+    // (fresh entropy), so an existing file counts as done if everything else matches.
+    const auto h = paramsHash(problem.dims, specsAsStats(request.stages), request.random,
+                              request.edges, problem.centreline_step);
+    if (request.random.seeded) return r->paramsHash() == h;
+    RandomParams probe = request.random;
+    probe.seeded = false;
+    return r->paramsHash() == paramsHash(problem.dims, specsAsStats(request.stages), probe,
+                                         request.edges, problem.centreline_step);
+  } catch (const RoadmapFileError&) {
+    return false;
+  }
+}
+
+BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& request,
+                          const VertexSet& vertices, const std::vector<StageStats>& stats,
+                          BuildInfo info) {
+  const auto log = [&](const std::string& m) {
+    if (request.log) request.log(m);
+  };
+  BuildReport rep;
+  auto t0 = Clock::now();
+  log("centre lines of " + std::to_string(vertices.size()) + " vertices ...");
+  const Centrelines c = computeCentrelines(problem, vertices, request.threads);
+  info.centreline_s = since(t0);
+  t0 = Clock::now();
+  log("local planning ...");
+  PlannerStats ps;
+  const CsrGraph g = planEdges(vertices, c, request.edges, request.threads, &ps);
+  info.edges_s = since(t0);
+  info.planner = ps;
+  info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
+  RoadmapContents rc;
+  rc.robot_hash = problem.robot_hash;
+  rc.scene_hash = problem.scene_hash;
+  rc.robot_name = problem.robot_name;
+  rc.scene_name = problem.scene_name;
+  rc.random = request.random;
+  rc.edge_params = request.edges;
+  rc.centreline_step = problem.centreline_step;
+  rc.stages = stats;
+  // Hash the schedule as requested (targets), not as achieved: see alreadyBuilt.
+  rc.vertices = &vertices;
+  rc.graph = &g;
+  rc.info = info;
+  log("writing " + request.out_path + " ...");
+  writeRoadmap(request.out_path, rc);
+  ::unlink(journalPath(request.out_path).c_str());
+  rep.complete = true;
+  rep.stats = stats;
+  rep.info = info;
+  rep.vertices = vertices.size();
+  rep.edges = g.numEdges();
+  return rep;
+}
+
+BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
+  if (!request.force && alreadyBuilt(problem, request)) {
+    BuildReport rep;
+    rep.complete = true;
+    rep.already_done = true;
+    ::unlink(journalPath(request.out_path).c_str());
+    return rep;
+  }
+  SamplingOptions so;
+  so.threads = request.threads;
+  so.journal_path = journalPath(request.out_path);
+  so.sync_interval_s = request.sync_interval_s;
+  so.progress = request.progress;
+  so.stop = request.stop;
+  const auto t0 = Clock::now();
+  SamplingOutcome out = sampleVertices(problem, request.stages, request.random, so);
+  BuildInfo info;
+  info.threads = static_cast<std::uint32_t>(
+      request.threads > 0 ? request.threads : std::max(1u, std::thread::hardware_concurrency()));
+  info.ranks = static_cast<std::uint32_t>(request.ranks);
+  // Sampling wall time over all runs (resumed ones included), from the journal's records.
+  for (const auto& s : out.stats) info.sampling_s += s.wall_s;
+  (void)t0;
+  if (!out.complete) {
+    BuildReport rep;
+    rep.stats = out.stats;
+    rep.blocks_resumed = out.blocks_resumed;
+    return rep;
+  }
+  BuildReport rep = finishRoadmap(problem, request, out.vertices, out.stats, info);
+  rep.blocks_resumed = out.blocks_resumed;
+  return rep;
+}
+
+}  // namespace ctr::roadmap

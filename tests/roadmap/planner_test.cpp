@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include "ctr/roadmap/builder.h"
+#include "ctr/roadmap/local_planner.h"
+#include "ctr/roadmap/synthetic.h"
+#include "test_util.h"
+
+namespace ctr::roadmap {
+namespace {
+
+struct Fixture {
+  SamplingProblem problem = syntheticProblem();
+  VertexSet v;
+  Centrelines c;
+  EdgeParams params;
+  Fixture(std::uint64_t seed, std::uint64_t n) {
+    RandomParams r;
+    r.seeded = true;
+    r.seed = seed;
+    r.block_size = 512;
+    SamplingOptions o;
+    o.threads = 2;
+    v = sampleVertices(problem, makeSchedule({0.2, 0.5}, n, {}), r, o).vertices;
+    c = computeCentrelines(problem, v, 2);
+    // Denser edges for the synthetic robot: larger radius, looser joint limits.
+    params.eps_max = 8e-3;
+    params.delta_phi = 10e-3;
+    params.delta_alpha = 60 * kPi / 180;
+  }
+};
+
+TEST(Planner, OctantAssignment) {
+  const double d[8][3] = {{-1, -1, -1}, {1, -1, -1}, {-1, 1, -1}, {1, 1, -1},
+                          {-1, -1, 1},  {1, -1, 1},  {-1, 1, 1},  {1, 1, 1}};
+  for (int o = 0; o < 8; ++o) EXPECT_EQ(octantOf(d[o]), o);
+  const double zero[3] = {0, 0, 0};
+  EXPECT_EQ(octantOf(zero), 7);
+}
+
+TEST(Planner, CentrelineRmsWalksInStepAndRepeatsTheTip) {
+  Centrelines c;
+  c.scale = 1e-5;
+  // Line a: 3 points along z (0, 1, 2 mm); line b: 5 points along z offset by 1 mm in x.
+  c.offsets = {0, 3, 8};
+  for (int i = 0; i < 3; ++i) c.xyz.insert(c.xyz.end(), {0, 0, static_cast<std::int16_t>(100 * i)});
+  for (int i = 0; i < 5; ++i) {
+    c.xyz.insert(c.xyz.end(), {100, 0, static_cast<std::int16_t>(100 * i)});
+  }
+  // Distances: 1, 1, 1, sqrt(1 + 1), sqrt(1 + 4) mm -> RMS sqrt((1+1+1+2+5)/5) mm.
+  EXPECT_NEAR(centrelineRms(c, 0, 1), std::sqrt(10.0 / 5.0) * 1e-3, 1e-12);
+  EXPECT_NEAR(centrelineRms(c, 1, 0), centrelineRms(c, 0, 1), 0.0);
+}
+
+TEST(Planner, TipIndexMatchesBruteForce) {
+  Fixture f(test::testSeed(), 3000);
+  TipIndex index(f.v);
+  std::vector<std::uint32_t> got;
+  for (std::size_t j = 0; j < f.v.size(); j += 37) {
+    index.radius(&f.v.tip[3 * j], 5e-3, got);
+    std::set<std::uint32_t> a(got.begin(), got.end()), b;
+    for (std::size_t k = 0; k < f.v.size(); ++k) {
+      const Eigen::Map<const Eigen::Vector3d> pj(&f.v.tip[3 * j]), pk(&f.v.tip[3 * k]);
+      if ((pj - pk).norm() < 5e-3 * (1 - 1e-9)) b.insert(static_cast<std::uint32_t>(k));
+    }
+    for (auto k : b) EXPECT_TRUE(a.count(k)) << j << " " << k;
+  }
+}
+
+TEST(Planner, EdgesMeetCriteriaCarryWeightsAndRespectOctants) {
+  Fixture f(test::testSeed(), 3000);
+  PlannerStats st;
+  const CsrGraph g = planEdges(f.v, f.c, f.params, 2, &st);
+  const std::size_t n = f.v.size();
+  ASSERT_EQ(g.offsets.size(), n + 1);
+  EXPECT_GT(g.numEdges(), n / 2) << "synthetic roadmap too sparse to test anything";
+  std::map<std::pair<std::uint32_t, std::uint32_t>, float> edges;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint64_t deg = g.offsets[j + 1] - g.offsets[j];
+    ASSERT_LE(deg, 8u * f.params.k_e);
+    int per_octant[8] = {};
+    for (auto e = g.offsets[j]; e < g.offsets[j + 1]; ++e) {
+      const std::uint32_t k = g.neighbours[e];
+      ASSERT_NE(k, j);
+      const EdgeCheck chk = checkEdge(f.v, f.c, j, k, f.params);
+      ASSERT_TRUE(chk.ok) << j << "-" << k;
+      EXPECT_GE(chk.f_ee, f.params.eps_min);
+      EXPECT_LE(chk.f_ee, f.params.eps_max);
+      EXPECT_LT(chk.h_cl, f.params.eps_cl);
+      EXPECT_NEAR(g.weights[e], chk.weight, 1e-6 * chk.weight);
+      EXPECT_GE(g.weights[e], chk.f_ee * (1 - 1e-6));  // admissible A* heuristic
+      ++per_octant[chk.octant];
+      edges[{static_cast<std::uint32_t>(j), k}] = g.weights[e];
+    }
+    for (int o = 0; o < 8; ++o) EXPECT_LE(per_octant[o], f.params.k_e);
+  }
+  // Undirected: every entry has its twin with the same weight.
+  for (const auto& [jk, w] : edges) {
+    auto it = edges.find({jk.second, jk.first});
+    ASSERT_NE(it, edges.end());
+    EXPECT_EQ(it->second, w);
+  }
+  EXPECT_EQ(st.edges, g.numEdges());
+  EXPECT_GE(st.selected, 2 * st.edges);
+}
+
+TEST(Planner, SelectionIsTheKCheapestPerOctantByBruteForce) {
+  Fixture f(test::testSeed() + 1, 1500);
+  TipIndex index(f.v);
+  const Selection sel = selectNeighbours(f.v, f.c, index, f.params, 0, f.v.size(), 2);
+  const int ke = f.params.k_e;
+  for (std::size_t j = 0; j < f.v.size(); j += 7) {
+    std::vector<std::pair<double, std::uint32_t>> oct[8];
+    for (std::size_t k = 0; k < f.v.size(); ++k) {
+      if (k == j) continue;
+      const EdgeCheck c = checkEdge(f.v, f.c, j, k, f.params);
+      if (c.ok) oct[c.octant].push_back({c.weight, static_cast<std::uint32_t>(k)});
+    }
+    for (int o = 0; o < 8; ++o) {
+      std::sort(oct[o].begin(), oct[o].end());
+      for (int q = 0; q < ke; ++q) {
+        const std::uint32_t want =
+            q < static_cast<int>(oct[o].size()) ? oct[o][q].second : Selection::kNoVertex;
+        EXPECT_EQ(sel.ids[j * 8 * ke + o * ke + q], want) << "vertex " << j << " octant " << o;
+      }
+    }
+  }
+}
+
+TEST(Graph, ComponentLabels) {
+  // 0-1, 2-3-4, 5 alone.
+  std::vector<std::uint64_t> off = {0, 1, 2, 3, 5, 6, 6};
+  std::vector<std::uint32_t> nb = {1, 0, 3, 2, 4, 3};
+  std::uint32_t count = 0;
+  auto lab = componentLabels(6, off.data(), nb.data(), &count);
+  EXPECT_EQ(count, 3u);
+  EXPECT_EQ(lab[0], lab[1]);
+  EXPECT_EQ(lab[2], lab[4]);
+  EXPECT_NE(lab[0], lab[2]);
+  EXPECT_NE(lab[5], lab[2]);
+}
+
+}  // namespace
+}  // namespace ctr::roadmap
