@@ -24,7 +24,7 @@ if(CTR_ROADMAP_SCENE_DEPS)
 endif()
 
 # ctrguide-mpi: the distributed builder (coordinator rank 0, workers 1..N-1).
-if(CTR_WITH_MPI)
+if(CTR_WITH_MPI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi_main.cpp)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
     add_executable(ctrguide-mpi mpi_main.cpp roadmap_cli.cpp)
