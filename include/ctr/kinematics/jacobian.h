@@ -10,11 +10,11 @@ namespace ctr::kinematics {
 
 /// Derivatives at one configuration, given in (phi, alpha^T).
 struct TipJacobians {
-  Eigen::Vector3d p_BTip;          ///< tip position [m]
-  Eigen::MatrixXd dp_dphi_tip;     ///< 3 x numSections: d p_BTip / d phi at fixed alpha^T
-  Eigen::MatrixXd dp_dalpha_tip;   ///< 3 x numTubes: d p_BTip / d alpha^T
-  Eigen::MatrixXd dalphaB_dphi;    ///< numTubes x numSections: d alpha^B / d phi at fixed alpha^T
-  Eigen::MatrixXd J_TB;            ///< numTubes x numTubes: d alpha^B / d alpha^T
+  Eigen::Vector3d p_BTip;         ///< tip position [m]
+  Eigen::MatrixXd dp_dphi_tip;    ///< 3 x numSections: d p_BTip / d phi at fixed alpha^T
+  Eigen::MatrixXd dp_dalpha_tip;  ///< 3 x numTubes: d p_BTip / d alpha^T
+  Eigen::MatrixXd dalphaB_dphi;   ///< numTubes x numSections: d alpha^B / d phi at fixed alpha^T
+  Eigen::MatrixXd J_TB;           ///< numTubes x numTubes: d alpha^B / d alpha^T
   /// 3 x numJoints: d p_BTip / d q with q = [phi, alpha^B] (the equilibrium moved along).
   Eigen::MatrixXd jointJacobian() const;
 };

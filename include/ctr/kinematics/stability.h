@@ -11,16 +11,16 @@
 namespace ctr::kinematics {
 
 struct StabilityOptions {
-  double arc_step = 2e-3;             ///< eps_Arc,Sta [m]
+  double arc_step = 2e-3;                    ///< eps_Arc,Sta [m]
   double angle_step = 0.017453292519943295;  ///< eps_alpha,Sta [rad] (1 degree)
 };
 
 struct StabilityResult {
-  double sigma = 0;      ///< sigma^q (3): min slope d(rel. base)/d(rel. tip) over pairs
-  double d_sta = 0;      ///< (4) [rad]; negative: unstable
-  bool stable = false;   ///< sigma^q >= 0
+  double sigma = 0;        ///< sigma^q (3): min slope d(rel. base)/d(rel. tip) over pairs
+  double d_sta = 0;        ///< (4) [rad]; negative: unstable
+  bool stable = false;     ///< sigma^q >= 0
   int critical_pair = -1;  ///< inner tube index i of the pair (i, i+1) giving sigma^q; -1 none
-  int passes = 0;        ///< tip-to-base passes used
+  int passes = 0;          ///< tip-to-base passes used
 };
 
 /// d_sta from sigma (4).

@@ -1,0 +1,320 @@
+#pragma once
+// Private: the discretised tip-to-base pass, templated on the scalar so that the same code runs
+// in double (fast path, with the variational equations) and in forward-mode automatic
+// differentiation (Eigen's AutoDiffScalar, for the tip Jacobians of jacobian.cpp).
+//
+// Discretisation (SPEC 1.2): the arc is cut at every curvature switch (tube ends, starts of curved
+// parts), so the sharp steps are exact; each piece is split into ceil(len / eps_Arc) equal steps.
+// Torsion psi'' = f(psi) is integrated with the Stormer-Verlet (leapfrog) scheme, one force
+// evaluation per step, second order, symplectic; the variational equations are its exact
+// derivative, so J_TB is the derivative of the discrete alpha^B. The shape takes the exact
+// circular-arc step for the curvature averaged over the step's two nodes, so a single tube (or
+// any piece of constant curvature) is reproduced exactly and the scheme is second order.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <type_traits>
+
+#include <Eigen/Core>
+
+#include "ctr/kinematics/robot_model.h"
+
+namespace ctr::kinematics::detail {
+
+constexpr int kMaxTubes = 16;
+
+inline double value(double x) { return x; }
+template <class T>
+inline double value(const T& x) {
+  return x.value();
+}
+
+/// sin and cos of a small angle: Taylor polynomials (exact to ~1e-16 for |d| < 0.25).
+template <class T>
+inline void sinCos(const T& d, T& s, T& c) {
+  if (std::abs(value(d)) < 0.25) {
+    const T d2 = d * d;
+    s = d *
+        (1.0 -
+         d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0)))));
+    c = 1.0 -
+        d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+  } else {
+    using std::cos;
+    using std::sin;
+    s = sin(d);
+    c = cos(d);
+  }
+}
+
+/// sin(theta)/theta and (1 - cos theta)/theta^2 from t = theta^2.
+template <class T>
+inline void arcCoefficients(const T& t, T& sinc, T& a) {
+  if (value(t) < 0.09) {
+    sinc =
+        1.0 - t / 6.0 * (1.0 - t / 20.0 * (1.0 - t / 42.0 * (1.0 - t / 72.0 * (1.0 - t / 110.0))));
+    a = 0.5 *
+        (1.0 -
+         t / 12.0 * (1.0 - t / 30.0 * (1.0 - t / 56.0 * (1.0 - t / 90.0 * (1.0 - t / 132.0)))));
+  } else {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const T th = sqrt(t);
+    sinc = sin(th) / th;
+    a = (1.0 - cos(th)) / t;
+  }
+}
+
+/// One piece between curvature switches, in tip-to-base order.
+struct Piece {
+  int present;  // tubes 0..present-1 are present
+  int steps;
+  std::array<bool, kMaxTubes> curved;
+};
+
+/// Breakpoints (descending) and pieces for the given distal-end positions. Returns the number
+/// of pieces; hi/lo hold each piece's arc-length ends (as values). Never allocates.
+template <class T>
+int buildPieces(const RobotModel& model, const T* s_end, double arc_step, T* hi, T* lo,
+                Piece* pieces, int max_pieces) {
+  const int n = model.numTubes();
+  // Candidate breakpoints: tube ends and curved-part starts that lie in (0, s_max].
+  std::array<T, 2 * kMaxTubes + 1> b;
+  int nb = 0;
+  for (int i = 0; i < n; ++i) {
+    b[nb++] = s_end[i];
+    const T cs = s_end[i] - model.tube(i).curved_length;
+    if (value(cs) > 0) b[nb++] = cs;
+  }
+  b[nb++] = T(0.0);
+  std::sort(b.begin(), b.begin() + nb, [](const T& x, const T& y) { return value(x) > value(y); });
+  int np = 0;
+  for (int k = 0; k + 1 < nb; ++k) {
+    const double len = value(b[k]) - value(b[k + 1]);
+    if (len <= 1e-12) continue;
+    if (value(b[k + 1]) < 0) break;
+    const double mid = 0.5 * (value(b[k]) + value(b[k + 1]));
+    Piece& p = pieces[np];
+    p.present = 0;
+    for (int i = 0; i < n; ++i) {
+      if (value(s_end[i]) >= mid) {
+        p.present = i + 1;
+        p.curved[i] =
+            model.tube(i).kappa != 0 && mid >= value(s_end[i]) - model.tube(i).curved_length;
+      } else {
+        p.curved[i] = false;
+      }
+    }
+    p.steps = std::max(1, static_cast<int>(std::ceil(len / arc_step - 1e-9)));
+    hi[np] = b[k];
+    lo[np] = b[k + 1];
+    if (++np == max_pieces) break;
+  }
+  return np;
+}
+
+}  // namespace ctr::kinematics::detail
+
+namespace ctr::kinematics::detail {
+
+/// Storage the pass writes its steps into (tip-to-base order).
+template <class T>
+struct StepArrays {
+  T* len;
+  T* ux;
+  T* uy;
+  double* radius;
+  int stride;    // elements between consecutive steps of one field
+  int capacity;  // most steps
+};
+
+/// Variational state (double path only): X = d psi / d alpha^T, Y = d m / d alpha^T.
+struct Variations {
+  double X[kMaxTubes][kMaxTubes];
+  double Y[kMaxTubes][kMaxTubes];
+};
+
+/// The torsion pass from the most distal tip to s = 0. Writes alpha_base (numTubes) and the
+/// steps; with var != nullptr also J_TB (row-major numTubes^2). Returns the number of steps, or
+/// -1 if the step arrays are too small.
+template <class T>
+int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, double arc_step,
+                T* alpha_base, StepArrays<T> out, Variations* var, double* J_TB,
+                double* psi_nodes = nullptr) {
+  const int n = model.numTubes();
+  std::array<T, kMaxTubes> psi, m, c, s, f;
+  std::array<double, kMaxTubes> k, kk, inv_gj;  // k_i, k_i kappa_i, 1/GJ_i
+  for (int i = 0; i < n; ++i) {
+    k[i] = model.tube(i).bending_stiffness;
+    kk[i] = k[i] * model.tube(i).kappa;
+    inv_gj[i] = 1.0 / model.tube(i).torsional_stiffness;
+  }
+  std::array<T, 2 * kMaxTubes + 1> hi, lo;
+  std::array<Piece, 2 * kMaxTubes + 1> pieces;
+  const int np = buildPieces(model, s_end, arc_step, hi.data(), lo.data(), pieces.data(),
+                             static_cast<int>(pieces.size()));
+  int present = 0;
+  int ns = 0;
+  std::array<double, kMaxTubes> a;  // k_i kappa_i(s) for the current piece
+  T ux(0.0), uy(0.0);
+  double inv_k = 0;
+
+  auto join = [&](int i) {
+    psi[i] = alpha_tip[i];
+    m[i] = T(0.0);
+    using std::cos;
+    using std::sin;
+    c[i] = cos(psi[i]);
+    s[i] = sin(psi[i]);
+    if (var) {
+      for (int j = 0; j < n; ++j) {
+        var->X[i][j] = (i == j) ? 1.0 : 0.0;
+        var->Y[i][j] = 0.0;
+      }
+    }
+  };
+  // Curvature of the centre line and the torsional load m' at the current psi.
+  auto force = [&]() {
+    T sx(0.0), sy(0.0);
+    for (int i = 0; i < present; ++i) {
+      if (a[i] != 0) {
+        sx += a[i] * c[i];
+        sy += a[i] * s[i];
+      }
+    }
+    ux = sx * inv_k;
+    uy = sy * inv_k;
+    for (int i = 0; i < present; ++i) f[i] = a[i] != 0 ? T(a[i] * (ux * s[i] - uy * c[i])) : T(0.0);
+  };
+  // Jf (symmetric, zero rows for straight tubes) times X, accumulated into Y with factor w.
+  auto addJfX = [&](double w) {
+    const double uxv = value(ux), uyv = value(uy);
+    for (int i = 0; i < present; ++i) {
+      if (a[i] == 0) continue;
+      const double ci = value(c[i]), si = value(s[i]);
+      const double diag = a[i] * (uxv * ci + uyv * si) - a[i] * a[i] * inv_k;
+      double row[kMaxTubes];
+      for (int j = 0; j < present; ++j) {
+        row[j] =
+            (j == i)
+                ? diag
+                : (a[j] != 0 ? -a[i] * a[j] * inv_k * (ci * value(c[j]) + si * value(s[j])) : 0.0);
+      }
+      for (int col = 0; col < present; ++col) {
+        double acc = 0;
+        for (int j = 0; j < present; ++j) acc += row[j] * var->X[j][col];
+        var->Y[i][col] += w * acc;
+      }
+    }
+  };
+
+  for (int p = 0; p < np; ++p) {
+    const Piece& pc = pieces[p];
+    for (int i = present; i < pc.present; ++i) join(i);
+    if (psi_nodes && p == 0) {
+      for (int i = 0; i < n; ++i)
+        psi_nodes[i] = i < pc.present ? value(psi[i]) : value(alpha_tip[i]);
+    }
+    present = pc.present;
+    double ksum = 0;
+    for (int i = 0; i < present; ++i) {
+      a[i] = pc.curved[i] ? kk[i] : 0.0;
+      ksum += k[i];
+    }
+    inv_k = 1.0 / ksum;
+    const T h = (lo[p] - hi[p]) / static_cast<double>(pc.steps);  // negative
+    const double outer_r = model.tube(present - 1).outer_radius;
+    force();
+    T ux0 = ux, uy0 = uy;
+    if (ns + pc.steps > out.capacity) return -1;
+    for (int st = 0; st < pc.steps; ++st) {
+      // Stormer-Verlet, kick-drift-kick.
+      const T hh = 0.5 * h;
+      for (int i = 0; i < present; ++i) m[i] += hh * f[i];
+      if (var) addJfX(0.5 * value(h));
+      for (int i = 0; i < present; ++i) {
+        const T d = h * m[i] * inv_gj[i];
+        psi[i] += d;
+        T sd, cd;
+        sinCos(d, sd, cd);
+        const T cn = c[i] * cd - s[i] * sd;
+        s[i] = s[i] * cd + c[i] * sd;
+        c[i] = cn;
+      }
+      if (var) {
+        const double hv = value(h);
+        for (int i = 0; i < present; ++i)
+          for (int col = 0; col < present; ++col) var->X[i][col] += hv * inv_gj[i] * var->Y[i][col];
+      }
+      force();
+      for (int i = 0; i < present; ++i) m[i] += hh * f[i];
+      if (var) addJfX(0.5 * value(h));
+      const int o = ns * out.stride;
+      out.len[o] = -h;
+      out.ux[o] = 0.5 * (ux0 + ux);
+      out.uy[o] = 0.5 * (uy0 + uy);
+      // The step's distal node is its start in this (tip-to-base) order: the first step of a
+      // piece touches the piece's distal switch, where fewer tubes may be present; the piece's
+      // own (larger or equal) radius is the conservative choice for both of its nodes.
+      out.radius[o] = outer_r;
+      ux0 = ux;
+      uy0 = uy;
+      ++ns;
+      if (psi_nodes) {  // node ns in tip-to-base order (node 0 is the most distal)
+        for (int i = 0; i < n; ++i)
+          psi_nodes[ns * n + i] = i < present ? value(psi[i]) : value(alpha_tip[i]);
+      }
+    }
+  }
+  for (int i = present; i < n; ++i) join(i);  // tubes ending exactly at the base plane
+  // Transmission: alpha^B = psi(0) - L_t psi'(0), L_t = length - s_end.
+  for (int i = 0; i < n; ++i) {
+    const T lt = model.tube(i).length - s_end[i];
+    alpha_base[i] = psi[i] - lt * m[i] * inv_gj[i];
+  }
+  if (var && J_TB) {
+    for (int i = 0; i < n; ++i) {
+      const double lt = model.tube(i).length - value(s_end[i]);
+      for (int j = 0; j < n; ++j) J_TB[i * n + j] = var->X[i][j] - lt * inv_gj[i] * var->Y[i][j];
+    }
+  }
+  return ns;
+}
+
+/// Integrates the shape from s = 0 outwards over the steps (given in tip-to-base order).
+/// node(k, s, R, p) is called for every node k = 0..ns (k = 0 is the base). R is row-major 3x3.
+template <class T, class NodeFn>
+void shapePass(const StepArrays<T>& st, int ns, T* R, T* p, NodeFn&& node) {
+  for (int i = 0; i < 9; ++i) R[i] = T((i % 4 == 0) ? 1.0 : 0.0);
+  p[0] = p[1] = p[2] = T(0.0);
+  T s_arc(0.0);
+  node(0, s_arc, R, p);
+  for (int k = ns - 1, idx = 1; k >= 0; --k, ++idx) {
+    const int o = k * st.stride;
+    const T h = st.len[o];
+    const T wx = h * st.ux[o], wy = h * st.uy[o];
+    const T t = wx * wx + wy * wy;
+    T sinc, a;
+    arcCoefficients(t, sinc, a);
+    // Local displacement d = h (a wy, -a wx, sinc); rotation E = I + sinc [w]x + a [w]x^2.
+    const T dx = h * a * wy, dy = -h * a * wx, dz = h * sinc;
+    // [w]x with w = (wx, wy, 0): [[0,0,wy],[0,0,-wx],[-wy,wx,0]];
+    // [w]x^2 = w w^T - t I.
+    const T e00 = 1.0 + a * (wx * wx - t), e01 = a * wx * wy, e02 = sinc * wy;
+    const T e10 = a * wx * wy, e11 = 1.0 + a * (wy * wy - t), e12 = -sinc * wx;
+    const T e20 = -sinc * wy, e21 = sinc * wx, e22 = 1.0 - a * t;
+    for (int r = 0; r < 3; ++r) {
+      const T r0 = R[3 * r], r1 = R[3 * r + 1], r2 = R[3 * r + 2];
+      p[r] += r0 * dx + r1 * dy + r2 * dz;
+      R[3 * r] = r0 * e00 + r1 * e10 + r2 * e20;
+      R[3 * r + 1] = r0 * e01 + r1 * e11 + r2 * e21;
+      R[3 * r + 2] = r0 * e02 + r1 * e12 + r2 * e22;
+    }
+    s_arc += h;
+    node(idx, s_arc, R, p);
+  }
+}
+
+}  // namespace ctr::kinematics::detail

@@ -1,0 +1,195 @@
+// The paper's stability measure (2)-(4) as SPEC 1.4 makes it precise, and a faster equivalent.
+#include "ctr/kinematics/stability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ctr::kinematics {
+
+double dStaFromSigma(double sigma) { return M_PI / 2 - std::atan2(1.0, sigma); }
+
+StabilityData::StabilityData(const RobotModel& model, double min_arc_step)
+    : kin(model, min_arc_step), tip(Eigen::VectorXd::Zero(model.numTubes())) {}
+
+namespace {
+
+// The sweep of one pair (i, i+1): points theta'_0..theta'_K from the start (0, or theta when
+// theta > pi) in steps of the angle step, the last one shortened to land on the end.
+struct Sweep {
+  double start = 0, end = 0;
+  int intervals = 0;  // K; 0: empty sweep
+  double step = 0;
+  double at(int k) const { return k >= intervals ? end : start + k * step; }
+};
+
+Sweep makeSweep(double theta, double angle_step) {
+  Sweep s;
+  if (theta <= M_PI) {
+    s.start = 0;
+    s.end = theta;
+  } else {
+    s.start = theta;
+    s.end = 2 * M_PI;
+  }
+  s.step = angle_step;
+  const double span = s.end - s.start;
+  s.intervals = span <= 0 ? 0 : static_cast<int>(std::ceil(span / angle_step - 1e-9));
+  return s;
+}
+
+// Relative base angle alpha^B_i - alpha^B_{i+1} with tube i's tip at alpha^T_{i+1} + theta'.
+double relativeBase(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                    const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, int i, double theta_p,
+                    const PassOptions& pass, StabilityData& data) {
+  data.tip = alpha_tip;
+  data.tip[i] = alpha_tip[i + 1] + theta_p;
+  solveTipToBase(model, s_end, data.tip, pass, data.kin);
+  return data.kin.alpha_base[i] - data.kin.alpha_base[i + 1];
+}
+
+// Analytic slope d(relative base)/d theta' at theta' (from J_TB of the pass).
+double analyticSlope(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                     const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, int i, double theta_p,
+                     const PassOptions& pass, StabilityData& data) {
+  relativeBase(model, s_end, alpha_tip, i, theta_p, pass, data);
+  return data.kin.J_TB(i, i) - data.kin.J_TB(i + 1, i);
+}
+
+// Finite-difference slope of interval k of the sweep.
+double intervalSlope(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                     const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, int i, const Sweep& sw,
+                     int k, const PassOptions& pass, StabilityData& data) {
+  const double a = sw.at(k), b = sw.at(k + 1);
+  const double ba = relativeBase(model, s_end, alpha_tip, i, a, pass, data);
+  const double bb = relativeBase(model, s_end, alpha_tip, i, b, pass, data);
+  return wrapPi(bb - ba) / (b - a);
+}
+
+StabilityResult finish(double sigma, int pair, int passes) {
+  StabilityResult r;
+  r.sigma = sigma;
+  r.d_sta = dStaFromSigma(sigma);
+  r.stable = sigma >= 0;
+  r.critical_pair = pair;
+  r.passes = passes;
+  return r;
+}
+
+}  // namespace
+
+StabilityResult stabilityReference(const RobotModel& model,
+                                   const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                                   const Eigen::Ref<const Eigen::VectorXd>& alpha_tip,
+                                   const StabilityOptions& options, StabilityData& data) {
+  PassOptions pass;
+  pass.arc_step = options.arc_step;
+  pass.shape = false;
+  double sigma = std::numeric_limits<double>::infinity();
+  int critical = -1, passes = 0;
+  for (int i : model.curvedPairs()) {
+    const double theta = wrapTwoPi(alpha_tip[i] - alpha_tip[i + 1]);
+    const Sweep sw = makeSweep(theta, options.angle_step);
+    double sigma_i;
+    if (sw.intervals == 0) {
+      pass.jacobian = true;
+      sigma_i = analyticSlope(model, s_end, alpha_tip, i, theta, pass, data);
+      ++passes;
+    } else {
+      pass.jacobian = false;
+      sigma_i = std::numeric_limits<double>::infinity();
+      double prev = relativeBase(model, s_end, alpha_tip, i, sw.at(0), pass, data);
+      ++passes;
+      for (int k = 0; k < sw.intervals; ++k) {
+        const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
+        ++passes;
+        sigma_i = std::min(sigma_i, wrapPi(cur - prev) / (sw.at(k + 1) - sw.at(k)));
+        prev = cur;
+      }
+    }
+    if (sigma_i < sigma) {
+      sigma = sigma_i;
+      critical = i;
+    }
+  }
+  return finish(sigma, critical, passes);
+}
+
+StabilityResult stabilityFast(const RobotModel& model,
+                              const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                              const Eigen::Ref<const Eigen::VectorXd>& alpha_tip,
+                              const StabilityOptions& options, StabilityData& data) {
+  // Coarse analytic slopes every kCoarse sweep points. Where they do not increase towards the
+  // sweep's far end (the usual S-curve, steepest descent of the slope towards theta = pi) the
+  // minimum finite difference is taken in the last kRefine intervals; otherwise the finite
+  // differences are taken within kCoarse intervals either side of the coarse minimum.
+  constexpr int kCoarse = 12;
+  constexpr int kRefine = 2;
+  PassOptions pass;
+  pass.arc_step = options.arc_step;
+  pass.shape = false;
+  double sigma = std::numeric_limits<double>::infinity();
+  int critical = -1, passes = 0;
+  for (int i : model.curvedPairs()) {
+    const double theta = wrapTwoPi(alpha_tip[i] - alpha_tip[i + 1]);
+    const Sweep sw = makeSweep(theta, options.angle_step);
+    double sigma_i = std::numeric_limits<double>::infinity();
+    if (sw.intervals == 0) {
+      pass.jacobian = true;
+      sigma_i = analyticSlope(model, s_end, alpha_tip, i, theta, pass, data);
+      ++passes;
+    } else if (sw.intervals <= 2 * kRefine + 1) {
+      pass.jacobian = false;
+      for (int k = 0; k < sw.intervals; ++k) {
+        sigma_i = std::min(sigma_i, intervalSlope(model, s_end, alpha_tip, i, sw, k, pass, data));
+        passes += 2;
+      }
+    } else {
+      // Sweep direction: the end nearer pi is where the slope usually falls. For theta <= pi
+      // that is the far end (index K); for theta > pi it is the start (index 0).
+      const bool towards_end = theta <= M_PI;
+      pass.jacobian = true;
+      int best_k = -1;
+      double best = std::numeric_limits<double>::infinity(), prev_g = 0;
+      bool monotone = true;
+      const int K = sw.intervals;
+      // Visit coarse points from the side away from pi towards pi.
+      for (int c = 0;; ++c) {
+        int k = towards_end ? std::min(c * kCoarse, K) : std::max(K - c * kCoarse, 0);
+        const double g = analyticSlope(model, s_end, alpha_tip, i, sw.at(k), pass, data);
+        ++passes;
+        if (c > 0 && g > prev_g + 1e-9) monotone = false;
+        if (g < best) {
+          best = g;
+          best_k = k;
+        }
+        prev_g = g;
+        if (towards_end ? k == K : k == 0) break;
+      }
+      pass.jacobian = false;
+      int lo, hi;  // intervals [lo, hi) to evaluate by finite differences
+      if (monotone) {
+        lo = towards_end ? K - kRefine : 0;
+        hi = towards_end ? K : kRefine;
+      } else {
+        lo = std::max(0, best_k - kCoarse);
+        hi = std::min(K, best_k + kCoarse);
+      }
+      double prev = relativeBase(model, s_end, alpha_tip, i, sw.at(lo), pass, data);
+      ++passes;
+      for (int k = lo; k < hi; ++k) {
+        const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
+        ++passes;
+        sigma_i = std::min(sigma_i, wrapPi(cur - prev) / (sw.at(k + 1) - sw.at(k)));
+        prev = cur;
+      }
+    }
+    if (sigma_i < sigma) {
+      sigma = sigma_i;
+      critical = i;
+    }
+  }
+  return finish(sigma, critical, passes);
+}
+
+}  // namespace ctr::kinematics

@@ -1,0 +1,66 @@
+#include "test_robots.h"
+
+#include <cmath>
+
+namespace ctr::kinematics::test {
+
+TubeParams makeTube(double length, double curved, double kappa, double od, double id) {
+  TubeParams t;
+  t.length = length;
+  t.curved_length = curved;
+  t.kappa = kappa;
+  t.bending_stiffness = bendingStiffness(kE, od / 2, id / 2);
+  t.torsional_stiffness = t.bending_stiffness / (1 + kNu);
+  t.outer_radius = od / 2;
+  t.inner_radius = id / 2;
+  return t;
+}
+
+RobotModel oneTube(double kappa, double length, double curved) {
+  return RobotModel({makeTube(length, curved, kappa, 1.0e-3, 0.8e-3)}, {}, "one");
+}
+
+RobotModel twoTubes(double kappa, double lt) {
+  return RobotModel({makeTube(0.1 + lt, 0.1, kappa, 1.0e-3, 0.8e-3),
+                     makeTube(0.1 + lt, 0.1, kappa, 1.4e-3, 1.2e-3)},
+                    {}, "two");
+}
+
+RobotModel threeTubes() {
+  return RobotModel(
+      {makeTube(0.25, 0.10, 10, 1.111e-3, 0.86e-3), makeTube(0.175, 0.075, 10, 1.4789e-3, 1.21e-3),
+       makeTube(0.10, 0.05, 10, 1.8398e-3, 1.5789e-3)},
+      {}, "three");
+}
+
+RobotModel paperRobot() {
+  // Relative bending stiffness 0.05 / 1 / 5 / 5 (SPEC 1.1), GJ = k / (1 + nu).
+  auto tube = [](double length, double curved, double kappa, double k, double od, double id) {
+    TubeParams t;
+    t.length = length;
+    t.curved_length = curved;
+    t.kappa = kappa;
+    t.bending_stiffness = k;
+    t.torsional_stiffness = k / (1 + kNu);
+    t.outer_radius = od / 2;
+    t.inner_radius = id / 2;
+    return t;
+  };
+  std::vector<TubeParams> tubes = {tube(0.19582, 0.01265, 0.0, 0.05, 0.8e-3, 0.5e-3),
+                                   tube(0.17317, 0.06670, 52.63, 1.0, 1.4e-3, 1.0e-3),
+                                   tube(0.16647, 0.06647, 52.2, 5.0, 2.0e-3, 1.6e-3),
+                                   tube(0.16647, 0.06647, 52.2, 5.0, 2.5e-3, 2.1e-3)};
+  std::vector<SectionParams> sections(3);
+  sections[0] = {SectionKind::kZeroCurvature, 0, 1, 0.01265};
+  sections[1] = {SectionKind::kFixedCurvature, 1, 1, 0.06670};
+  sections[2] = {SectionKind::kVariableCurvature, 2, 2, 0.06647};
+  return RobotModel(tubes, sections, "paper-table2");
+}
+
+std::uint32_t testSeed(std::uint32_t fallback) {
+  if (const char* env = std::getenv("CTR_TEST_SEED"))
+    return static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10));
+  return fallback;
+}
+
+}  // namespace ctr::kinematics::test

@@ -1,0 +1,27 @@
+#pragma once
+// Robots of SPEC 1.5 and the paper's Table II, built in code (independent of the YAML loader).
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+
+#include "ctr/kinematics/robot_model.h"
+
+namespace ctr::kinematics::test {
+
+constexpr double kE = 50e9;  // Pa
+constexpr double kNu = 0.33;
+
+TubeParams makeTube(double length, double curved, double kappa, double od, double id);
+/// SPEC 1.5 A: one tube, curved over `curved` of `length`.
+RobotModel oneTube(double kappa, double length, double curved);
+/// SPEC 1.5 B: two tubes of equal kappa, curved length 0.1 m, transmission lt.
+RobotModel twoTubes(double kappa, double lt);
+/// SPEC 1.5 D: three tubes.
+RobotModel threeTubes();
+/// The paper's Table II robot (SPEC 1.1) with the project's chosen lengths and radii.
+RobotModel paperRobot();
+
+/// Seed for random tests: CTR_TEST_SEED overrides the default; printed by the caller.
+std::uint32_t testSeed(std::uint32_t fallback);
+
+}  // namespace ctr::kinematics::test
