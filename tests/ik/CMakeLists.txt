@@ -1,0 +1,5 @@
+# IK tests. ik_cost_test and ik_optimizer_test: cost, ramps, time bounds (ASan/UBSan);
+# ik_pool_test: threads, arbitration and snapshots (TSan).
+ctr_add_test(ik_cost_test SOURCES cost_test.cpp DEPS ctr_ik LABELS sanitize)
+ctr_add_test(ik_optimizer_test SOURCES optimizer_test.cpp DEPS ctr_ik LABELS sanitize)
+ctr_add_test(ik_pool_test SOURCES pool_test.cpp DEPS ctr_ik LABELS "sanitize;threads")
