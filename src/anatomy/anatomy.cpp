@@ -68,6 +68,24 @@ struct FixedRadiusSet {
   double worstDist() const { return radius_sq; }
 };
 
+// Nearest point within an initial bound (no allocation).
+struct BoundedNearest {
+  double worst_sq;
+  bool found = false;
+  explicit BoundedNearest(double bound) : worst_sq(bound < kInf ? bound * bound : kInf) {}
+  void init() {}
+  std::size_t size() const { return found ? 1 : 0; }
+  bool full() const { return true; }
+  bool addPoint(double dist, std::uint32_t) {
+    if (dist < worst_sq) {
+      worst_sq = dist;
+      found = true;
+    }
+    return true;
+  }
+  double worstDist() const { return worst_sq; }
+};
+
 // Small open-addressing set of triangle ids on the stack.
 struct TriangleSet {
   static constexpr int kCapacity = 4096;  // power of two
@@ -409,11 +427,24 @@ void Anatomy::Impl::buildGrid() {
   nz = static_cast<int>(std::ceil((hi.z() - lo.z()) / h)) + 1;
   const std::size_t total = static_cast<std::size_t>(nx) * ny * nz;
   dist.assign(total, 0.f);
+  // Along each row the previous node's distance + h bounds the next one's (1-Lipschitz), which
+  // prunes the tree search.
   tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
     for (int iz = r.begin(); iz < r.end(); ++iz) {
       for (int iy = 0; iy < ny; ++iy) {
+        double prev = kInf;
         for (int ix = 0; ix < nx; ++ix) {
-          dist[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix] = floorToFloat(nearestAll(nodePoint(ix, iy, iz)));
+          const Eigen::Vector3d p = nodePoint(ix, iy, iz);
+          double d = kInf;
+          const double bound = prev + h * (1 + 1e-9) + 1e-12;
+          for (const MeshData& m : meshes) {
+            BoundedNearest rs(std::min(d, bound));
+            m.tree->findNeighbors(rs, p.data(), nanoflann::SearchParams(32, 0, false));
+            if (rs.found) d = std::min(d, std::sqrt(rs.worst_sq));
+          }
+          if (!(d < kInf)) d = nearestAll(p);
+          prev = d;
+          dist[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix] = floorToFloat(d);
         }
       }
     }
