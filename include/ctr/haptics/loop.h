@@ -1,0 +1,131 @@
+#pragma once
+// The 1 kHz haptic loop (docs/HAPTICS.md "The loop"): an absolute-deadline timer is the one
+// clock master and device I/O is asynchronous (the driver's own thread). Each tick reads the
+// device state and the snapshots, runs HapticTick, sends the force, publishes the set-point and
+// pushes a LogRecord into a lock-free SPSC queue drained by the session-log thread.
+// It asks for SCHED_FIFO, mlockall and a CPU, and reports what it got.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "ctr/haptics/device.h"
+#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/tick.h"
+
+namespace ctr::haptics {
+
+/// What the loop thread asks for.
+struct RealtimeRequest {
+  bool fifo = true;
+  int priority = 80;
+  bool lock_memory = true;
+  int cpu = -1;  ///< pin to this CPU; -1: the last one
+};
+/// What it got (each item checked, never assumed).
+struct RealtimeGrant {
+  bool fifo = false;
+  int priority = 0;
+  bool memory_locked = false;
+  int cpu = -1;          ///< -1: not pinned
+  std::string detail;    ///< one line per request, with the error when refused
+};
+/// Applies the request to the calling thread.
+RealtimeGrant applyRealtime(const RealtimeRequest& request);
+
+/// Histogram of durations in microseconds, 1 us bins up to kBins us (the last bin collects the
+/// rest; the exact maximum is kept). Single writer; readers on other threads see relaxed atomics.
+class Histogram {
+ public:
+  static constexpr int kBins = 20000;
+  void add(double us);
+  /// Quantile q in [0, 1] [us] (bin upper edge).
+  double quantile(double q) const;
+  double max() const { return max_.load(std::memory_order_relaxed); }
+  std::uint64_t count() const { return count_.load(std::memory_order_relaxed); }
+  void reset();
+
+ private:
+  std::atomic<std::uint32_t> bins_[kBins] = {};
+  std::atomic<std::uint64_t> count_{0};
+  std::atomic<double> max_{0};
+};
+
+/// Absolute deadlines: next += period; after an overrun (more than one period late) skip ahead
+/// to the next future deadline instead of bursting. Pure logic, tested on a simulated clock.
+class DeadlineSchedule {
+ public:
+  DeadlineSchedule(std::int64_t start_ns, std::int64_t period_ns)
+      : next_(start_ns + period_ns), period_(period_ns) {}
+  std::int64_t next() const { return next_; }
+  /// Called after waking at now_ns for deadline next(): advances and returns the number of
+  /// deadlines skipped (0 normally).
+  std::int64_t advance(std::int64_t now_ns);
+  std::uint64_t overruns() const { return overruns_; }
+
+ private:
+  std::int64_t next_, period_;
+  std::uint64_t overruns_ = 0;
+};
+
+struct LoopStats {
+  std::uint64_t ticks = 0, overruns = 0, log_dropped = 0, stale_states = 0;
+  double period_p50_us = 0, period_p99_us = 0, period_p999_us = 0, period_max_us = 0;
+  double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0, latency_max_us = 0;
+  double tick_p50_us = 0, tick_p99_us = 0, tick_max_us = 0;  ///< compute time of the tick
+  std::string summary() const;  ///< key = value lines
+};
+
+struct LoopConfig {
+  double rate_hz = 1000.0;
+  RealtimeRequest realtime;
+  bool use_realtime = true;  ///< false: do not ask (tests)
+};
+
+/// Drains LogRecords from the loop and writes them (its own thread).
+class SessionLogger;
+
+class HapticLoop {
+ public:
+  /// device, tick and channels must outlive the loop. log_path empty: no session log.
+  HapticLoop(HapticDevice& device, HapticTick& tick, HapticChannels& channels,
+             const LoopConfig& config, const std::string& log_path = {},
+             const std::string& log_header = {});
+  ~HapticLoop();
+  HapticLoop(const HapticLoop&) = delete;
+  HapticLoop& operator=(const HapticLoop&) = delete;
+
+  void start();
+  /// Stops the thread, flushes the log and writes the statistics into it.
+  void stop();
+  /// One tick at loop time t_s (what the thread runs each period). Real-time safe. Tests drive
+  /// it directly on a simulated clock.
+  void tickOnce(double t_s, double latency_s);
+  LoopStats stats() const;
+  RealtimeGrant grant() const;
+  /// The last tick's output (loop thread only, or after stop()).
+  const TickOutput& lastOutput() const { return out_; }
+
+ private:
+  void run();
+  HapticDevice& device_;
+  HapticTick& tick_;
+  HapticChannels& ch_;
+  LoopConfig cfg_;
+  std::unique_ptr<SessionLogger> logger_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  RealtimeGrant grant_;
+  std::atomic<bool> grant_ready_{false};
+  Histogram period_, latency_, compute_;
+  std::atomic<std::uint64_t> ticks_{0}, overruns_{0}, stale_{0};
+  TickOutput out_;
+  DeviceState state_;
+  IkSnapshot ik_;
+  std::uint64_t last_count_ = 0;
+};
+
+}  // namespace ctr::haptics

@@ -1,0 +1,112 @@
+#pragma once
+// Append-only session log of the haptic loop: every tick's device state, buttons, set-point,
+// forces, mode and IK output. What headless replay reads.
+//
+// File format (little-endian, version kLogVersion):
+//   header : "CTRHLOG1" | u32 version | u32 record_bytes | f64 start_unix_s | u32 text_len |
+//            text[text_len] (free text: device, config, realtime grant) | u32 CRC-32C of it all
+//   blocks : u32 magic 'BLK1' | u16 type | u16 reserved | u32 index | u32 count | u32 bytes |
+//            payload[bytes] | u32 CRC-32C over the block header and payload
+//            type 1: `count` records of record_bytes each; type 2: summary text (key = value)
+// Blocks are written whole (one write() each) by a thread of their own, so a crash loses at most
+// the block being written; a reader stops at the first truncated or corrupt block and says so.
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ctr/haptics/snapshots.h"
+
+namespace ctr::haptics {
+
+constexpr std::uint32_t kLogVersion = 1;
+
+/// One tick, as logged. Plain and fixed-size (it crosses the spsc queue out of the loop).
+struct LogRecord {
+  std::uint64_t tick = 0;
+  double t_s = 0;             ///< loop time since start [s]
+  double latency_s = 0;       ///< wake-up latency of this tick [s]
+  Vec3 p_D{}, v_D{};          ///< device state [m], [m/s]
+  std::uint32_t buttons = 0;
+  std::uint32_t device_status = 0;  ///< wire::StatusBits
+  std::uint32_t device_seq = 0;
+  std::uint32_t mode = 0;     ///< SetPointMode bits
+  std::uint32_t fault = 0;    ///< DeviceFault
+  Vec3 p_W{};                 ///< set-point [m]
+  Vec3 f_D{}, f_gvf_D{}, f_frvf_D{};  ///< forces [N]
+  double d_path = -1, d_wall = -1;    ///< [m]
+  // IK output seen this tick
+  std::uint64_t ik_seq = 0;
+  Vec3 ik_tip_W{};
+  std::int32_t ik_n_q = 0;
+  std::array<double, kMaxJoints> ik_q{};
+  double ik_cost = 0, ik_d_col = 0, ik_d_sta = 0;
+};
+/// Bytes of one serialised record.
+std::size_t logRecordBytes();
+
+class SessionLogWriter {
+ public:
+  /// Creates the file (throws std::runtime_error naming it). records_per_block: 100 = 0.1 s.
+  SessionLogWriter(const std::string& path, const std::string& header_text,
+                   std::uint32_t records_per_block = 100);
+  ~SessionLogWriter();
+  /// Buffers a record; writes a block when full.
+  void append(const LogRecord& r);
+  /// Writes the partial block now.
+  void flush();
+  /// Writes a summary block (key = value text).
+  void writeSummary(const std::string& text);
+  void close();
+  std::uint64_t records() const { return records_; }
+  std::uint64_t blocks() const { return index_; }
+
+ private:
+  void writeBlock(std::uint16_t type, std::uint32_t count, const std::uint8_t* p, std::size_t n);
+  std::string path_;
+  int fd_ = -1;
+  std::uint32_t per_block_;
+  std::vector<std::uint8_t> buf_;
+  std::uint32_t in_buf_ = 0, index_ = 0;
+  std::uint64_t records_ = 0;
+};
+
+/// What a log holds.
+struct LogInfo {
+  std::uint32_t version = 0;
+  std::uint32_t record_bytes = 0;
+  double start_unix_s = 0;
+  std::string header_text;
+  std::uint64_t blocks = 0, records = 0;
+  double first_t_s = 0, last_t_s = 0;
+  std::string summary;     ///< the last summary block
+  bool clean_end = true;   ///< false: a truncated or corrupt block ends it
+  std::string end_detail;  ///< what ended it
+};
+
+/// Reads a log block by block (throws std::runtime_error on a bad header).
+class SessionLogReader {
+ public:
+  explicit SessionLogReader(const std::string& path);
+  ~SessionLogReader();
+  /// The next record; false at the end (or at a bad block: see info()).
+  bool next(LogRecord& r);
+  /// Reads to the end and returns the totals.
+  LogInfo readAll();
+  const LogInfo& info() const { return info_; }
+
+ private:
+  bool loadBlock();
+  std::FILE* f_ = nullptr;
+  std::string path_;
+  LogInfo info_;
+  std::vector<std::uint8_t> block_;
+  std::uint32_t block_count_ = 0, block_pos_ = 0;
+};
+
+/// Writes the records of a log as CSV (one row per tick, SI units); returns the row count.
+std::uint64_t exportCsv(const std::string& log_path, const std::string& csv_path);
+
+}  // namespace ctr::haptics

@@ -1,0 +1,313 @@
+#include "ctr/haptics/loop.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include <boost/lockfree/spsc_queue.hpp>
+
+namespace ctr::haptics {
+
+double monotonicSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+}
+
+namespace {
+std::int64_t nowNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+timespec toTimespec(std::int64_t ns) {
+  timespec ts;
+  ts.tv_sec = ns / 1000000000LL;
+  ts.tv_nsec = ns % 1000000000LL;
+  return ts;
+}
+}  // namespace
+
+RealtimeGrant applyRealtime(const RealtimeRequest& req) {
+  RealtimeGrant g;
+  std::ostringstream d;
+  if (req.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      g.memory_locked = true;
+      d << "mlockall: granted\n";
+    } else {
+      d << "mlockall: refused (" << std::strerror(errno) << ")\n";
+    }
+  }
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  int cpu = req.cpu;
+  if (cpu < 0 && sched_getaffinity(0, sizeof(allowed), &allowed) == 0) {
+    for (int i = CPU_SETSIZE - 1; i >= 0; --i) {
+      if (CPU_ISSET(i, &allowed)) {
+        cpu = i;
+        break;
+      }
+    }
+  }
+  if (cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+    if (rc == 0) {
+      g.cpu = cpu;
+      d << "cpu affinity: pinned to CPU " << cpu << "\n";
+    } else {
+      d << "cpu affinity: refused (" << std::strerror(rc) << ")\n";
+    }
+  }
+  if (req.fifo) {
+    sched_param sp{};
+    sp.sched_priority = req.priority;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    int policy = 0;
+    sched_param got{};
+    pthread_getschedparam(pthread_self(), &policy, &got);
+    if (rc == 0 && policy == SCHED_FIFO) {
+      g.fifo = true;
+      g.priority = got.sched_priority;
+      d << "SCHED_FIFO: granted, priority " << got.sched_priority << "\n";
+    } else {
+      d << "SCHED_FIFO: refused (" << std::strerror(rc) << "), running SCHED_OTHER\n";
+    }
+  }
+  g.detail = d.str();
+  return g;
+}
+
+void Histogram::add(double us) {
+  const int b = us <= 0 ? 0 : (us >= kBins - 1 ? kBins - 1 : static_cast<int>(us));
+  bins_[b].store(bins_[b].load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  count_.store(count_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  if (us > max_.load(std::memory_order_relaxed)) max_.store(us, std::memory_order_relaxed);
+}
+
+double Histogram::quantile(double q) const {
+  const std::uint64_t n = count();
+  if (n == 0) return 0;
+  const auto target = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(n)));
+  std::uint64_t acc = 0;
+  for (int b = 0; b < kBins; ++b) {
+    acc += bins_[b].load(std::memory_order_relaxed);
+    if (acc >= target && acc > 0) return b == kBins - 1 ? max() : std::min(max(), b + 1.0);
+  }
+  return max();
+}
+
+void Histogram::reset() {
+  for (auto& b : bins_) b.store(0, std::memory_order_relaxed);
+  count_.store(0);
+  max_.store(0);
+}
+
+std::int64_t DeadlineSchedule::advance(std::int64_t now_ns) {
+  next_ += period_;
+  if (now_ns < next_) return 0;
+  const std::int64_t skipped = (now_ns - next_) / period_ + 1;
+  next_ += skipped * period_;
+  ++overruns_;
+  return skipped;
+}
+
+std::string LoopStats::summary() const {
+  std::ostringstream s;
+  s << "ticks = " << ticks << "\noverruns = " << overruns << "\nlog_dropped = " << log_dropped
+    << "\nstale_states = " << stale_states << "\nperiod_p50_us = " << period_p50_us
+    << "\nperiod_p99_us = " << period_p99_us << "\nperiod_p999_us = " << period_p999_us
+    << "\nperiod_max_us = " << period_max_us << "\nlatency_p50_us = " << latency_p50_us
+    << "\nlatency_p99_us = " << latency_p99_us << "\nlatency_p999_us = " << latency_p999_us
+    << "\nlatency_max_us = " << latency_max_us << "\ntick_p50_us = " << tick_p50_us
+    << "\ntick_p99_us = " << tick_p99_us << "\ntick_max_us = " << tick_max_us << "\n";
+  return s.str();
+}
+
+class SessionLogger {
+ public:
+  SessionLogger(const std::string& path, const std::string& header)
+      : writer_(path, header), queue_(std::make_unique<Queue>()) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~SessionLogger() { stop(""); }
+  /// Loop thread: wait free, no allocation.
+  bool push(const LogRecord& r) {
+    if (queue_->push(r)) return true;
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  void stop(const std::string& summary) {
+    if (!running_.exchange(false)) return;
+    thread_.join();
+    drain();
+    if (!summary.empty()) writer_.writeSummary(summary);
+    writer_.close();
+  }
+  std::uint64_t dropped() const { return dropped_.load(); }
+
+ private:
+  using Queue = boost::lockfree::spsc_queue<LogRecord, boost::lockfree::capacity<8192>>;
+  void drain() {
+    LogRecord r;
+    while (queue_->pop(r)) writer_.append(r);
+  }
+  void run() {
+    while (running_.load()) {
+      drain();
+      timespec ts{0, 5000000};
+      nanosleep(&ts, nullptr);
+    }
+  }
+  SessionLogWriter writer_;
+  std::unique_ptr<Queue> queue_;
+  std::atomic<bool> running_{true};
+  std::atomic<std::uint64_t> dropped_{0};
+  std::thread thread_;
+};
+
+HapticLoop::HapticLoop(HapticDevice& device, HapticTick& tick, HapticChannels& channels,
+                       const LoopConfig& config, const std::string& log_path,
+                       const std::string& log_header)
+    : device_(device), tick_(tick), ch_(channels), cfg_(config) {
+  if (!log_path.empty()) logger_ = std::make_unique<SessionLogger>(log_path, log_header);
+}
+
+HapticLoop::~HapticLoop() { stop(); }
+
+void HapticLoop::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] { run(); });
+  while (!grant_ready_.load()) std::this_thread::yield();
+}
+
+void HapticLoop::stop() {
+  if (running_.exchange(false)) thread_.join();
+  if (logger_) {
+    std::string s = stats().summary();
+    s += "realtime = " + std::string(grant_.fifo ? "SCHED_FIFO" : "SCHED_OTHER") + "\n";
+    logger_->stop(s);
+  }
+}
+
+RealtimeGrant HapticLoop::grant() const { return grant_; }
+
+LoopStats HapticLoop::stats() const {
+  LoopStats s;
+  s.ticks = ticks_.load();
+  s.overruns = overruns_.load();
+  s.stale_states = stale_.load();
+  s.log_dropped = logger_ ? logger_->dropped() : 0;
+  s.period_p50_us = period_.quantile(0.5);
+  s.period_p99_us = period_.quantile(0.99);
+  s.period_p999_us = period_.quantile(0.999);
+  s.period_max_us = period_.max();
+  s.latency_p50_us = latency_.quantile(0.5);
+  s.latency_p99_us = latency_.quantile(0.99);
+  s.latency_p999_us = latency_.quantile(0.999);
+  s.latency_max_us = latency_.max();
+  s.tick_p50_us = compute_.quantile(0.5);
+  s.tick_p99_us = compute_.quantile(0.99);
+  s.tick_max_us = compute_.max();
+  return s;
+}
+
+void HapticLoop::tickOnce(double t_s, double latency_s) {
+  const bool have = device_.readState(state_);
+  const bool fresh = have && state_.count != last_count_;
+  last_count_ = state_.count;
+  if (!fresh) stale_.store(stale_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  ch_.path.update();
+  const GuidancePath& path = ch_.path.front();
+  ch_.ik.tryRead(ik_);  // keeps the previous snapshot while a write is in progress
+
+  TickInput in;
+  in.t_s = t_s;
+  in.dt = 1.0 / cfg_.rate_hz;
+  in.p_D = state_.p_D;
+  in.buttons = state_.buttons;
+  in.armed = device_.armed();
+  in.fresh = fresh;
+  in.path = path.n >= 2 ? &path : nullptr;
+  in.ik = ik_.seq != 0 ? &ik_ : nullptr;
+  tick_.step(in, out_);
+  device_.sendForce(out_.f_D);
+  const DeviceFault fault = device_.currentFault();
+  if (fault != DeviceFault::kNone) out_.mode |= kModeFault;
+
+  const std::uint64_t n = ticks_.load(std::memory_order_relaxed);
+  SetPointSnapshot sp;
+  sp.tick = n;
+  sp.t_s = monotonicSeconds();
+  for (int i = 0; i < 3; ++i) sp.p_W[i] = out_.p_W[i];
+  sp.buttons = state_.buttons;
+  sp.mode = out_.mode;
+  ch_.set_point.write(sp);
+
+  if (logger_) {
+    LogRecord r;
+    r.tick = n;
+    r.t_s = t_s;
+    r.latency_s = latency_s;
+    for (int i = 0; i < 3; ++i) {
+      r.p_D[i] = state_.p_D[i];
+      r.v_D[i] = state_.v_D[i];
+      r.p_W[i] = out_.p_W[i];
+      r.f_D[i] = out_.f_D[i];
+      r.f_gvf_D[i] = out_.f_gvf_D[i];
+      r.f_frvf_D[i] = out_.f_frvf_D[i];
+      r.ik_tip_W[i] = ik_.p_W_tip[i];
+    }
+    r.buttons = state_.buttons;
+    r.device_status = state_.status;
+    r.device_seq = state_.seq;
+    r.mode = out_.mode;
+    r.fault = static_cast<std::uint32_t>(fault);
+    r.d_path = out_.d_path;
+    r.d_wall = out_.d_wall;
+    r.ik_seq = ik_.seq;
+    r.ik_n_q = ik_.n_q;
+    r.ik_q = ik_.q_opt;
+    r.ik_cost = ik_.cost;
+    r.ik_d_col = ik_.d_col;
+    r.ik_d_sta = ik_.d_sta;
+    logger_->push(r);
+  }
+  ticks_.store(n + 1, std::memory_order_relaxed);
+}
+
+void HapticLoop::run() {
+  if (cfg_.use_realtime) grant_ = applyRealtime(cfg_.realtime);
+  else grant_.detail = "realtime: not requested\n";
+  grant_ready_.store(true);
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
+  const std::int64_t start = nowNs();
+  DeadlineSchedule sched(start, period_ns);
+  std::int64_t prev_wake = start;
+  while (running_.load(std::memory_order_relaxed)) {
+    const timespec ts = toTimespec(sched.next());
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const std::int64_t wake = nowNs();
+    const double latency_us = (wake - sched.next()) * 1e-3;
+    latency_.add(latency_us);
+    if (ticks_.load(std::memory_order_relaxed) > 0) period_.add((wake - prev_wake) * 1e-3);
+    prev_wake = wake;
+    tickOnce((sched.next() - start) * 1e-9, latency_us * 1e-6);
+    const std::int64_t done = nowNs();
+    compute_.add((done - wake) * 1e-3);
+    sched.advance(done);
+    overruns_.store(sched.overruns(), std::memory_order_relaxed);
+  }
+}
+
+}  // namespace ctr::haptics

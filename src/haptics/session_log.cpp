@@ -1,0 +1,316 @@
+#include "ctr/haptics/session_log.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include "ctr/haptics/crc32c.h"
+
+namespace ctr::haptics {
+namespace {
+
+constexpr char kMagic[8] = {'C', 'T', 'R', 'H', 'L', 'O', 'G', '1'};
+constexpr std::uint32_t kBlockMagic = 0x314B4C42;  // "BLK1"
+constexpr std::uint16_t kBlockRecords = 1, kBlockSummary = 2;
+constexpr std::size_t kBlockHeader = 20;
+
+// Every field of a record, in file order: f(name, value&) for scalars. Names are built only
+// when kNames (the CSV header); the hot paths get nullptr and allocate nothing.
+template <bool kNames = false, class R, class F>
+void visitRecord(R& r, F&& f) {
+  static const char* kXyz[3] = {"x", "y", "z"};
+  auto vec = [&](const char* base, auto& v) {
+    for (int i = 0; i < 3; ++i) {
+      if constexpr (kNames) {
+        f((std::string(base) + "_" + kXyz[i]).c_str(), v[i]);
+      } else {
+        f(base, v[i]);
+      }
+    }
+  };
+  f("tick", r.tick);
+  f("t_s", r.t_s);
+  f("latency_s", r.latency_s);
+  vec("p_D", r.p_D);
+  vec("v_D", r.v_D);
+  f("buttons", r.buttons);
+  f("device_status", r.device_status);
+  f("device_seq", r.device_seq);
+  f("mode", r.mode);
+  f("fault", r.fault);
+  vec("p_W", r.p_W);
+  vec("f_D", r.f_D);
+  vec("f_gvf_D", r.f_gvf_D);
+  vec("f_frvf_D", r.f_frvf_D);
+  f("d_path", r.d_path);
+  f("d_wall", r.d_wall);
+  f("ik_seq", r.ik_seq);
+  vec("ik_tip_W", r.ik_tip_W);
+  f("ik_n_q", r.ik_n_q);
+  for (int i = 0; i < kMaxJoints; ++i) {
+    if constexpr (kNames) {
+      f(("ik_q" + std::to_string(i)).c_str(), r.ik_q[i]);
+    } else {
+      f("ik_q", r.ik_q[i]);
+    }
+  }
+  f("ik_cost", r.ik_cost);
+  f("ik_d_col", r.ik_d_col);
+  f("ik_d_sta", r.ik_d_sta);
+}
+
+template <class T>
+void putLe(std::uint8_t*& p, T v) {
+  std::uint8_t tmp[sizeof(T)];
+  std::memcpy(tmp, &v, sizeof(T));  // this code base targets little-endian hosts (x86, ARM)
+  std::memcpy(p, tmp, sizeof(T));
+  p += sizeof(T);
+}
+template <class T>
+void getLe(const std::uint8_t*& p, T& v) {
+  std::memcpy(&v, p, sizeof(T));
+  p += sizeof(T);
+}
+
+std::size_t computeRecordBytes() {
+  LogRecord r;
+  std::size_t n = 0;
+  visitRecord(r, [&](const char*, auto& v) { n += sizeof(v); });
+  return n;
+}
+
+void writeAll(int fd, const std::uint8_t* p, std::size_t n, const std::string& path) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("session log " + path + ": write failed: " + std::strerror(errno));
+    }
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+}  // namespace
+
+std::size_t logRecordBytes() {
+  static const std::size_t n = computeRecordBytes();
+  return n;
+}
+
+SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
+                                   std::uint32_t records_per_block)
+    : path_(path), per_block_(records_per_block ? records_per_block : 100) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw std::runtime_error("session log " + path + ": cannot create: " + std::strerror(errno));
+  }
+  buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
+  std::vector<std::uint8_t> h(8 + 4 + 4 + 8 + 4 + header_text.size() + 4);
+  std::uint8_t* p = h.data();
+  std::memcpy(p, kMagic, 8);
+  p += 8;
+  putLe(p, kLogVersion);
+  putLe(p, static_cast<std::uint32_t>(logRecordBytes()));
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  putLe(p, ts.tv_sec + ts.tv_nsec * 1e-9);
+  putLe(p, static_cast<std::uint32_t>(header_text.size()));
+  std::memcpy(p, header_text.data(), header_text.size());
+  p += header_text.size();
+  putLe(p, crc32c(h.data(), static_cast<std::size_t>(p - h.data())));
+  writeAll(fd_, h.data(), h.size(), path_);
+}
+
+SessionLogWriter::~SessionLogWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void SessionLogWriter::append(const LogRecord& r) {
+  std::uint8_t* p = buf_.data() + kBlockHeader + in_buf_ * logRecordBytes();
+  visitRecord(r, [&](const char*, const auto& v) { putLe(p, v); });
+  ++records_;
+  if (++in_buf_ == per_block_) flush();
+}
+
+void SessionLogWriter::flush() {
+  if (in_buf_ == 0 || fd_ < 0) return;
+  writeBlock(kBlockRecords, in_buf_, nullptr, in_buf_ * logRecordBytes());
+  in_buf_ = 0;
+}
+
+void SessionLogWriter::writeSummary(const std::string& text) {
+  flush();
+  std::vector<std::uint8_t> b(kBlockHeader + text.size() + 4);
+  std::memcpy(b.data() + kBlockHeader, text.data(), text.size());
+  std::swap(b, buf_);
+  writeBlock(kBlockSummary, 1, nullptr, text.size());
+  std::swap(b, buf_);
+}
+
+// The payload is already in buf_ after the header.
+void SessionLogWriter::writeBlock(std::uint16_t type, std::uint32_t count, const std::uint8_t*,
+                                  std::size_t n) {
+  std::uint8_t* p = buf_.data();
+  putLe(p, kBlockMagic);
+  putLe(p, type);
+  putLe(p, std::uint16_t{0});
+  putLe(p, index_++);
+  putLe(p, count);
+  putLe(p, static_cast<std::uint32_t>(n));
+  std::uint8_t* c = buf_.data() + kBlockHeader + n;
+  putLe(c, crc32c(buf_.data(), kBlockHeader + n));
+  writeAll(fd_, buf_.data(), kBlockHeader + n + 4, path_);
+}
+
+void SessionLogWriter::close() {
+  if (fd_ < 0) return;
+  flush();
+  ::fsync(fd_);
+  ::close(fd_);
+  fd_ = -1;
+}
+
+SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
+  f_ = std::fopen(path.c_str(), "rb");
+  if (!f_) throw std::runtime_error("session log " + path + ": cannot open: " + std::strerror(errno));
+  std::uint8_t fixed[28];
+  if (std::fread(fixed, 1, sizeof(fixed), f_) != sizeof(fixed) || std::memcmp(fixed, kMagic, 8)) {
+    throw std::runtime_error("session log " + path + ": not a CTRGuide haptic session log");
+  }
+  const std::uint8_t* p = fixed + 8;
+  getLe(p, info_.version);
+  getLe(p, info_.record_bytes);
+  getLe(p, info_.start_unix_s);
+  std::uint32_t text_len = 0;
+  getLe(p, text_len);
+  if (info_.version != kLogVersion) {
+    throw std::runtime_error("session log " + path + ": version " + std::to_string(info_.version) +
+                             ", this program reads " + std::to_string(kLogVersion));
+  }
+  if (info_.record_bytes != logRecordBytes() || text_len > (1u << 20)) {
+    throw std::runtime_error("session log " + path + ": bad header (record size)");
+  }
+  std::vector<std::uint8_t> all(sizeof(fixed) + text_len + 4);
+  std::memcpy(all.data(), fixed, sizeof(fixed));
+  if (std::fread(all.data() + sizeof(fixed), 1, text_len + 4, f_) != text_len + 4) {
+    throw std::runtime_error("session log " + path + ": truncated header");
+  }
+  const std::uint8_t* c = all.data() + sizeof(fixed) + text_len;
+  std::uint32_t crc;
+  getLe(c, crc);
+  if (crc != crc32c(all.data(), sizeof(fixed) + text_len)) {
+    throw std::runtime_error("session log " + path + ": header CRC mismatch");
+  }
+  info_.header_text.assign(reinterpret_cast<const char*>(all.data() + sizeof(fixed)), text_len);
+}
+
+SessionLogReader::~SessionLogReader() {
+  if (f_) std::fclose(f_);
+}
+
+bool SessionLogReader::loadBlock() {
+  for (;;) {
+    std::uint8_t h[kBlockHeader];
+    const std::size_t got = std::fread(h, 1, sizeof(h), f_);
+    if (got == 0) return false;
+    if (got != sizeof(h)) {
+      info_.clean_end = false;
+      info_.end_detail = "truncated block header after block " + std::to_string(info_.blocks);
+      return false;
+    }
+    const std::uint8_t* p = h;
+    std::uint32_t magic, index, count, bytes;
+    std::uint16_t type, reserved;
+    getLe(p, magic);
+    getLe(p, type);
+    getLe(p, reserved);
+    getLe(p, index);
+    getLe(p, count);
+    getLe(p, bytes);
+    if (magic != kBlockMagic || bytes > (64u << 20)) {
+      info_.clean_end = false;
+      info_.end_detail = "bad block header after block " + std::to_string(info_.blocks);
+      return false;
+    }
+    block_.resize(kBlockHeader + bytes + 4);
+    std::memcpy(block_.data(), h, kBlockHeader);
+    if (std::fread(block_.data() + kBlockHeader, 1, bytes + 4, f_) != bytes + 4) {
+      info_.clean_end = false;
+      info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
+      return false;
+    }
+    const std::uint8_t* c = block_.data() + kBlockHeader + bytes;
+    std::uint32_t crc;
+    getLe(c, crc);
+    if (crc != crc32c(block_.data(), kBlockHeader + bytes)) {
+      info_.clean_end = false;
+      info_.end_detail = "CRC mismatch in block " + std::to_string(index);
+      return false;
+    }
+    ++info_.blocks;
+    if (type == kBlockSummary) {
+      info_.summary.assign(reinterpret_cast<const char*>(block_.data() + kBlockHeader), bytes);
+      continue;
+    }
+    if (type != kBlockRecords || bytes != count * info_.record_bytes) continue;
+    block_count_ = count;
+    block_pos_ = 0;
+    return true;
+  }
+}
+
+bool SessionLogReader::next(LogRecord& r) {
+  while (block_pos_ >= block_count_) {
+    if (!loadBlock()) return false;
+  }
+  const std::uint8_t* p = block_.data() + kBlockHeader + block_pos_ * info_.record_bytes;
+  visitRecord(r, [&](const char*, auto& v) { getLe(p, v); });
+  ++block_pos_;
+  if (info_.records == 0) info_.first_t_s = r.t_s;
+  info_.last_t_s = r.t_s;
+  ++info_.records;
+  return true;
+}
+
+LogInfo SessionLogReader::readAll() {
+  LogRecord r;
+  while (next(r)) {
+  }
+  return info_;
+}
+
+std::uint64_t exportCsv(const std::string& log_path, const std::string& csv_path) {
+  SessionLogReader reader(log_path);
+  std::ofstream out(csv_path);
+  if (!out) throw std::runtime_error("cannot write " + csv_path);
+  LogRecord r;
+  bool first = true;
+  visitRecord<true>(r, [&](const char* name, const auto&) {
+    out << (first ? "" : ",") << name;
+    first = false;
+  });
+  out << '\n';
+  out.precision(9);
+  std::uint64_t rows = 0;
+  while (reader.next(r)) {
+    first = true;
+    visitRecord(r, [&](const char*, const auto& v) {
+      out << (first ? "" : ",") << +v;
+      first = false;
+    });
+    out << '\n';
+    ++rows;
+  }
+  if (!out) throw std::runtime_error("writing " + csv_path + " failed");
+  return rows;
+}
+
+}  // namespace ctr::haptics

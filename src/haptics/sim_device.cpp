@@ -1,0 +1,529 @@
+#include "ctr/haptics/sim_device.h"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <pty.h>
+#include <sched.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace ctr::haptics {
+
+const char* toString(FaultKind k) {
+  switch (k) {
+    case FaultKind::kDrop: return "drop";
+    case FaultKind::kDuplicate: return "dup";
+    case FaultKind::kReorder: return "reorder";
+    case FaultKind::kBitFlip: return "flip";
+    case FaultKind::kTruncate: return "trunc";
+    case FaultKind::kStall: return "stall";
+    case FaultKind::kDisconnect: return "disconnect";
+    case FaultKind::kVersion: return "version";
+  }
+  return "?";
+}
+
+std::vector<FaultSpec> parseFaultSpecs(const std::string& text) {
+  std::vector<FaultSpec> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t comma = text.find(',', pos);
+    if (comma == std::string::npos) comma = text.size();
+    const std::string item = text.substr(pos, comma - pos);
+    pos = comma + 1;
+    if (item.empty()) continue;
+    const auto bad = [&](const std::string& why) {
+      return std::invalid_argument("fault '" + item + "': " + why +
+                                   " (expected KIND[:RATE][@START_S][+DURATION_S], KIND one of "
+                                   "drop dup reorder flip trunc stall disconnect version)");
+    };
+    std::size_t k = item.find_first_of(":@+");
+    const std::string kind = item.substr(0, k);
+    FaultSpec f;
+    bool found = false;
+    for (int i = 0; i <= static_cast<int>(FaultKind::kVersion); ++i) {
+      if (kind == toString(static_cast<FaultKind>(i))) {
+        f.kind = static_cast<FaultKind>(i);
+        found = true;
+      }
+    }
+    if (!found) throw bad("unknown kind '" + kind + "'");
+    while (k != std::string::npos && k < item.size()) {
+      const char tag = item[k];
+      const std::size_t next = item.find_first_of(":@+", k + 1);
+      const std::string num = item.substr(k + 1, next == std::string::npos ? std::string::npos
+                                                                           : next - k - 1);
+      char* end = nullptr;
+      const double v = std::strtod(num.c_str(), &end);
+      if (num.empty() || end != num.c_str() + num.size() || !std::isfinite(v) || v < 0) {
+        throw bad("'" + num + "' is not a non-negative number");
+      }
+      if (tag == ':') {
+        if (v > 1) throw bad("rate must be in [0, 1]");
+        f.rate = v;
+      } else if (tag == '@') {
+        f.start_s = v;
+      } else {
+        f.duration_s = v;
+      }
+      k = next;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+struct ActiveFault {
+  FaultSpec spec;
+  std::int64_t start_tick, end_tick;  // end < 0: never
+};
+double nowSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+}  // namespace
+
+struct SimulatedDevice::Impl {
+  SimDeviceOptions opt;
+  std::mt19937 rng;
+  std::thread thread;
+  std::atomic<bool> running{false};
+
+  // pty
+  int master = -1, slave = -1;
+  std::string slave_name;
+
+  // Device state (device thread only).
+  std::int64_t k = 0;
+  double dt = 1e-3;
+  Eigen::Vector3d x = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d commanded = Eigen::Vector3d::Zero(), applied = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ramp_from = Eigen::Vector3d::Zero();
+  Eigen::Vector3d phase = Eigen::Vector3d::Zero();
+  bool helloed = false, armed = false, tripped = false, estop = false, clamped = false;
+  double limit = 0;
+  std::int64_t wd_ticks = 20, ramp_ticks = 5, last_force_tick = -1, trip_tick = -1;
+  std::uint16_t tx_seq = 0, last_force_seq = 0;
+  wire::FrameReceiver rx;
+  wire::SequenceTracker force_seqs;
+  std::vector<ActiveFault> faults;
+  std::vector<std::uint8_t> held;  // reorder: the frame held back
+  bool disconnected = false;
+
+  // Shared, under mu.
+  mutable std::mutex mu;
+  std::vector<FaultSpec> injected;
+  bool clear_requested = false;
+  SimStats stats;
+  std::vector<SimTraceRow> trace;
+
+  explicit Impl(const SimDeviceOptions& o) : opt(o), rng(o.seed) {
+    dt = 1.0 / opt.rate_hz;
+    std::uniform_real_distribution<double> u(0, 2 * kPi);
+    phase = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    for (const auto& f : opt.faults) schedule(f, static_cast<std::int64_t>(f.start_s / dt));
+    trace.reserve(opt.trace_capacity);
+  }
+
+  void schedule(const FaultSpec& f, std::int64_t start) {
+    const std::int64_t end =
+        f.duration_s < 0 ? -1 : start + static_cast<std::int64_t>(std::llround(f.duration_s / dt));
+    faults.push_back({f, start, end});
+  }
+
+  bool active(FaultKind kind) const {
+    for (const auto& f : faults) {
+      if (f.spec.kind == kind && k >= f.start_tick && (f.end_tick < 0 || k < f.end_tick)) {
+        return true;
+      }
+    }
+    return false;
+  }
+  double rate(FaultKind kind) const {
+    double r = 0;
+    for (const auto& f : faults) {
+      if (f.spec.kind == kind && k >= f.start_tick && (f.end_tick < 0 || k < f.end_tick)) {
+        r = std::max(r, f.spec.rate);
+      }
+    }
+    return r;
+  }
+  bool chance(FaultKind kind) {
+    const double r = rate(kind);
+    return r > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < r;
+  }
+
+  void openPty() {
+    termios tio{};
+    char name[256] = {};
+    if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) {
+      throw std::runtime_error(std::string("device-sim: openpty failed: ") + std::strerror(errno));
+    }
+    // Raw mode on both ends: no line discipline, no XON/XOFF, no echo (binary frames).
+    for (int fd : {slave, master}) {
+      tcgetattr(fd, &tio);
+      cfmakeraw(&tio);
+      tcsetattr(fd, TCSANOW, &tio);
+    }
+    fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
+    slave_name = name;
+    if (!opt.link_path.empty()) {
+      ::unlink(opt.link_path.c_str());
+      if (::symlink(slave_name.c_str(), opt.link_path.c_str()) != 0) {
+        throw std::runtime_error("device-sim: cannot link " + opt.link_path + " to " + slave_name +
+                                 ": " + std::strerror(errno));
+      }
+    }
+    rx.reset();
+  }
+  void closePty() {
+    if (!opt.link_path.empty()) ::unlink(opt.link_path.c_str());
+    if (master >= 0) ::close(master);
+    if (slave >= 0) ::close(slave);
+    master = slave = -1;
+  }
+
+  // A power-cycled device: disarmed, not introduced.
+  void powerCycle() {
+    helloed = armed = tripped = estop = false;
+    commanded.setZero();
+    applied.setZero();
+    force_seqs.reset();
+  }
+
+  void writeRaw(const std::uint8_t* p, std::size_t n) {
+    if (master < 0) return;
+    const ssize_t w = ::write(master, p, n);
+    (void)w;  // a full pty buffer (nobody reading) drops the frame, as a USB link would
+  }
+
+  void sendFrame(wire::Frame& f, bool apply_faults) {
+    f.version = active(FaultKind::kVersion) ? wire::makeVersion(2, 0) : opt.version;
+    f.seq = tx_seq++;
+    f.t_us = static_cast<std::uint32_t>(static_cast<std::uint64_t>(k) * 1000000ull /
+                                        static_cast<std::uint64_t>(opt.rate_hz));
+    std::uint8_t buf[wire::kMaxEncoded];
+    std::size_t n = wire::encodeFrame(f, buf, sizeof(buf));
+    if (!apply_faults) {
+      writeRaw(buf, n);
+      return;
+    }
+    if (chance(FaultKind::kDrop)) return;
+    if (chance(FaultKind::kBitFlip)) {
+      std::uniform_int_distribution<std::size_t> at(0, n - 2);
+      buf[at(rng)] ^= static_cast<std::uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
+    }
+    if (chance(FaultKind::kTruncate)) n = std::uniform_int_distribution<std::size_t>(1, n - 2)(rng);
+    if (held.empty() && chance(FaultKind::kReorder)) {
+      held.assign(buf, buf + n);
+      return;
+    }
+    writeRaw(buf, n);
+    if (!held.empty()) {
+      writeRaw(held.data(), held.size());
+      held.clear();
+    }
+    if (chance(FaultKind::kDuplicate)) writeRaw(buf, n);
+  }
+
+  void sendError(wire::ErrorCode code, std::uint16_t detail) {
+    wire::Error e{code, detail};
+    wire::Frame f;
+    wire::pack(e, f);
+    sendFrame(f, false);
+  }
+
+  std::uint16_t statusBits() const {
+    std::uint16_t s = wire::kStCalibrated;
+    if (armed && !tripped) s |= wire::kStForcesOn;
+    if (tripped) s |= wire::kStWatchdogTripped;
+    if (estop) s |= wire::kStEstop;
+    if (clamped) s |= wire::kStClamped;
+    return s;
+  }
+
+  void onFrame(const wire::Frame& f) {
+    if (wire::versionMajor(f.version) != wire::versionMajor(opt.version)) {
+      sendError(wire::ErrorCode::kVersionMismatch, f.version);
+      if (f.type != wire::MsgType::kHello) return;
+    }
+    switch (f.type) {
+      case wire::MsgType::kHello: {
+        wire::Hello h;
+        if (!wire::unpack(f, h)) return;
+        wire::HelloAck a;
+        a.version = opt.version;
+        a.nonce = h.nonce;
+        a.firmware = 0x00010000;
+        std::strncpy(a.model, "ctr-sim", sizeof(a.model) - 1);
+        a.serial = opt.seed;
+        a.rate_hz = static_cast<std::uint16_t>(opt.rate_hz);
+        a.force_limit_mN = static_cast<std::uint16_t>(opt.force_limit * 1e3);
+        a.min_watchdog_ms = static_cast<std::uint16_t>(std::ceil(opt.min_watchdog_s * 1e3));
+        a.capabilities = 1;  // 3-DOF force
+        wire::Frame r;
+        wire::pack(a, r);
+        sendFrame(r, false);
+        helloed = true;
+        return;
+      }
+      case wire::MsgType::kArm: {
+        wire::Arm a;
+        if (!wire::unpack(f, a)) return;
+        if (!helloed || a.watchdog_ms < opt.min_watchdog_s * 1e3 || estop) {
+          sendError(wire::ErrorCode::kBadArm, a.watchdog_ms);
+          return;
+        }
+        armed = true;
+        tripped = false;
+        wd_ticks = std::max<std::int64_t>(1, std::llround(a.watchdog_ms * 1e-3 / dt));
+        ramp_ticks = std::max<std::int64_t>(1, std::llround(opt.ramp_s / dt));
+        limit = std::min(opt.force_limit, a.force_limit_mN * 1e-3);
+        last_force_tick = k;
+        commanded.setZero();
+        force_seqs.reset();
+        std::lock_guard<std::mutex> lk(mu);
+        ++stats.arms;
+        return;
+      }
+      case wire::MsgType::kForce: {
+        wire::Force m;
+        if (!wire::unpack(f, m)) return;
+        if (!wire::SequenceTracker::accepted(force_seqs.observe(f.seq))) return;
+        {
+          std::lock_guard<std::mutex> lk(mu);
+          ++stats.forces_received;
+        }
+        if (!armed || tripped) return;
+        commanded = Eigen::Vector3d(m.force_mN[0], m.force_mN[1], m.force_mN[2]) * 1e-3;
+        last_force_tick = k;
+        last_force_seq = f.seq;
+        return;
+      }
+      case wire::MsgType::kDisarm:
+        armed = false;
+        commanded.setZero();
+        {
+          std::lock_guard<std::mutex> lk(mu);
+          ++stats.disarms;
+        }
+        return;
+      case wire::MsgType::kEstop:
+        estop = true;
+        armed = false;
+        return;
+      default: return;
+    }
+  }
+
+  Eigen::Vector3d intent(double t) const {
+    const HandModel& h = opt.hand;
+    const double w = 2 * kPi * h.frequency_hz, a = h.amplitude;
+    if (h.intent == "hold") return Eigen::Vector3d::Zero();
+    if (h.intent == "line") return Eigen::Vector3d(a * std::sin(w * t), 0, 0);
+    if (h.intent == "random") {
+      return a / 3 * Eigen::Vector3d(std::sin(w * t + phase[0]) + std::sin(2.3 * w * t + phase[1]),
+                                     std::sin(1.3 * w * t + phase[1]) + std::sin(3.1 * w * t),
+                                     0.5 * std::sin(0.7 * w * t + phase[2]));
+    }
+    return Eigen::Vector3d(a * std::sin(w * t), a * (1 - std::cos(w * t)), 0);  // circle
+  }
+
+  void tickOnce() {
+    // Faults requested from other threads.
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      for (const auto& f : injected) schedule(f, k);
+      injected.clear();
+      if (clear_requested) {
+        for (auto& f : faults) {
+          if (f.end_tick < 0 || f.end_tick > k) f.end_tick = k;
+        }
+        clear_requested = false;
+      }
+    }
+    const bool stall = active(FaultKind::kStall);
+    const bool gone = active(FaultKind::kDisconnect);
+    if (gone && !disconnected) {
+      closePty();
+      powerCycle();
+      disconnected = true;
+    } else if (!gone && disconnected) {
+      openPty();
+      disconnected = false;
+      std::lock_guard<std::mutex> lk(mu);
+      ++stats.reconnects;
+    }
+
+    // Receive (not while stalled or gone: bytes wait in the pty buffer).
+    if (!stall && !disconnected) {
+      std::uint8_t buf[1024];
+      for (;;) {
+        const ssize_t n = ::read(master, buf, sizeof(buf));
+        if (n <= 0) break;
+        rx.feed(buf, static_cast<std::size_t>(n), [this](const wire::Frame& f) { onFrame(f); });
+      }
+    }
+
+    // Watchdog, in device ticks: no valid FORCE within the armed time trips and latches.
+    if (armed && !tripped && k - last_force_tick > wd_ticks) {
+      tripped = true;
+      trip_tick = k;
+      ramp_from = applied;
+      if (!stall && !disconnected) {
+        sendError(wire::ErrorCode::kWatchdogTripped,
+                  static_cast<std::uint16_t>(std::min<std::int64_t>(65535, k - last_force_tick)));
+      }
+      std::lock_guard<std::mutex> lk(mu);
+      ++stats.watchdog_trips;
+    }
+    clamped = false;
+    if (armed && !tripped && !estop) {
+      applied = commanded;
+      const double n = applied.norm();
+      if (n > limit) {
+        applied *= limit / n;
+        clamped = true;
+      }
+    } else if (tripped && armed) {
+      const double r = 1.0 - static_cast<double>(k - trip_tick) / ramp_ticks;
+      applied = ramp_from * std::max(0.0, r);
+      if (r <= 0) armed = false;  // off; stays off until a fresh ARM
+    } else {
+      applied.setZero();
+    }
+
+    // The hand: m a = grip (to the intent) - damping v + device force. Semi-implicit Euler.
+    const double t = k * dt;
+    const HandModel& h = opt.hand;
+    const Eigen::Vector3d xi = intent(t), vi = (intent(t + dt) - xi) / dt;
+    const Eigen::Vector3d f_total =
+        h.grip_stiffness * (xi - x) + h.grip_damping * (vi - v) - h.damping * v + applied;
+    v += dt * f_total / h.mass;
+    x += dt * v;
+
+    // Transmit.
+    if (!stall && !disconnected) {
+      wire::Frame f;
+      if (helloed) {
+        wire::State s;
+        for (int i = 0; i < 3; ++i) {
+          s.position_um[i] = wire::metresToMicrometres(x[i]);
+          s.velocity_um_s[i] = wire::metresToMicrometres(v[i]);
+        }
+        s.buttons = 0;
+        s.status = statusBits();
+        s.last_force_seq = last_force_seq;
+        wire::pack(s, f);
+        sendFrame(f, true);
+      } else if (k % 100 == 0) {
+        wire::Heartbeat hb{statusBits()};
+        wire::pack(hb, f);
+        sendFrame(f, false);
+      }
+    }
+
+    std::lock_guard<std::mutex> lk(mu);
+    stats.ticks = static_cast<std::uint64_t>(k + 1);
+    if (helloed && !stall && !disconnected) ++stats.states_sent;
+    stats.bad_frames = rx.stats().bad();
+    stats.last_force_tick = last_force_tick;
+    stats.trip_tick = trip_tick;
+    stats.watchdog_ticks = wd_ticks;
+    stats.ramp_ticks = ramp_ticks;
+    stats.armed = armed;
+    stats.tripped = tripped;
+    stats.connected = !disconnected;
+    stats.hand_D = x;
+    stats.force_D = applied;
+    if (trace.size() < opt.trace_capacity) {
+      SimTraceRow row;
+      row.tick = static_cast<std::uint64_t>(k);
+      row.force = static_cast<float>(applied.norm());
+      row.commanded = static_cast<float>(commanded.norm());
+      row.status = statusBits();
+      for (int i = 0; i <= static_cast<int>(FaultKind::kVersion); ++i) {
+        if (active(static_cast<FaultKind>(i))) row.faults |= static_cast<std::uint8_t>(1u << i);
+      }
+      trace.push_back(row);
+    }
+  }
+
+  void run() {
+    if (opt.realtime) {
+      sched_param sp{};
+      sp.sched_priority = 70;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    }
+    const auto period_ns = static_cast<std::int64_t>(1e9 / opt.rate_hz);
+    timespec next;
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    while (running.load()) {
+      next.tv_nsec += period_ns;
+      while (next.tv_nsec >= 1000000000) {
+        next.tv_nsec -= 1000000000;
+        ++next.tv_sec;
+      }
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+      }
+      const double late = nowSeconds() - (next.tv_sec + next.tv_nsec * 1e-9);
+      if (late > 4.0 * period_ns * 1e-9) clock_gettime(CLOCK_MONOTONIC, &next);  // skip ahead
+      tickOnce();
+      ++k;
+    }
+  }
+};
+
+SimulatedDevice::SimulatedDevice(const SimDeviceOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+SimulatedDevice::~SimulatedDevice() { stop(); }
+
+void SimulatedDevice::start() {
+  if (impl_->running.load()) return;
+  impl_->openPty();
+  impl_->running.store(true);
+  impl_->thread = std::thread([this] { impl_->run(); });
+}
+
+void SimulatedDevice::stop() {
+  if (!impl_->running.exchange(false)) return;
+  impl_->thread.join();
+  impl_->closePty();
+}
+
+std::string SimulatedDevice::portName() const {
+  return impl_->opt.link_path.empty() ? impl_->slave_name : impl_->opt.link_path;
+}
+
+void SimulatedDevice::injectFault(const FaultSpec& fault) {
+  std::lock_guard<std::mutex> lk(impl_->mu);
+  impl_->injected.push_back(fault);
+}
+void SimulatedDevice::clearFaults() {
+  std::lock_guard<std::mutex> lk(impl_->mu);
+  impl_->clear_requested = true;
+}
+
+SimStats SimulatedDevice::stats() const {
+  std::lock_guard<std::mutex> lk(impl_->mu);
+  return impl_->stats;
+}
+std::vector<SimTraceRow> SimulatedDevice::trace() const {
+  std::lock_guard<std::mutex> lk(impl_->mu);
+  return impl_->trace;
+}
+
+}  // namespace ctr::haptics
