@@ -1,0 +1,11 @@
+# End-to-end tests of the ctrguide executable: shell scripts run the built binary and check its
+# output and exit codes (bash + awk only, so they run on a bare Debian).
+if(TARGET ctrguide)
+  add_test(NAME app_fk_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fk_cli_test.sh $<TARGET_FILE:ctrguide>
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME app_demo_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
+                   ${CMAKE_CURRENT_BINARY_DIR}/demo_out)
+  set_tests_properties(app_fk_cli app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+endif()
