@@ -8,3 +8,5 @@ ctr_add_test(anatomy_generator_test SOURCES generator_test.cpp DEPS ctr_anatomy 
 ctr_add_test(anatomy_mesh_test SOURCES mesh_test.cpp DEPS ctr_anatomy_test_meshes LABELS sanitize)
 ctr_add_test(anatomy_tree_test SOURCES tree_test.cpp DEPS ctr_anatomy_test_meshes LABELS "sanitize;threads")
 ctr_add_test(anatomy_inside_test SOURCES inside_test.cpp DEPS ctr_anatomy_test_meshes LABELS sanitize)
+ctr_add_test(anatomy_collision_test SOURCES collision_test.cpp DEPS ctr_anatomy_test_meshes fcl
+             LABELS sanitize)
