@@ -503,7 +503,9 @@ class SerialDevice final : public HapticDevice {
       next_reconnect_ = now + opt_.reconnect_period_s;
       openOnIo();
       if (open_.load()) sendHelloOnIo();
-    } else if (reconnecting_ && open_.load() && !ready_.load() && now >= next_reconnect_) {
+    } else if (open_.load() && !ready_.load() && now >= next_reconnect_) {
+      // Open but not introduced (reconnected, or the device spoke another version): keep
+      // saying HELLO; ready_ returns only with a compatible HELLO_ACK.
       next_reconnect_ = now + opt_.reconnect_period_s;
       sendHelloOnIo();
     }

@@ -179,7 +179,10 @@ struct SimulatedDevice::Impl {
       tcsetattr(fd, TCSANOW, &tio);
     }
     fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
-    slave_name = name;
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      slave_name = name;
+    }
     if (!opt.link_path.empty()) {
       ::unlink(opt.link_path.c_str());
       if (::symlink(slave_name.c_str(), opt.link_path.c_str()) != 0) {
@@ -455,6 +458,7 @@ struct SimulatedDevice::Impl {
       row.force = static_cast<float>(applied.norm());
       row.commanded = static_cast<float>(commanded.norm());
       row.status = statusBits();
+      row.since_force = last_force_tick < 0 ? -1 : k - last_force_tick;
       for (int i = 0; i <= static_cast<int>(FaultKind::kVersion); ++i) {
         if (active(static_cast<FaultKind>(i))) row.faults |= static_cast<std::uint8_t>(1u << i);
       }
@@ -505,6 +509,7 @@ void SimulatedDevice::stop() {
 }
 
 std::string SimulatedDevice::portName() const {
+  std::lock_guard<std::mutex> lk(impl_->mu);
   return impl_->opt.link_path.empty() ? impl_->slave_name : impl_->opt.link_path;
 }
 

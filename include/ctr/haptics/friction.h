@@ -36,6 +36,18 @@ struct FrictionParams {
   double zSsStatic() const { return f_s / sigma0; }
   /// Breakaway displacement z_ba [m]: below it the bristle is purely elastic (stick).
   double zBa() const { return z_ba_ratio * f_c / sigma0; }
+  /// The defaults of config/haptics/default.yaml (docs/haptics.md justifies them).
+  static FrictionParams guidanceDefaults() { return FrictionParams{}; }
+  static FrictionParams forbiddenRegionDefaults() {
+    FrictionParams p;
+    p.f_c = 2.0;
+    p.f_s = 2.5;
+    p.sigma0 = 2000.0;
+    p.sigma1 = 10.0;
+    p.sigma2 = 2.0;
+    p.theta_apex = 150.0 * 3.14159265358979323846 / 180.0;
+    return p;
+  }
   /// Upper bound of the energy the element can store and give back [J].
   double energyBound() const { return f_s * f_s / (2.0 * sigma0); }
 };

@@ -70,6 +70,7 @@ struct SimTraceRow {
   float commanded = 0;  ///< |last commanded force| [N]
   std::uint16_t status = 0;
   std::uint8_t faults = 0;  ///< bit i: fault kind i active
+  std::int64_t since_force = -1;  ///< ticks since the last valid FORCE or ARM (-1: none yet)
 };
 
 struct SimStats {

@@ -33,8 +33,8 @@ struct ConstraintRange {
 /// Everything a tick needs (config/haptics/default.yaml, loadHapticsConfig).
 struct TickConfig {
   MappingParams mapping;
-  FrictionParams gvf;                 ///< guidance virtual fixture
-  FrictionParams frvf;                ///< forbidden-region virtual fixture
+  FrictionParams gvf = FrictionParams::guidanceDefaults();          ///< guidance fixture
+  FrictionParams frvf = FrictionParams::forbiddenRegionDefaults();  ///< forbidden region
   ConstraintRange gvf_range{0.010, 0.030};
   ConstraintRange frvf_range{0.001, 0.004};
   double gvf_blend = 0.001;   ///< on the path the permitted direction turns along it [m]
