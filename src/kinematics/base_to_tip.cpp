@@ -187,12 +187,15 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
     tip = warm ? Eigen::VectorXd(warm_tip) : Eigen::VectorXd(alpha_base);
   }
   result.unique = result.roots_found <= 1;
-  // Leave the chosen root's full pass (with J_TB and, if asked, the shape) in data.
+  // Leave the chosen root's pass in data. If the last Newton evaluation was at the chosen root,
+  // data already holds its alpha^B, J_TB and S: only the shape is missing.
+  bool at_root = data.alpha_tip.size() == n;
+  for (int i = 0; at_root && i < n; ++i) at_root = data.alpha_tip[i] == tip[i];
   PassOptions pass;
   pass.arc_step = options.arc_step;
-  pass.jacobian = true;
+  pass.jacobian = !at_root;
   pass.shape = options.shape;
-  solveTipToBase(model, s_end, tip, pass, data);
+  if (!at_root || options.shape) solveTipToBase(model, s_end, tip, pass, data);
   if (!result.converged) {
     double norm = 0;
     for (int i = 0; i < n; ++i)

@@ -30,16 +30,21 @@ inline double value(const T& x) {
   return x.value();
 }
 
-/// sin and cos of a small angle: Taylor polynomials (exact to ~1e-16 for |d| < 0.25).
+/// sin and cos of a small angle: Taylor polynomials (exact to ~1e-16 for |d| < 0.25), written
+/// with reciprocal constants (a division costs ~15 cycles, and the compiler may not rewrite
+/// x / 6.0 as x * (1/6.0) without -ffast-math).
 template <class T>
 inline void sinCos(const T& d, T& s, T& c) {
   if (std::abs(value(d)) < 0.25) {
     const T d2 = d * d;
-    s = d *
-        (1.0 -
-         d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0)))));
+    s = d * (1.0 - d2 * (1.0 / 6) *
+                       (1.0 - d2 * (1.0 / 20) *
+                                  (1.0 - d2 * (1.0 / 42) *
+                                             (1.0 - d2 * (1.0 / 72) * (1.0 - d2 * (1.0 / 110))))));
     c = 1.0 -
-        d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+        d2 * 0.5 *
+            (1.0 - d2 * (1.0 / 12) *
+                       (1.0 - d2 * (1.0 / 30) * (1.0 - d2 * (1.0 / 56) * (1.0 - d2 * (1.0 / 90)))));
   } else {
     using std::cos;
     using std::sin;
@@ -53,10 +58,14 @@ template <class T>
 inline void arcCoefficients(const T& t, T& sinc, T& a) {
   if (value(t) < 0.09) {
     sinc =
-        1.0 - t / 6.0 * (1.0 - t / 20.0 * (1.0 - t / 42.0 * (1.0 - t / 72.0 * (1.0 - t / 110.0))));
-    a = 0.5 *
-        (1.0 -
-         t / 12.0 * (1.0 - t / 30.0 * (1.0 - t / 56.0 * (1.0 - t / 90.0 * (1.0 - t / 132.0)))));
+        1.0 -
+        t * (1.0 / 6) *
+            (1.0 - t * (1.0 / 20) *
+                       (1.0 - t * (1.0 / 42) * (1.0 - t * (1.0 / 72) * (1.0 - t * (1.0 / 110)))));
+    a = 0.5 * (1.0 - t * (1.0 / 12) *
+                         (1.0 - t * (1.0 / 30) *
+                                    (1.0 - t * (1.0 / 56) *
+                                               (1.0 - t * (1.0 / 90) * (1.0 - t * (1.0 / 132))))));
   } else {
     using std::cos;
     using std::sin;
@@ -139,6 +148,10 @@ struct Variations {
 /// The torsion pass from the most distal tip to s = 0. Writes alpha_base (numTubes) and the
 /// steps; with var != nullptr also J_TB (row-major numTubes^2). Returns the number of steps, or
 /// -1 if the step arrays are too small.
+///
+/// Only the tubes curved in a piece carry torsional load there: the others keep m constant and
+/// their psi moves linearly, so their sin/cos are not propagated (a tube's curved part is distal,
+/// so once straight, going towards the base, it stays straight).
 template <class T>
 int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, double arc_step,
                 T* alpha_base, StepArrays<T> out, Variations* var, double* J_TB,
@@ -157,7 +170,9 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
                              static_cast<int>(pieces.size()));
   int present = 0;
   int ns = 0;
-  std::array<double, kMaxTubes> a;  // k_i kappa_i(s) for the current piece
+  std::array<int, kMaxTubes> cur;   // indices of the tubes curved in this piece
+  std::array<double, kMaxTubes> a;  // their k_i kappa_i
+  int nc = 0;
   T ux(0.0), uy(0.0);
   double inv_k = 0;
 
@@ -175,37 +190,42 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
       }
     }
   };
-  // Curvature of the centre line and the torsional load m' at the current psi.
+  auto savePsi = [&](int node) {
+    for (int i = 0; i < n; ++i)
+      psi_nodes[node * n + i] = i < present ? value(psi[i]) : value(alpha_tip[i]);
+  };
+  // Curvature of the centre line and the torsional load m' = f of the curved tubes.
   auto force = [&]() {
     T sx(0.0), sy(0.0);
-    for (int i = 0; i < present; ++i) {
-      if (a[i] != 0) {
-        sx += a[i] * c[i];
-        sy += a[i] * s[i];
-      }
+    for (int q = 0; q < nc; ++q) {
+      sx += a[q] * c[cur[q]];
+      sy += a[q] * s[cur[q]];
     }
     ux = sx * inv_k;
     uy = sy * inv_k;
-    for (int i = 0; i < present; ++i) f[i] = a[i] != 0 ? T(a[i] * (ux * s[i] - uy * c[i])) : T(0.0);
+    for (int q = 0; q < nc; ++q) {
+      const int i = cur[q];
+      f[i] = a[q] * (ux * s[i] - uy * c[i]);
+    }
   };
-  // Jf (symmetric, zero rows for straight tubes) times X, accumulated into Y with factor w.
+  // Y += w Jf X. Jf = d f / d psi is symmetric and lives on the curved tubes only:
+  // Jf_ii = a_i (ux c_i + uy s_i) - a_i^2 / K, Jf_ij = -a_i a_j cos(psi_i - psi_j) / K.
   auto addJfX = [&](double w) {
     const double uxv = value(ux), uyv = value(uy);
-    for (int i = 0; i < present; ++i) {
-      if (a[i] == 0) continue;
+    for (int q = 0; q < nc; ++q) {
+      const int i = cur[q];
       const double ci = value(c[i]), si = value(s[i]);
-      const double diag = a[i] * (uxv * ci + uyv * si) - a[i] * a[i] * inv_k;
       double row[kMaxTubes];
-      for (int j = 0; j < present; ++j) {
-        row[j] =
-            (j == i)
-                ? diag
-                : (a[j] != 0 ? -a[i] * a[j] * inv_k * (ci * value(c[j]) + si * value(s[j])) : 0.0);
+      for (int r = 0; r < nc; ++r) {
+        const int j = cur[r];
+        row[r] = (r == q) ? a[q] * (uxv * ci + uyv * si) - a[q] * a[q] * inv_k
+                          : -a[q] * a[r] * inv_k * (ci * value(c[j]) + si * value(s[j]));
+        row[r] *= w;
       }
       for (int col = 0; col < present; ++col) {
         double acc = 0;
-        for (int j = 0; j < present; ++j) acc += row[j] * var->X[j][col];
-        var->Y[i][col] += w * acc;
+        for (int r = 0; r < nc; ++r) acc += row[r] * var->X[cur[r]][col];
+        var->Y[i][col] += acc;
       }
     }
   };
@@ -213,30 +233,33 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
   for (int p = 0; p < np; ++p) {
     const Piece& pc = pieces[p];
     for (int i = present; i < pc.present; ++i) join(i);
-    if (psi_nodes && p == 0) {
-      for (int i = 0; i < n; ++i)
-        psi_nodes[i] = i < pc.present ? value(psi[i]) : value(alpha_tip[i]);
-    }
     present = pc.present;
+    if (psi_nodes && p == 0) savePsi(0);
     double ksum = 0;
+    nc = 0;
     for (int i = 0; i < present; ++i) {
-      a[i] = pc.curved[i] ? kk[i] : 0.0;
       ksum += k[i];
+      if (pc.curved[i] && kk[i] != 0) {
+        cur[nc] = i;
+        a[nc++] = kk[i];
+      }
     }
     inv_k = 1.0 / ksum;
     const T h = (lo[p] - hi[p]) / static_cast<double>(pc.steps);  // negative
+    const T hh = 0.5 * h;
+    const double hv = value(h);
     const double outer_r = model.tube(present - 1).outer_radius;
     force();
     T ux0 = ux, uy0 = uy;
     if (ns + pc.steps > out.capacity) return -1;
     for (int st = 0; st < pc.steps; ++st) {
       // Stormer-Verlet, kick-drift-kick.
-      const T hh = 0.5 * h;
-      for (int i = 0; i < present; ++i) m[i] += hh * f[i];
-      if (var) addJfX(0.5 * value(h));
-      for (int i = 0; i < present; ++i) {
+      for (int q = 0; q < nc; ++q) m[cur[q]] += hh * f[cur[q]];
+      if (var) addJfX(0.5 * hv);
+      for (int i = 0; i < present; ++i) psi[i] += h * m[i] * inv_gj[i];
+      for (int q = 0; q < nc; ++q) {
+        const int i = cur[q];
         const T d = h * m[i] * inv_gj[i];
-        psi[i] += d;
         T sd, cd;
         sinCos(d, sd, cd);
         const T cn = c[i] * cd - s[i] * sd;
@@ -244,28 +267,25 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
         c[i] = cn;
       }
       if (var) {
-        const double hv = value(h);
-        for (int i = 0; i < present; ++i)
-          for (int col = 0; col < present; ++col) var->X[i][col] += hv * inv_gj[i] * var->Y[i][col];
+        for (int i = 0; i < present; ++i) {
+          const double g = hv * inv_gj[i];
+          for (int col = 0; col < present; ++col) var->X[i][col] += g * var->Y[i][col];
+        }
       }
       force();
-      for (int i = 0; i < present; ++i) m[i] += hh * f[i];
-      if (var) addJfX(0.5 * value(h));
+      for (int q = 0; q < nc; ++q) m[cur[q]] += hh * f[cur[q]];
+      if (var) addJfX(0.5 * hv);
       const int o = ns * out.stride;
       out.len[o] = -h;
       out.ux[o] = 0.5 * (ux0 + ux);
       out.uy[o] = 0.5 * (uy0 + uy);
-      // The step's distal node is its start in this (tip-to-base) order: the first step of a
-      // piece touches the piece's distal switch, where fewer tubes may be present; the piece's
-      // own (larger or equal) radius is the conservative choice for both of its nodes.
+      // Both nodes of a step get the piece's outer radius: at a piece's distal switch fewer
+      // tubes may be present, and the larger radius is the conservative choice there.
       out.radius[o] = outer_r;
       ux0 = ux;
       uy0 = uy;
       ++ns;
-      if (psi_nodes) {  // node ns in tip-to-base order (node 0 is the most distal)
-        for (int i = 0; i < n; ++i)
-          psi_nodes[ns * n + i] = i < present ? value(psi[i]) : value(alpha_tip[i]);
-      }
+      if (psi_nodes) savePsi(ns);  // node ns in tip-to-base order (node 0 is the most distal)
     }
   }
   for (int i = present; i < n; ++i) join(i);  // tubes ending exactly at the base plane

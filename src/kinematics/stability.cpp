@@ -123,8 +123,8 @@ StabilityResult stabilityFast(const RobotModel& model,
   // sweep's far end (the usual S-curve, steepest descent of the slope towards theta = pi) the
   // minimum finite difference is taken in the last kRefine intervals; otherwise the finite
   // differences are taken within kCoarse intervals either side of the coarse minimum.
-  constexpr int kCoarse = 12;
-  constexpr int kRefine = 2;
+  const int kCoarse = std::max(1, options.coarse_stride);
+  const int kRefine = std::max(1, options.refine_intervals);
   PassOptions pass;
   pass.arc_step = options.arc_step;
   pass.shape = false;
@@ -166,15 +166,29 @@ StabilityResult stabilityFast(const RobotModel& model,
         prev_g = g;
         if (towards_end ? k == K : k == 0) break;
       }
-      pass.jacobian = false;
       int lo, hi;  // intervals [lo, hi) to evaluate by finite differences
       if (monotone) {
         lo = towards_end ? K - kRefine : 0;
         hi = towards_end ? K : kRefine;
       } else {
-        lo = std::max(0, best_k - kCoarse);
-        hi = std::min(K, best_k + kCoarse);
+        // Golden-section search of the analytic slope over the sweep points within one coarse
+        // stride of the coarse minimum, then finite differences around the point found.
+        int a = std::max(0, best_k - kCoarse), b = std::min(K, best_k + kCoarse);
+        while (b - a > 3) {
+          const int m1 = a + (b - a) * 382 / 1000, m2 = b - (b - a) * 382 / 1000;
+          const double g1 = analyticSlope(model, s_end, alpha_tip, i, sw.at(m1), pass, data);
+          const double g2 = analyticSlope(model, s_end, alpha_tip, i, sw.at(m2), pass, data);
+          passes += 2;
+          if (g1 <= g2) {
+            b = m2;
+          } else {
+            a = m1;
+          }
+        }
+        lo = std::max(0, a - 1);
+        hi = std::min(K, b + 1);
       }
+      pass.jacobian = false;
       double prev = relativeBase(model, s_end, alpha_tip, i, sw.at(lo), pass, data);
       ++passes;
       for (int k = lo; k < hi; ++k) {

@@ -13,6 +13,10 @@ namespace ctr::kinematics {
 struct StabilityOptions {
   double arc_step = 2e-3;                    ///< eps_Arc,Sta [m]
   double angle_step = 0.017453292519943295;  ///< eps_alpha,Sta [rad] (1 degree)
+  /// stabilityFast only: analytic slopes every coarse_stride sweep points locate the minimum;
+  /// refine_intervals finite differences are then taken at the steep end of a monotone sweep.
+  int coarse_stride = 12;
+  int refine_intervals = 2;
 };
 
 struct StabilityResult {
