@@ -48,6 +48,10 @@ if(CTR_BUILD_TESTS)
   endforeach()
 endif()
 
+if(CTR_BUILD_TESTS)
+  ctr_label_test_targets()
+endif()
+
 if(CTR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

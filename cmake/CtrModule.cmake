@@ -37,4 +37,20 @@ function(ctr_add_test name)
   ctr_target_defaults(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}"
                        ENVIRONMENT "CTR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # Sanitizer presets build only the tests that run under them (tests_sanitize, tests_threads).
+  foreach(label IN LISTS T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY CTR_TESTS_${label} ${name})
+  endforeach()
+endfunction()
+
+# ctr_label_test_targets(): one build target per test label, tests_<label>, that builds the test
+# executables carrying that label (called once at the end of the root CMakeLists).
+function(ctr_label_test_targets)
+  foreach(label sanitize threads)
+    get_property(tests GLOBAL PROPERTY CTR_TESTS_${label})
+    add_custom_target(tests_${label})
+    if(tests)
+      add_dependencies(tests_${label} ${tests})
+    endif()
+  endforeach()
 endfunction()

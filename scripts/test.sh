@@ -8,8 +8,8 @@ scripts/build.sh release
 ctest --preset release -j "$jobs"
 if [ "${CTR_SKIP_SANITIZERS:-0}" != "1" ]; then
   # ASan+UBSan on the tests labelled 'sanitize', TSan on those labelled 'threads'.
-  scripts/build.sh asan
+  scripts/build.sh asan tests_sanitize
   ctest --preset asan -j "$jobs"
-  scripts/build.sh tsan
+  scripts/build.sh tsan tests_threads
   ctest --preset tsan -j "$jobs"
 fi
