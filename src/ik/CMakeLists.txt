@@ -12,6 +12,8 @@ ctr_add_module(ik
   SOURCES ${CTR_IK_SOURCES}
   PUBLIC_DEPS ${CTR_IK_PUBLIC_DEPS}
   PRIVATE_DEPS NLopt::nlopt)
+# CTR_HAS_IK lets src/app/cmd_ik.cpp compile to nothing in a build without this module.
+target_compile_definitions(ctr_ik PUBLIC CTR_HAS_IK=1)
 if(TARGET ctr_scene AND TARGET ctr_anatomy)
   target_compile_definitions(ctr_ik PUBLIC CTR_IK_HAS_SCENE=1)
 endif()

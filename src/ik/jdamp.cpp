@@ -109,7 +109,8 @@ double jdampStep(const IkProblem& problem, const OptimizerConfig& config,
   const double new_err = ((p_BD - data.bias_B - p_new) * 1e3).norm() * 1e-3;
   data.p_model_B = p_new;
   ++data.steps_since_refresh;
-  if (new_err > data.last_error) data.valid = false;  // diverging: refresh J at the next step
+  // Diverging (beyond the micrometre level, where the bias and differences are noise): refresh.
+  if (new_err > data.last_error && new_err > 1e-6) data.valid = false;
   return data.last_error;
 }
 

@@ -4,9 +4,12 @@
 // never blocked by it for longer than one copy. Written here because include/ctr/haptics/ had no
 // snapshot type when the IK pool needed one; replace by the haptics one when it lands.
 //
-// The payload is stored as relaxed atomic 64-bit words (Boehm, "Can seqlocks get along with
-// programming language memory models?", 2012), so there is no data race in the C++ sense and
-// ThreadSanitizer is clean without annotations.
+// The payload is stored as atomic 64-bit words (Boehm, "Can seqlocks get along with programming
+// language memory models?", 2012), so there is no data race in the C++ sense and ThreadSanitizer
+// is clean without annotations. No fences (GCC's TSan rejects atomic_thread_fence): words are
+// written with release and read with acquire, which on x86 are plain moves. A reader that sees
+// any word of a newer write synchronises with that write, so its second read of the sequence
+// sees the write's odd count and it retries.
 
 #include <atomic>
 #include <cstdint>
@@ -30,8 +33,7 @@ class Seqlock {
     std::memcpy(buf, &v, sizeof(T));
     const std::uint64_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buf[i], std::memory_order_relaxed);
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buf[i], std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);
   }
 
@@ -40,8 +42,7 @@ class Seqlock {
     const std::uint64_t s1 = seq_.load(std::memory_order_acquire);
     if (s1 & 1u) return false;
     std::uint64_t buf[kWords];
-    for (std::size_t i = 0; i < kWords; ++i) buf[i] = words_[i].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    for (std::size_t i = 0; i < kWords; ++i) buf[i] = words_[i].load(std::memory_order_acquire);
     const std::uint64_t s2 = seq_.load(std::memory_order_relaxed);
     if (s1 != s2) return false;
     std::memcpy(&out, buf, sizeof(T));

@@ -1,0 +1,359 @@
+// IK benchmarks (docs/bench/ik.md).
+//   bench_ik [Google Benchmark flags]   : J_damp step, cost evaluation, tip-to-base pass.
+//   bench_ik --trajectory [--duration-s 60] [--speed-mm-s 5] [--threads N] [--seed S]
+//            [--scene FILE]
+//     drives an IkPool in real time with a 1 kHz "haptic" thread (absolute-deadline sleeps)
+//     moving the set-point along a scripted path through the default scene (or the fake sphere
+//     cavity when the scene module is not built) and reports dP_IK (inter-quartile mean of
+//     ||P_ee - P_sp|| over the ticks), metric vi (mean time between cost improvements) and each
+//     optimiser's share of the wins. The path: tips of a chain of safe configurations (a smooth
+//     random walk in (phi, alpha^T) kept at d_col > 1.5 mm and d_sta > 8 deg), so that every
+//     set-point is reachable by construction; walked at constant speed.
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "ctr/ik/cost.h"
+#include "ctr/ik/optimizer.h"
+#include "ctr/ik/pool.h"
+#include "ctr/kinematics/robot_model.h"
+#include "ctr/kinematics/tip_to_base.h"
+#ifdef CTR_IK_HAS_SCENE
+#include "ctr/ik/scene_collision.h"
+#include "ctr/scene/scene.h"
+#endif
+
+namespace {
+
+using namespace ctr;
+using ik::kPi;
+
+std::shared_ptr<const kinematics::RobotModel> table2Robot() {
+  using kinematics::SectionKind;
+  using kinematics::SectionParams;
+  using kinematics::TubeParams;
+  const double nu = 0.33, E = 50e9;
+  auto tube = [&](const char* name, double length_mm, double curved_mm, double kappa_per_mm,
+                  double rel_k, double od_mm, double id_mm) {
+    TubeParams t;
+    t.name = name;
+    t.length = length_mm * 1e-3;
+    t.curved_length = curved_mm * 1e-3;
+    t.kappa = kappa_per_mm * 1e3;
+    t.bending_stiffness = rel_k * kinematics::bendingStiffness(E, 0.7e-3, 0.5e-3);
+    t.torsional_stiffness = t.bending_stiffness / (1 + nu);
+    t.outer_radius = od_mm * 0.5e-3;
+    t.inner_radius = id_mm * 0.5e-3;
+    return t;
+  };
+  std::vector<TubeParams> tubes = {
+      tube("zc", 275.82, 0, 0, 0.05, 0.8, 0.5), tube("fc", 253.17, 66.70, 0.05263, 1, 1.4, 1.0),
+      tube("vc_inner", 176.47, 66.47, 0.0522, 5, 2.0, 1.6),
+      tube("vc_outer", 166.47, 66.47, 0.0522, 5, 2.5, 2.1)};
+  std::vector<SectionParams> sections(3);
+  sections[0] = {SectionKind::kZeroCurvature, 0, 1, 12.65e-3};
+  sections[1] = {SectionKind::kFixedCurvature, 1, 1, 66.70e-3};
+  sections[2] = {SectionKind::kVariableCurvature, 2, 2, 66.47e-3};
+  return std::make_shared<const kinematics::RobotModel>(tubes, sections, "paper-table2");
+}
+
+struct BenchProblem {
+  std::shared_ptr<const ik::IkProblem> problem;
+  std::string description;
+};
+
+BenchProblem makeProblem(const std::string& scene_path) {
+  BenchProblem b;
+#ifdef CTR_IK_HAS_SCENE
+  const scene::Scene sc = scene_path.empty() ? scene::defaultScene() : scene::loadScene(scene_path);
+  b.problem = ik::makeSceneProblem(sc);
+  b.description = "scene '" + sc.name + "' (" + sc.source + ")";
+#else
+  if (!scene_path.empty()) std::fprintf(stderr, "warning: built without ctr_scene; --scene ignored\n");
+  auto p = std::make_shared<ik::IkProblem>();
+  p->robot = table2Robot();
+  p->collision = std::make_shared<ik::SphereCavity>(Eigen::Vector3d(0, 0, 0.045), 0.055);
+  b.problem = p;
+  b.description = "paper-table2 robot in the fake sphere cavity (ctr_scene not built)";
+#endif
+  return b;
+}
+
+const ik::IkProblem& benchProblem() {
+  static const BenchProblem b = makeProblem("");
+  return *b.problem;
+}
+
+Eigen::VectorXd homeQ(const ik::IkProblem& prob) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(prob.numVariables());
+  q.head(3) << 6e-3, 20e-3, 25e-3;
+  return q;
+}
+
+bool clear(const ik::Evaluation& e) { return e.d_col > 1.5e-3 && e.d_sta > 8 * ik::kDegToRad; }
+
+/// A safe start near home: home itself if clear, else a seeded search.
+Eigen::VectorXd safeStart(const ik::IkProblem& prob, std::mt19937& rng, ik::CostData& data) {
+  Eigen::VectorXd q = homeQ(prob);
+  if (clear(ik::evaluate(prob, Eigen::Vector3d::Zero(), q, data))) return q;
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int t = 0; t < 100000; ++t) {
+    for (int k = 0; k < prob.robot->numSections(); ++k) q[k] = u(rng) * prob.robot->section(k).phi_max;
+    for (int i = 0; i < prob.robot->numTubes(); ++i)
+      q[prob.robot->numSections() + i] = (2 * u(rng) - 1) * 0.3;  // nearly aligned tubes
+    if (clear(ik::evaluate(prob, Eigen::Vector3d::Zero(), q, data))) return q;
+  }
+  return Eigen::VectorXd();
+}
+
+// ---------------------------------------------------------------- Google Benchmark cases
+void BM_TipToBasePassFk(benchmark::State& state) {
+  const ik::IkProblem& prob = benchProblem();
+  ik::CostData d(prob);
+  const Eigen::VectorXd q = homeQ(prob);
+  ik::tubeEndsFromPhi(*prob.robot, q.data(), d.s_end.data());
+  kinematics::PassOptions po;
+  po.arc_step = prob.params.arc_step_fk;
+  for (auto _ : state) {
+    kinematics::solveTipToBase(*prob.robot, d.s_end, q.tail(prob.robot->numTubes()), po, d.kin);
+    benchmark::DoNotOptimize(d.kin.p_BTip);
+  }
+}
+BENCHMARK(BM_TipToBasePassFk)->Unit(benchmark::kMicrosecond);
+
+void BM_CostEvaluation(benchmark::State& state) {
+  auto prob = std::make_shared<ik::IkProblem>(benchProblem());
+  prob->params.stability = static_cast<ik::StabilityMode>(state.range(0));
+  ik::CostData d(*prob);
+  std::mt19937 rng(5);
+  const Eigen::VectorXd q0 = safeStart(*prob, rng, d);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<Eigen::VectorXd> qs;
+  for (int i = 0; i < 64; ++i) {
+    Eigen::VectorXd q = q0;
+    for (int k = 0; k < q.size(); ++k) q[k] += (k < 3 ? 1e-3 : 0.05) * g(rng);
+    qs.push_back(q);
+  }
+  const Eigen::Vector3d p = ik::evaluate(*prob, Eigen::Vector3d::Zero(), q0, d).p_WTip;
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ik::evaluate(*prob, p, qs[i++ % qs.size()], d));
+  state.SetLabel(state.range(0) == 0 ? "reference d_sta" : state.range(0) == 1 ? "stabilityFast" : "gated (default)");
+}
+BENCHMARK(BM_CostEvaluation)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+// One J_damp step while tracking a set-point that moves 5 um per step (5 mm/s at 1 kHz),
+// Jacobian refreshes amortised (they are part of the average, as in the paper's figure).
+void BM_JdampStep(benchmark::State& state) {
+  const ik::IkProblem& prob = benchProblem();
+  ik::CostData d(prob);
+  std::mt19937 rng(5);
+  Eigen::VectorXd q = safeStart(prob, rng, d);
+  const Eigen::Vector3d p0 = ik::evaluate(prob, Eigen::Vector3d::Zero(), q, d).p_WTip;
+  ik::OptimizerConfig c = ik::defaultConfigs().front();
+  ik::JdampData jd(prob);
+  long k = 0;
+  for (auto _ : state) {
+    const double s = std::sin(1e-3 * static_cast<double>(k++));
+    const Eigen::Vector3d p = p0 + Eigen::Vector3d(5e-3 * s, 5e-3 * s, 0);
+    benchmark::DoNotOptimize(ik::jdampStep(prob, c, p, q, jd));
+  }
+  state.counters["passes/step"] = static_cast<double>(jd.passes) / static_cast<double>(k);
+}
+BENCHMARK(BM_JdampStep)->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------- trajectory mode
+struct Args {
+  double duration_s = 60;
+  double speed_mm_s = 5;
+  int threads = 0;
+  unsigned seed = 1;
+  std::string scene;
+  std::string csv;
+};
+
+/// Chain of safe configurations whose tip polyline is at least `length` long.
+void buildPath(const ik::IkProblem& prob, const Eigen::VectorXd& q0, double length,
+               std::mt19937& rng, std::vector<Eigen::VectorXd>& qs,
+               std::vector<Eigen::Vector3d>& tips) {
+  ik::CostData d(prob);
+  const int n = prob.numVariables(), ns = prob.robot->numSections();
+  std::normal_distribution<double> g(0, 1);
+  Eigen::VectorXd q = q0, v = Eigen::VectorXd::Zero(n);
+  qs = {q};
+  tips = {ik::evaluate(prob, Eigen::Vector3d::Zero(), q, d).p_WTip};
+  double total = 0;
+  int fails = 0;
+  while (total < length && fails < 200000) {
+    // Smooth random walk: a velocity with inertia; joint steps ~0.15 mm / 0.3 deg.
+    Eigen::VectorXd vn = v;
+    for (int k = 0; k < n; ++k) vn[k] = 0.95 * v[k] + 0.3 * g(rng) * (k < ns ? 1.5e-4 : 5e-3);
+    Eigen::VectorXd qn = q + vn;
+    bool inside = true;
+    for (int k = 0; k < ns; ++k) inside = inside && qn[k] >= 0 && qn[k] <= prob.robot->section(k).phi_max;
+    const ik::Evaluation e = ik::evaluate(prob, Eigen::Vector3d::Zero(), qn, d);
+    if (!inside || !clear(e)) {
+      v = -0.5 * v;
+      ++fails;
+      continue;
+    }
+    const double step = (e.p_WTip - tips.back()).norm();
+    v = vn;
+    q = qn;
+    if (step < 0.05e-3) continue;  // keep vertices 0.05..~1 mm apart
+    total += step;
+    qs.push_back(q);
+    tips.push_back(e.p_WTip);
+  }
+}
+
+double interQuartileMean(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t a = v.size() / 4, b = v.size() - v.size() / 4;
+  double s = 0;
+  for (std::size_t i = a; i < b; ++i) s += v[i];
+  return s / static_cast<double>(b - a);
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+int runTrajectory(const Args& a) {
+  const BenchProblem bp = makeProblem(a.scene);
+  const ik::IkProblem& prob = *bp.problem;
+  std::mt19937 rng(a.seed);
+  ik::CostData d(prob);
+  const Eigen::VectorXd q0 = safeStart(prob, rng, d);
+  if (q0.size() == 0) {
+    std::fprintf(stderr, "no safe start configuration found\n");
+    return 1;
+  }
+  const double length = a.speed_mm_s * 1e-3 * a.duration_s;
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<Eigen::Vector3d> tips;
+  buildPath(prob, q0, length, rng, qs, tips);
+  std::vector<double> cum(tips.size(), 0.0);
+  for (std::size_t i = 1; i < tips.size(); ++i) cum[i] = cum[i - 1] + (tips[i] - tips[i - 1]).norm();
+  std::printf("problem: %s\npath: %zu safe vertices, %.1f mm of tip path (wanted %.1f)\n",
+              bp.description.c_str(), tips.size(), cum.back() * 1e3, length * 1e3);
+
+  ik::PoolOptions po;
+  po.num_threads = a.threads;
+  ik::IkPool pool(bp.problem, q0, po);
+  std::printf("pool: %d solver threads, %zu optimiser configurations; haptic thread 1 kHz\n",
+              pool.numThreads(), po.configs.size());
+  auto setpointAt = [&](double t) {
+    const double s = std::min(cum.back(), a.speed_mm_s * 1e-3 * t);
+    const std::size_t i =
+        std::min<std::size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin(), cum.size() - 1);
+    if (i == 0) return tips[0];
+    const double seg = cum[i] - cum[i - 1];
+    const double w = seg > 0 ? (s - cum[i - 1]) / seg : 0;
+    return Eigen::Vector3d((1 - w) * tips[i - 1] + w * tips[i]);
+  };
+
+  const long ticks = static_cast<long>(a.duration_s * 1000);
+  std::vector<double> err(static_cast<std::size_t>(ticks), 0.0);
+  std::vector<double> late_us(static_cast<std::size_t>(ticks), 0.0);
+  std::vector<char> safe(static_cast<std::size_t>(ticks), 0);
+  pool.setSetpoint(tips[0]);
+  pool.start();
+  std::thread haptic([&] {
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    const double t_start = next.tv_sec + next.tv_nsec * 1e-9;
+    for (long k = 0; k < ticks; ++k) {
+      const double t = static_cast<double>(k) * 1e-3;
+      const Eigen::Vector3d p = setpointAt(t);
+      pool.setSetpoint(p);
+      const ik::IkOutput out = pool.output();
+      err[k] = (Eigen::Vector3d(out.p_WTip[0], out.p_WTip[1], out.p_WTip[2]) - p).norm();
+      safe[k] = out.safe;
+      next.tv_nsec += 1000000;
+      if (next.tv_nsec >= 1000000000) {
+        next.tv_nsec -= 1000000000;
+        ++next.tv_sec;
+      }
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+      }
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      late_us[k] = ((now.tv_sec + now.tv_nsec * 1e-9) - (next.tv_sec + next.tv_nsec * 1e-9)) * 1e6;
+      (void)t_start;
+    }
+  });
+  haptic.join();
+  pool.stop();
+  const ik::PoolStatistics st = pool.statistics();
+
+  long unsafe = 0;
+  for (char s : safe) unsafe += !s;
+  std::printf("\ndP_IK (inter-quartile mean of ||P_ee - P_sp||, %ld ticks): %.4f mm\n", ticks,
+              interQuartileMean(err) * 1e3);
+  std::printf("||P_ee - P_sp||: median %.4f mm, p90 %.4f mm, p99 %.4f mm, max %.4f mm\n",
+              quantile(err, 0.5) * 1e3, quantile(err, 0.9) * 1e3, quantile(err, 0.99) * 1e3,
+              quantile(err, 1.0) * 1e3);
+  std::printf("ticks with an unsafe q_opt: %ld\n", unsafe);
+  std::printf("haptic tick lateness: median %.0f us, p99 %.0f us, max %.0f us\n",
+              quantile(late_us, 0.5), quantile(late_us, 0.99), quantile(late_us, 1.0));
+  std::printf("cost improvements: %ld of %ld reports; metric vi (mean time between "
+              "improvements): %.2f ms\n",
+              st.improvements, st.reports, st.meanTimeBetweenImprovements() * 1e3);
+  std::printf("\n| optimiser | runs | evals/run | longest run [ms] | reports | wins | share of wins |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const ik::OptimizerStats& s : st.optimizers) {
+    std::printf("| %s | %ld | %.0f | %.1f | %ld | %ld | %.1f%% |\n", s.name.c_str(), s.runs,
+                s.runs ? double(s.evaluations) / double(s.runs) : 0.0, s.max_run_s * 1e3, s.reports,
+                s.wins, st.improvements ? 100.0 * double(s.wins) / double(st.improvements) : 0.0);
+  }
+  if (!a.csv.empty()) {
+    std::ofstream f(a.csv);
+    f << "t_s,error_mm,safe\n";
+    for (long k = 0; k < ticks; ++k) f << k * 1e-3 << ',' << err[k] * 1e3 << ',' << int(safe[k]) << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool trajectory = false;
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", s.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (s == "--trajectory") trajectory = true;
+    else if (s == "--duration-s") a.duration_s = std::stod(next());
+    else if (s == "--speed-mm-s") a.speed_mm_s = std::stod(next());
+    else if (s == "--threads") a.threads = std::stoi(next());
+    else if (s == "--seed") a.seed = static_cast<unsigned>(std::stoul(next()));
+    else if (s == "--scene") a.scene = next();
+    else if (s == "--csv") a.csv = next();
+  }
+  if (trajectory) return runTrajectory(a);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
