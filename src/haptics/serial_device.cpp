@@ -3,6 +3,9 @@
 // seqlock, supervises the link (host watchdog, loss window, device status bits), sends
 // heartbeats and reconnects. The 1 kHz thread only reads the seqlock and writes FORCE frames
 // with one non-blocking write() on the port's descriptor.
+#include <pthread.h>
+#include <sched.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -61,7 +64,14 @@ class SerialDevice final : public HapticDevice {
       : opt_(o), loss_(o.loss_window, o.max_loss_ratio), timer_(io_), work_(io_.get_executor()) {
     std::random_device rd;
     nonce_ = rd();
-    io_thread_ = std::thread([this] { io_.run(); });
+    io_thread_ = std::thread([this] {
+      if (opt_.io_priority > 0) {  // best effort; the loop reports what it was granted
+        sched_param sp{};
+        sp.sched_priority = opt_.io_priority;
+        pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+      }
+      io_.run();
+    });
     asio::post(io_, [this] { startTimer(); });
   }
   ~SerialDevice() override {
@@ -484,8 +494,13 @@ class SerialDevice final : public HapticDevice {
 
   void supervise() {
     const double now = monotonicSeconds();
-    if ((armed_.load() || arming_) && now - std::max(last_state_time_, arm_time_) >
-                                          opt_.state_timeout_s) {
+    // Bytes already waiting in the port mean this thread, not the link, was late: let the read
+    // handler take them before judging the link.
+    int pending = 0;
+    const int fd = fd_.load();
+    if (fd >= 0 && ::ioctl(fd, FIONREAD, &pending) != 0) pending = 0;
+    if ((armed_.load() || arming_) && pending == 0 &&
+        now - std::max(last_state_time_, arm_time_) > opt_.state_timeout_s) {
       fault(DeviceFault::kStateTimeout, "no STATE for " +
                                             std::to_string(static_cast<int>(
                                                 (now - std::max(last_state_time_, arm_time_)) *

@@ -116,6 +116,7 @@ struct SerialOptions {
   double max_loss_ratio = 0.10;
   bool auto_reconnect = true;      ///< reopen the port (and HELLO) after a disconnect
   double reconnect_period_s = 0.2;
+  int io_priority = 0;             ///< > 0: the I/O thread asks SCHED_FIFO at this priority
 };
 /// The serial driver (Boost.Asio serial_port; Asio stays inside its .cpp).
 std::unique_ptr<HapticDevice> makeSerialDevice(const SerialOptions& options);
