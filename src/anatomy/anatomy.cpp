@@ -427,28 +427,6 @@ void Anatomy::Impl::buildGrid() {
   nz = static_cast<int>(std::ceil((hi.z() - lo.z()) / h)) + 1;
   const std::size_t total = static_cast<std::size_t>(nx) * ny * nz;
   dist.assign(total, 0.f);
-  // Along each row the previous node's distance + h bounds the next one's (1-Lipschitz), which
-  // prunes the tree search.
-  tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
-    for (int iz = r.begin(); iz < r.end(); ++iz) {
-      for (int iy = 0; iy < ny; ++iy) {
-        double prev = kInf;
-        for (int ix = 0; ix < nx; ++ix) {
-          const Eigen::Vector3d p = nodePoint(ix, iy, iz);
-          double d = kInf;
-          const double bound = prev + h * (1 + 1e-9) + 1e-12;
-          for (const MeshData& m : meshes) {
-            BoundedNearest rs(std::min(d, bound));
-            m.tree->findNeighbors(rs, p.data(), nanoflann::SearchParams(32, 0, false));
-            if (rs.found) d = std::min(d, std::sqrt(rs.worst_sq));
-          }
-          if (!(d < kInf)) d = nearestAll(p);
-          prev = d;
-          dist[(static_cast<std::size_t>(iz) * ny + iy) * nx + ix] = floorToFloat(d);
-        }
-      }
-    }
-  });
   // Inside labels by ray parity along +z through every node column. Column positions are
   // nudged by a tiny irrational offset so rays miss edges and vertices.
   const double ox = 1.2345678e-7 * h * 3.14159, oy = 2.7182818e-7 * h * 1.41421;
@@ -507,6 +485,35 @@ void Anatomy::Impl::buildGrid() {
     }
     free_label[k] = in_cavity && !in_forbidden ? 1 : 0;
   }
+  // Distances. Free nodes get the exact nearest-Gamma distance (the 1-Lipschitz bound from the
+  // previous node along the row prunes the tree search). Other nodes only ever need a lower
+  // bound (d_col treats points there as outside and computes them exactly), so their search
+  // stops at kFar: a node with no Gamma point within kFar stores kFar. kFar exceeds the
+  // largest |p - node| + eps_Lat/sqrt(3), so every node whose bound is truncated is "certain".
+  const double far = std::max(3e-3, 2.0 * (0.5 * std::sqrt(3.0) * h + cover));
+  tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
+    for (int iz = r.begin(); iz < r.end(); ++iz) {
+      for (int iy = 0; iy < ny; ++iy) {
+        double prev = kInf;
+        for (int ix = 0; ix < nx; ++ix) {
+          const std::size_t k = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
+          const Eigen::Vector3d p = nodePoint(ix, iy, iz);
+          const bool exact = free_label[k] != 0;
+          double bound = prev + h * (1 + 1e-9) + 1e-12;
+          if (!exact) bound = std::min(bound, far);
+          double d = kInf;
+          for (const MeshData& m : meshes) {
+            BoundedNearest rs(std::min(d, bound));
+            m.tree->findNeighbors(rs, p.data(), nanoflann::SearchParams(32, 0, false));
+            if (rs.found) d = std::min(d, std::sqrt(rs.worst_sq));
+          }
+          if (!(d < kInf)) d = exact || bound < far ? nearestAll(p) : far;
+          prev = d;
+          dist[k] = floorToFloat(d);
+        }
+      }
+    }
+  });
 }
 
 Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)

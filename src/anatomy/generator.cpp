@@ -226,8 +226,10 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
     for (Eigen::Vector3i& t : out.mesh.triangles) std::swap(t[1], t[2]);
   }
 
-  // Landmarks (right side). Entry: frontal horn, 1/3 of the way from its tip to the foramen,
-  // pointing along the centre line (posteriorly along the body).
+  // Landmarks (right side). Entry: in the frontal horn, 5 mm behind its tip region, pointing at
+  // the centre line 30 mm further back (posteriorly along the body), as a Kocher's-point
+  // trajectory reaches it. Among the entries tried (tests/scene), this one gives the highest
+  // share of collision-free random configurations of the default robot.
   auto nearestSample = [&](double y, std::size_t from, std::size_t to) {
     std::size_t best = from;
     for (std::size_t i = from; i < to; ++i) {
@@ -235,10 +237,11 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
     }
     return best;
   };
-  const double entry_y = options.preset == VentriclePreset::kHydrocephalus ? 30.0 : 30.0;
+  const double entry_y = options.preset == VentriclePreset::kHydrocephalus ? 37.0 : 33.0;
   const std::size_t e = nearestSample(entry_y, 0, n_main);
+  const std::size_t ahead = nearestSample(entry_y - 30.0, 0, n_main);
   out.landmarks.entry_W = 1e-3 * samples[e].c;
-  out.landmarks.entry_dir_W = samples[e].t;
+  out.landmarks.entry_dir_W = (samples[ahead].c - samples[e].c).normalized();
   // Targets: 13 along the floor of the body and atrium (choroid plexus), from the foramen of
   // Monro (y = 18) to the atrium (y = -30), 55% of the way from the centre to the floor.
   const std::size_t t0 = nearestSample(18.0, 0, n_main), t1 = nearestSample(-30.0, 0, n_main);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,5 +43,28 @@ Scene loadScene(const std::string& path);
 /// The embedded default scene: the paper's robot in a procedurally generated hydrocephalic
 /// ventricle; needs no file outside the project.
 Scene defaultScene();
+
+/// Parses and validates scene YAML text. name_for_errors stands for the file in messages;
+/// relative mesh and robot paths resolve against base_dir. Schema: config/scenes/README.md.
+Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
+                    const std::string& base_dir);
+/// The text of config/scenes/default.yaml as it was when this library was built.
+std::string_view defaultSceneText();
+
+/// Base pose from a position [m], the sheath direction (z_B, any length) and a roll about it
+/// [rad]; roll 0 puts x_B along the part of world +z (superior) orthogonal to z_B.
+Eigen::Isometry3d basePose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_W, double roll);
+
+/// d_col options of the scene: eps_Arc,FK, the guaranteed margin, and (with early_exit) the
+/// d_col threshold as early exit.
+anatomy::CollisionOptions collisionOptions(const Thresholds& thresholds, bool early_exit = true);
+
+/// Acceptance (7): d_col >= d_col^thres and d_sta >= d_sta^thres (SI).
+inline bool accepted(const Thresholds& t, double d_col, double d_sta) {
+  return d_col >= t.d_col && d_sta >= t.d_sta;
+}
+
+/// Hash of robot, anatomy, X_WB and thresholds (what Scene::hash holds).
+std::uint64_t sceneHash(const Scene& scene);
 
 }  // namespace ctr::scene

@@ -1,0 +1,153 @@
+// Scenes: the embedded default, the files in config/scenes, validation errors, the hash, and the
+// acceptance rate of random default-robot configurations in the default scene.
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "acceptance.h"
+#include "ctr/scene/scene.h"
+
+namespace ctr::scene {
+namespace {
+
+std::string sourceDir() {
+  const char* env = std::getenv("CTR_SOURCE_DIR");
+  return env != nullptr ? env : CTR_SOURCE_DIR;
+}
+
+bool exists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+std::uint32_t seed(std::uint32_t fallback) {
+  const char* env = std::getenv("CTR_TEST_SEED");
+  return env != nullptr ? static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10)) : fallback;
+}
+
+TEST(Scene, DefaultSceneIsValidAndStable) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene s = defaultScene();
+  std::printf("defaultScene(): %.2f s (generation and anatomy build, cached after)\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  EXPECT_EQ(s.source, "<embedded default>");
+  EXPECT_EQ(s.name, "generated-hydrocephalus");
+  ASSERT_TRUE(s.robot && s.anatomy);
+  EXPECT_EQ(s.robot->numTubes(), 4);
+  EXPECT_EQ(s.targets_W.size(), 13u);
+  EXPECT_TRUE(s.anatomy->inside(s.X_WB.translation()));
+  for (const auto& t : s.targets_W) EXPECT_TRUE(s.anatomy->inside(t));
+  EXPECT_NEAR(s.thresholds.d_col, 1e-3, 1e-15);
+  EXPECT_NE(s.hash, 0u);
+  EXPECT_EQ(s.hash, sceneHash(s));
+  EXPECT_EQ(defaultScene().hash, s.hash);
+  // The base points posteriorly (-y) along the body.
+  EXPECT_LT(s.X_WB.linear().col(2).y(), -0.7);
+  // The hash follows what changes roadmap validity.
+  Scene moved = s;
+  moved.X_WB.translation().x() += 1e-4;
+  EXPECT_NE(sceneHash(moved), s.hash);
+  Scene stricter = s;
+  stricter.thresholds.d_col = 2e-3;
+  EXPECT_NE(sceneHash(stricter), s.hash);
+}
+
+TEST(Scene, ConfigFileEqualsEmbeddedDefault) {
+  const std::string path = sourceDir() + "/config/scenes/default.yaml";
+  const Scene f = loadScene(path);
+  EXPECT_EQ(f.hash, defaultScene().hash);
+  EXPECT_EQ(f.source, path);
+}
+
+std::string writeScene(const std::string& name, const std::string& text) {
+  static const std::string dir = [] {
+    char tmpl[] = "/tmp/ctr_scene_test_XXXXXX";
+    const char* d = ::mkdtemp(tmpl);
+    return std::string(d != nullptr ? d : "/tmp");
+  }();
+  const std::string p = dir + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* kHead = "name: t\nrobot: default\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n";
+
+void expectError(const std::string& name, const std::string& text, const std::string& key,
+                 const std::string& reason) {
+  const std::string path = writeScene(name, text);
+  try {
+    loadScene(path);
+    ADD_FAILURE() << "loaded " << name;
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    std::printf("%s\n", what.c_str());
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(key), std::string::npos) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << what;
+  }
+}
+
+TEST(Scene, ValidationErrorsNameFileKeyAndReason) {
+  const std::string base_ok = "base: generator\n";
+  expectError("outside.yaml", std::string(kHead) + "base:\n  position_mm: [200, 0, 0]\n  direction: [0, -1, 0]\n",
+              "base", "outside the cavity");
+  // Inside the frontal horn but 1 mm from its wall.
+  const Scene d = defaultScene();
+  const auto n = d.anatomy->nearest(d.X_WB.translation());
+  const Eigen::Vector3d near_wall = (n.point_W - 1e-3 * n.normal_W) * 1e3;
+  expectError("close.yaml", std::string(kHead) + "base:\n  position_mm: [" + std::to_string(near_wall.x()) + ", " +
+                                std::to_string(near_wall.y()) + ", " + std::to_string(near_wall.z()) +
+                                "]\n  direction: [0, -1, 0]\n",
+              "base", "too close to the wall");
+  expectError("target.yaml", std::string(kHead) + base_ok + "targets_mm:\n  - [0, 0, 100]\n", "targets[0]",
+              "outside the cavity");
+  expectError("key.yaml", std::string(kHead) + base_ok + "thresholds:\n  d_col: 1\n", "thresholds.d_col",
+              "unknown key");
+  expectError("units.yaml",
+              "robot: default\nanatomy:\n  - file: x.stl\n    units: inch\n    role: cavity_wall\nbase: generator\n",
+              "anatomy[0].units", "unknown length unit");
+  expectError("missing.yaml",
+              "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: cavity_wall\nbase: generator\n",
+              "anatomy", "no_such_mesh.stl");
+  expectError("role.yaml", "robot: default\nanatomy:\n  - generate: normal\n    role: wall\nbase: generator\n",
+              "anatomy[0].role", "cavity_wall or forbidden_structure");
+  expectError("robot.yaml",
+              "robot: no_robot.yaml\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n" + base_ok,
+              "robot", "no_robot.yaml");
+  expectError("nobase.yaml", std::string(kHead), "base", "missing");
+}
+
+TEST(Scene, AcceptanceRateOfRandomConfigurations) {
+  const Scene s = defaultScene();
+  const std::uint32_t sd = seed(2024);
+  std::printf("seed %u (CTR_TEST_SEED overrides)\n", sd);
+  for (double gamma : {1.0, 0.5}) {
+    const test::AcceptanceStats st = test::sampleAcceptance(s, 2000, gamma, sd);
+    std::printf("gamma %.2f: %d samples, d_col >= thres %.1f%%, accepted (7) %.1f%%\n", gamma, st.samples,
+                100.0 * st.collision_ok / st.samples, 100.0 * st.accepted / st.samples);
+    EXPECT_GT(st.accepted, gamma == 1.0 ? 8 : 40);  // > 0.4% / 2%: the roadmap can be built
+  }
+}
+
+TEST(Scene, SplAtlasScenes) {
+  const std::string shared = sourceDir() + "/../shared/assets/anatomy/spl-brain-atlas";
+  if (!exists(shared)) GTEST_SKIP() << "../shared is absent (" << shared << "): SPL scenes not checked";
+  for (const char* f : {"spl-enlarged.yaml", "spl-normal.yaml"}) {
+    SCOPED_TRACE(f);
+    const Scene s = loadScene(sourceDir() + "/config/scenes/" + f);
+    EXPECT_EQ(s.targets_W.size(), 13u);
+    EXPECT_GE(s.anatomy->numMeshes(), 1);
+    const test::AcceptanceStats st = test::sampleAcceptance(s, 500, 0.5, seed(5), false);
+    std::printf("%s: gamma 0.5, d_col >= thres %.1f%%\n", f, 100.0 * st.collision_ok / st.samples);
+  }
+}
+
+}  // namespace
+}  // namespace ctr::scene
