@@ -2,6 +2,7 @@
 // ConfigError naming the file, the line, the key and what was expected; yaml-cpp stays here.
 #include "ctr/config/robot_file.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -105,10 +106,11 @@ class Reader {
     if (first != last && *first == '+') ++first;
     double v = 0;
     auto [end, ec] = std::from_chars(first, last, v);
-    const bool yaml_special = text == ".inf" || text == "-.inf" || text == "+.inf" ||
-                              text == ".Inf" || text == "-.Inf" || text == ".INF" ||
-                              text == "-.INF" || text == ".nan" || text == ".NaN" ||
-                              text == ".NAN";
+    // YAML spells infinity and NaN .inf, -.inf, .nan (any case); from_chars does not read them.
+    std::string word(first, last);
+    if (!word.empty() && word[0] == '-') word.erase(0, 1);
+    for (char& ch : word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    const bool yaml_special = word == ".inf" || word == ".nan";
     if (yaml_special || (ec == std::errc() && end == last && !std::isfinite(v)) ||
         ec == std::errc::result_out_of_range) {
       fail(node, key, "expected a finite number, got " + describe(node));
