@@ -1,6 +1,26 @@
 # The ctrguide executable: one binary, sub-commands registered by src/app/cmd_*.cpp.
 # MPI stays out of it (ctrguide-mpi is built by src/roadmap), so start-up stays fast.
-file(GLOB CTR_APP_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+# cmd_<name>.cpp is compiled when the module it needs is configured (CTR_MODULES may be a subset):
+# by default the module called <name>; the table below names the others.
+set(CTR_CMD_NEEDS_fk config)
+set(CTR_CMD_NEEDS_demo config)
+set(CTR_CMD_NEEDS_check scene)
+set(CTR_CMD_NEEDS_log haptics)
+set(CTR_CMD_NEEDS_device haptics)
+file(GLOB CTR_APP_COMMAND_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+set(CTR_APP_COMMANDS "")
+foreach(src IN LISTS CTR_APP_COMMAND_FILES)
+  get_filename_component(stem ${src} NAME_WE)
+  string(REPLACE "cmd_" "" cmd ${stem})
+  if(DEFINED CTR_CMD_NEEDS_${cmd})
+    set(need ${CTR_CMD_NEEDS_${cmd}})
+  else()
+    set(need ${cmd})
+  endif()
+  if(TARGET ctr_${need})
+    list(APPEND CTR_APP_COMMANDS ${src})
+  endif()
+endforeach()
 add_executable(ctrguide main.cpp command_registry.cpp ${CTR_APP_COMMANDS})
 target_include_directories(ctrguide PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_precompile_headers(ctrguide PRIVATE <CLI/CLI.hpp>)

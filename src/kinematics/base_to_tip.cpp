@@ -43,14 +43,15 @@ struct NewtonOutcome {
   double residual = 0;
 };
 
-// Residual F = wrap(alpha^B(tip) - target), max norm; leaves the pass results in data.
+// Residual F = alpha^B(tip) - target (not wrapped: a wrapped residual lets Newton settle on
+// equilibria wound up by whole turns), max norm; leaves the pass results in data.
 double residual(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
                 const Eigen::VectorXd& tip, const Eigen::Ref<const Eigen::VectorXd>& target,
-                const PassOptions& pass, KinematicsData& data, double* F) {
+                const PassOptions& pass, KinematicsData& data, double* F, bool wrap) {
   solveTipToBase(model, s_end, tip, pass, data);
   double norm = 0;
   for (int i = 0; i < model.numTubes(); ++i) {
-    F[i] = wrapPi(data.alpha_base[i] - target[i]);
+    F[i] = wrap ? wrapPi(data.alpha_base[i] - target[i]) : data.alpha_base[i] - target[i];
     norm = std::max(norm, std::abs(F[i]));
   }
   return norm;
@@ -58,7 +59,8 @@ double residual(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>
 
 NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
                      const Eigen::Ref<const Eigen::VectorXd>& target, Eigen::VectorXd& tip,
-                     const BvpOptions& options, KinematicsData& data, Eigen::VectorXd& trial) {
+                     const BvpOptions& options, KinematicsData& data, Eigen::VectorXd& trial,
+                     bool wrap) {
   const int n = model.numTubes();
   PassOptions pass;
   pass.arc_step = options.arc_step;
@@ -66,7 +68,7 @@ NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
   pass.shape = false;
   NewtonOutcome out;
   double F[kMax], step[kMax], A[kMax * kMax];
-  double norm = residual(model, s_end, tip, target, pass, data, F);
+  double norm = residual(model, s_end, tip, target, pass, data, F, wrap);
   for (int it = 0; it < options.max_iterations; ++it) {
     if (norm <= options.tolerance) {
       out.converged = true;
@@ -86,7 +88,7 @@ NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
     double new_norm = norm;
     for (int ls = 0; ls < 12; ++ls) {
       for (int i = 0; i < n; ++i) trial[i] = tip[i] + lambda * step[i];
-      new_norm = residual(model, s_end, trial, target, pass, data, F);
+      new_norm = residual(model, s_end, trial, target, pass, data, F, wrap);
       if (new_norm < norm * (1 - 1e-4 * lambda) || new_norm <= options.tolerance) break;
       lambda *= 0.5;
     }
@@ -124,7 +126,10 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
   const int num_curved_combo = std::min(num_curved, 3);
   int num_combo = 1;
   for (int c = 0; c < num_curved_combo; ++c) num_combo *= 4;
-  const int num_starts = num_single + num_combo;
+  // Last resort: all starts again with the residual wrapped to (-pi, pi], which admits
+  // equilibria wound up by whole turns of some tube (2 pi periodicity).
+  const int num_plain = num_single + num_combo;
+  const int num_starts = 2 * num_plain;
 
   Eigen::VectorXd tip(n), trial(n), chosen(n), fallback(n);
   std::array<Eigen::VectorXd, 2 * kMax> roots;  // distinct roots found (for uniqueness)
@@ -132,9 +137,12 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
   int chosen_start = -1, fallback_start = -1;
   double chosen_res = 0, fallback_res = 0;
   const double all_offsets[4] = {0, M_PI / 2, -M_PI / 2, M_PI};
-  for (int k = 0; k < num_starts; ++k) {
+  for (int kk = 0; kk < num_starts; ++kk) {
+    const bool wrap = kk >= num_plain;
+    const int k = wrap ? kk - num_plain : kk;
+    if (wrap && have_chosen) break;
     if (k >= num_single) {
-      if (have_chosen) break;
+      if (have_chosen && !options.explore_all_roots) break;
       int code = k - num_single, nonzero = 0;
       tip = alpha_base;
       for (int c = 0; c < num_curved_combo; ++c, code /= 4) {
@@ -149,7 +157,7 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
       tip = alpha_base;
       if (idx >= 0) tip[curved[idx / 3]] += offsets[idx % 3];
     }
-    NewtonOutcome o = newton(model, s_end, alpha_base, tip, options, data, trial);
+    NewtonOutcome o = newton(model, s_end, alpha_base, tip, options, data, trial, wrap);
     result.iterations += o.iterations;
     if (!o.converged) continue;
     // Distinct root? Compare wrapped tip angles.
@@ -164,13 +172,13 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
     const bool stable = data.S > 0;
     if (stable && !have_chosen) {
       chosen = tip;
-      chosen_start = k;
+      chosen_start = kk;
       chosen_res = o.residual;
       have_chosen = true;
       if (!options.explore_all_roots) break;
     } else if (!stable && !have_fallback) {
       fallback = tip;
-      fallback_start = k;
+      fallback_start = kk;
       fallback_res = o.residual;
       have_fallback = true;
     }
@@ -191,6 +199,23 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
   // data already holds its alpha^B, J_TB and S: only the shape is missing.
   bool at_root = data.alpha_tip.size() == n;
   for (int i = 0; at_root && i < n; ++i) at_root = data.alpha_tip[i] == tip[i];
+  // Equilibria repeat with period 2 pi in every tube's tip angle (alpha^B_i moves with it, J_TB
+  // and the shape do not): report the representative whose alpha^B is the command itself.
+  if (result.converged) {
+    if (!at_root) {
+      PassOptions probe;
+      probe.arc_step = options.arc_step;
+      probe.shape = false;
+      solveTipToBase(model, s_end, tip, probe, data);
+      at_root = true;
+    }
+    for (int i = 0; i < n; ++i) {
+      const double turns = 2 * M_PI * std::round((data.alpha_base[i] - alpha_base[i]) / (2 * M_PI));
+      tip[i] -= turns;
+      data.alpha_tip[i] = tip[i];
+      data.alpha_base[i] -= turns;
+    }
+  }
   PassOptions pass;
   pass.arc_step = options.arc_step;
   pass.jacobian = !at_root;

@@ -79,10 +79,10 @@ struct BvpResult {
   bool converged = false;  ///< a root was found
   bool stable = false;     ///< chosen root has S > 0
   bool unique = true;      ///< no other distinct root found (meaningful with explore_all_roots)
-  int start_index = -1;    ///< which start found it: 0 warm/cold start, k>0 restart k
-  int iterations = 0;      ///< Newton iterations over all starts
-  int roots_found = 0;     ///< distinct roots found
-  double residual = 0;     ///< final max-norm residual [rad]
+  int start_index = -1;  ///< start that found it: 0 warm/cold, then restarts (plain, then wrapped)
+  int iterations = 0;    ///< Newton iterations over all starts
+  int roots_found = 0;   ///< distinct roots found
+  double residual = 0;   ///< final max-norm residual [rad]
 };
 
 /// Solves alpha^B(alpha^T) = alpha_base. warm_tip (numTubes) may be empty: then alpha^T =
