@@ -6,11 +6,14 @@ find_library(CTR_XXHASH_LIBRARY xxhash REQUIRED)
 find_path(CTR_NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 set(CTR_ROADMAP_SOURCES types.cpp sampler.cpp builder.cpp local_planner.cpp roadmap_file.cpp
-    build.cpp synthetic.cpp)
+    build.cpp synthetic.cpp info.cpp command.cpp)
 set(CTR_ROADMAP_SCENE_DEPS)
-if(TARGET ctr_kinematics AND TARGET ctr_anatomy AND TARGET ctr_scene)
+if(TARGET ctr_kinematics AND TARGET ctr_anatomy)
   list(APPEND CTR_ROADMAP_SOURCES scene_evaluator.cpp)
-  set(CTR_ROADMAP_SCENE_DEPS ctr_kinematics ctr_anatomy ctr_scene)
+  set(CTR_ROADMAP_SCENE_DEPS ctr_kinematics ctr_anatomy)
+  if(TARGET ctr_scene)
+    list(APPEND CTR_ROADMAP_SCENE_DEPS ctr_scene)
+  endif()
 endif()
 
 ctr_add_module(roadmap
@@ -20,6 +23,9 @@ ctr_add_module(roadmap
 target_include_directories(ctr_roadmap PRIVATE ${CTR_XXHASH_INCLUDE_DIR}
                                                ${CTR_NANOFLANN_INCLUDE_DIR})
 if(CTR_ROADMAP_SCENE_DEPS)
+  target_compile_definitions(ctr_roadmap PUBLIC CTR_ROADMAP_WITH_KINEMATICS=1)
+endif()
+if(TARGET ctr_scene)
   target_compile_definitions(ctr_roadmap PUBLIC CTR_ROADMAP_WITH_SCENE=1)
 endif()
 
@@ -27,7 +33,7 @@ endif()
 if(CTR_WITH_MPI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi_main.cpp)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
-    add_executable(ctrguide-mpi mpi_main.cpp roadmap_cli.cpp)
+    add_executable(ctrguide-mpi mpi_main.cpp)
     target_link_libraries(ctrguide-mpi PRIVATE ctr_roadmap MPI::MPI_CXX)
     if(TARGET ctr_config)
       target_link_libraries(ctrguide-mpi PRIVATE ctr_config)

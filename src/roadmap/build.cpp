@@ -29,7 +29,8 @@ std::string journalPath(const std::string& out_path) { return out_path + ".journ
 bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request) {
   if (access(request.out_path.c_str(), F_OK) != 0) return false;
   try {
-    auto r = Roadmap::open(request.out_path, {problem.robot_hash, problem.scene_hash});
+    auto r = Roadmap::open(request.out_path,
+                           {problem.robot_hash, problem.anatomy_hash, problem.scene_hash});
     // Seeded builds are identified by their parameters; unseeded ones cannot be compared
     // (fresh entropy), so an existing file counts as done if everything else matches.
     const auto h = paramsHash(problem.dims, specsAsStats(request.stages), request.random,
@@ -65,6 +66,7 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   RoadmapContents rc;
   rc.robot_hash = problem.robot_hash;
   rc.scene_hash = problem.scene_hash;
+  rc.anatomy_hash = problem.anatomy_hash;
   rc.robot_name = problem.robot_name;
   rc.scene_name = problem.scene_name;
   rc.random = request.random;

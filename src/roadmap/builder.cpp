@@ -215,7 +215,9 @@ struct Reader {
   }
 };
 
-std::vector<unsigned char> encodeHeader(const Journal::Header& h) {
+}  // namespace
+
+std::vector<unsigned char> encodeJournalHeader(const Journal::Header& h) {
   Writer w;
   w.put(h.robot_hash);
   w.put(h.scene_hash);
@@ -235,7 +237,7 @@ std::vector<unsigned char> encodeHeader(const Journal::Header& h) {
   return w.buf;
 }
 
-bool decodeHeader(const unsigned char* p, std::size_t n, Journal::Header& h) {
+bool decodeJournalHeader(const unsigned char* p, std::size_t n, Journal::Header& h) {
   Reader r{p, n};
   h.robot_hash = r.get<std::uint64_t>();
   h.scene_hash = r.get<std::uint64_t>();
@@ -256,6 +258,8 @@ bool decodeHeader(const unsigned char* p, std::size_t n, Journal::Header& h) {
   }
   return r.ok && r.left == 0;
 }
+
+namespace {
 
 std::string describeMismatch(const Journal::Header& a, const Journal::Header& b) {
   std::ostringstream os;
@@ -331,7 +335,7 @@ Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) :
     if (24 + static_cast<std::size_t>(hsize) <= data.size() &&
         XXH3_64bits(data.data() + 24, hsize) == hsum) {
       Header old;
-      if (!decodeHeader(data.data() + 24, hsize, old)) {
+      if (!decodeJournalHeader(data.data() + 24, hsize, old)) {
         throw std::runtime_error(path + ": journal header is malformed; delete it");
       }
       if (!header.random.seeded) header.random.entropy = old.random.entropy;
@@ -357,25 +361,7 @@ Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) :
         Reader r{payload, size};
         if (kind == kChunkBlock) {
           BlockResult b;
-          b.stage = r.get<std::uint32_t>();
-          b.block = r.get<std::uint64_t>();
-          b.evaluated = r.get<std::uint32_t>();
-          b.cpu_s = r.get<double>();
-          const auto m = r.get<std::uint32_t>();
-          if (!r.ok || m > b.evaluated) break;
-          for (std::uint32_t i = 0; i < m; ++i) {
-            VertexRecord v;
-            b.index.push_back(r.get<std::uint32_t>());
-            for (int k = 0; k < dims_sections_; ++k) v.phi[k] = r.get<double>();
-            for (int k = 0; k < dims_tubes_; ++k) v.alpha_tip[k] = r.get<double>();
-            for (int k = 0; k < dims_tubes_; ++k) v.alpha_base[k] = r.get<double>();
-            for (int k = 0; k < 3; ++k) v.tip[k] = r.get<double>();
-            v.d_col = r.get<float>();
-            v.d_sta = r.get<float>();
-            v.stage = static_cast<std::uint8_t>(b.stage);
-            b.vertices.push_back(v);
-          }
-          if (!r.ok) break;
+          if (!decodeBlock(payload, size, header.dims, b)) break;
           if (ledger.submit(std::move(b))) ++replayed_;
         } else if (kind == kChunkWall) {
           const auto stage = r.get<std::uint32_t>();
@@ -391,7 +377,7 @@ Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) :
   if (!have_header) {
     // New (or unreadable-header) journal: start afresh.
     if (ftruncate(fd_, 0) != 0) throw std::runtime_error(path + ": cannot truncate journal");
-    const auto payload = encodeHeader(header);
+    const auto payload = encodeJournalHeader(header);
     Writer w;
     for (char ch : kJournalMagic) w.put(ch);
     w.put(kJournalVersion);
@@ -424,23 +410,7 @@ void Journal::writeChunk(std::uint32_t kind, const std::vector<unsigned char>& p
 }
 
 void Journal::appendBlock(const BlockResult& b) {
-  Writer w;
-  w.put(b.stage);
-  w.put(b.block);
-  w.put(b.evaluated);
-  w.put(b.cpu_s);
-  w.put(static_cast<std::uint32_t>(b.vertices.size()));
-  for (std::size_t i = 0; i < b.vertices.size(); ++i) {
-    const auto& v = b.vertices[i];
-    w.put(b.index[i]);
-    w.putDoubles(v.phi.data(), dims_sections_);
-    w.putDoubles(v.alpha_tip.data(), dims_tubes_);
-    w.putDoubles(v.alpha_base.data(), dims_tubes_);
-    w.putDoubles(v.tip.data(), 3);
-    w.put(v.d_col);
-    w.put(v.d_sta);
-  }
-  writeChunk(kChunkBlock, w.buf);
+  writeChunk(kChunkBlock, encodeBlock(b, {dims_sections_, dims_tubes_}));
 }
 
 void Journal::appendWall(std::uint32_t stage, double seconds) {
@@ -451,6 +421,52 @@ void Journal::appendWall(std::uint32_t stage, double seconds) {
 }
 
 void Journal::sync() { fdatasync(fd_); }
+
+std::vector<unsigned char> encodeBlock(const BlockResult& b, const Dims& dims) {
+  Writer w;
+  w.put(b.stage);
+  w.put(b.block);
+  w.put(b.evaluated);
+  w.put(b.cpu_s);
+  w.put(static_cast<std::uint32_t>(b.vertices.size()));
+  for (std::size_t i = 0; i < b.vertices.size(); ++i) {
+    const auto& v = b.vertices[i];
+    w.put(b.index[i]);
+    w.putDoubles(v.phi.data(), dims.num_sections);
+    w.putDoubles(v.alpha_tip.data(), dims.num_tubes);
+    w.putDoubles(v.alpha_base.data(), dims.num_tubes);
+    w.putDoubles(v.tip.data(), 3);
+    w.put(v.d_col);
+    w.put(v.d_sta);
+  }
+  return w.buf;
+}
+
+bool decodeBlock(const unsigned char* data, std::size_t size, const Dims& dims, BlockResult& b) {
+  Reader r{data, size};
+  b = BlockResult{};
+  b.stage = r.get<std::uint32_t>();
+  b.block = r.get<std::uint64_t>();
+  b.evaluated = r.get<std::uint32_t>();
+  b.cpu_s = r.get<double>();
+  const auto m = r.get<std::uint32_t>();
+  if (!r.ok || m > b.evaluated || b.stage > 255) return false;
+  const std::size_t rec = 4 + 8 * (dims.num_sections + 2 * dims.num_tubes + 3) + 8;
+  if (r.left != m * rec) return false;
+  for (std::uint32_t i = 0; i < m; ++i) {
+    VertexRecord v;
+    b.index.push_back(r.get<std::uint32_t>());
+    for (int k = 0; k < dims.num_sections; ++k) v.phi[k] = r.get<double>();
+    for (int k = 0; k < dims.num_tubes; ++k) v.alpha_tip[k] = r.get<double>();
+    for (int k = 0; k < dims.num_tubes; ++k) v.alpha_base[k] = r.get<double>();
+    for (int k = 0; k < 3; ++k) v.tip[k] = r.get<double>();
+    v.d_col = r.get<float>();
+    v.d_sta = r.get<float>();
+    v.stage = static_cast<std::uint8_t>(b.stage);
+    b.vertices.push_back(v);
+  }
+  return r.ok;
+}
 
 // ---------------------------------------------------------------------------------------------
 SamplingOutcome sampleVertices(const SamplingProblem& problem,

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -136,10 +137,12 @@ struct Candidate {
   int octant;
 };
 
-/// Criteria (8) and weight (9) for j -> k; f2 the squared tip distance.
+/// Criteria (8) and weight (9) for j -> k. `bound`: a weight at or above which the candidate
+/// is of no use (the octant's current k_E-th best); h_cl is skipped or cut short when the
+/// cheaper terms already reach it (then ok = false: not an edge we would keep).
 inline Candidate evaluatePair(const VertexSet& v, const Centrelines& c, std::size_t j,
                               std::size_t k, const EdgeParams& prm, double f_ee,
-                              double* h_cl_out = nullptr) {
+                              double* h_cl_out = nullptr, const double* bounds = nullptr) {
   Candidate out{false, 0, 0};
   if (f_ee < prm.eps_min || f_ee > prm.eps_max) return out;
   const int ns = v.dims.num_sections, nt = v.dims.num_tubes;
@@ -154,21 +157,28 @@ inline Candidate evaluatePair(const VertexSet& v, const Centrelines& c, std::siz
     if (!(d < prm.delta_alpha)) return out;
     sum_alpha += d;
   }
+  const double d[3] = {v.tip[3 * k] - v.tip[3 * j], v.tip[3 * k + 1] - v.tip[3 * j + 1],
+                       v.tip[3 * k + 2] - v.tip[3 * j + 2]};
+  out.octant = octantOf(d);
+  const double lower = f_ee + prm.w_phi * sum_phi + prm.w_alpha * (sum_alpha * 180.0 / kPi);
+  // h_cl limit: the threshold, tightened by the octant's bound when one is given.
+  double h_limit = prm.eps_cl;
+  if (bounds) {
+    const double bound = bounds[out.octant];
+    if (lower > bound) return out;
+    if (prm.w_cl > 0) h_limit = std::min(h_limit, (bound - lower) / prm.w_cl * (1 + 1e-9) + 1e-12);
+  }
   const int n = std::max(c.count(j), c.count(k));
-  const double thr_units = prm.eps_cl / c.scale;
-  // h_cl < eps_cl  <=>  sum < eps_cl^2 n (in quantisation units).
+  const double thr_units = h_limit / c.scale;
+  // h_cl < limit  <=>  sum < limit^2 n (in quantisation units).
   const double limit_d = thr_units * thr_units * n;
-  const auto limit = static_cast<std::int64_t>(std::min(limit_d, 9.0e18));
+  const auto limit = static_cast<std::int64_t>(std::min(limit_d, 9.0e18)) + 1;
   const std::int64_t sum = clSquaredSum(c, j, k, limit);
   const double h_cl = std::sqrt(static_cast<double>(sum) / n) * c.scale;
   if (h_cl_out) *h_cl_out = h_cl;
   if (!(h_cl < prm.eps_cl)) return out;
   out.ok = true;
-  out.weight = f_ee + prm.w_phi * sum_phi + prm.w_alpha * (sum_alpha * 180.0 / kPi) +
-               prm.w_cl * h_cl;
-  const double d[3] = {v.tip[3 * k] - v.tip[3 * j], v.tip[3 * k + 1] - v.tip[3 * j + 1],
-                       v.tip[3 * k + 2] - v.tip[3 * j + 2]};
-  out.octant = octantOf(d);
+  out.weight = lower + prm.w_cl * h_cl;
   return out;
 }
 
@@ -266,10 +276,12 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIn
       std::uint32_t* ids = &sel.ids[(j - first) * slots];
       float* ws = &sel.weights[(j - first) * slots];
       double wd[8 * 16];  // exact weights for ordering (k_E <= 16)
+      double bounds[8];   // the k_E-th best weight per octant (infinity until full)
+      for (double& b0 : bounds) b0 = std::numeric_limits<double>::infinity();
       for (std::uint32_t k : near) {
         if (k == j) continue;
         ++n_cand;
-        const Candidate cand = evaluatePair(v, c, j, k, prm, tipDistance(v, j, k));
+        const Candidate cand = evaluatePair(v, c, j, k, prm, tipDistance(v, j, k), nullptr, bounds);
         if (!cand.ok) continue;
         ++n_pass;
         // Insert into the octant's sorted list of k_E (ties broken by index).
@@ -290,6 +302,7 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIn
         oid[pos] = k;
         ow[pos] = cand.weight;
         of[pos] = static_cast<float>(cand.weight);
+        if (oid[prm.k_e - 1] != Selection::kNoVertex) bounds[cand.octant] = ow[prm.k_e - 1];
       }
       for (std::size_t s = 0; s < slots; ++s) n_sel += ids[s] != Selection::kNoVertex;
     }

@@ -47,7 +47,8 @@ struct FileHeader {
   std::uint64_t params_hash;
   std::uint64_t table_checksum;   ///< XXH3 of the section table
   std::uint64_t header_checksum;  ///< XXH3 of this header with this field zero
-  std::uint8_t reserved[56];
+  std::uint64_t anatomy_hash;
+  std::uint8_t reserved[48];
 };
 static_assert(sizeof(FileHeader) == 128, "header layout");
 
@@ -204,6 +205,7 @@ void writeRoadmap(const std::string& path, const RoadmapContents& c) {
   h.file_size = pos;
   h.robot_hash = c.robot_hash;
   h.scene_hash = c.scene_hash;
+  h.anatomy_hash = c.anatomy_hash;
   h.params_hash = paramsHash(v.dims, c.stages, c.random, c.edge_params, c.centreline_step);
   h.table_checksum = XXH3_64bits(table.data(), table.size() * sizeof(SectionEntry));
   h.header_checksum = XXH3_64bits(&h, sizeof h);
@@ -310,6 +312,7 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   }
   robot_hash_ = h.robot_hash;
   scene_hash_ = h.scene_hash;
+  anatomy_hash_ = h.anatomy_hash;
   params_hash_ = h.params_hash;
   auto find = [&](std::uint32_t id, const char* name) -> const SectionEntry& {
     for (const auto& e : table) {
@@ -379,8 +382,13 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
     fail(p, "built for another robot ('" + robot_name_ + "', hash " + hex(robot_hash_) +
                 "; expected " + hex(expected.robot_hash) + "): rebuild the roadmap for this robot");
   }
+  if (expected.anatomy_hash && expected.anatomy_hash != anatomy_hash_) {
+    fail(p, "built for another anatomy (scene '" + scene_name_ + "', anatomy hash " +
+                hex(anatomy_hash_) + "; expected " + hex(expected.anatomy_hash) +
+                "): rebuild the roadmap for this anatomy");
+  }
   if (expected.scene_hash && expected.scene_hash != scene_hash_) {
-    fail(p, "built for another anatomy/scene ('" + scene_name_ + "', hash " + hex(scene_hash_) +
+    fail(p, "built for another scene (base pose or thresholds; '" + scene_name_ + "', hash " + hex(scene_hash_) +
                 "; expected " + hex(expected.scene_hash) + "): rebuild the roadmap for this scene");
   }
 

@@ -80,6 +80,7 @@ SamplingProblem syntheticProblem(const SyntheticOptions& o) {
   const double key[] = {static_cast<double>(o.num_sections), static_cast<double>(o.num_tubes),
                         o.phi_max, o.cavity_radius, o.cavity_z};
   p.robot_hash = XXH3_64bits(key, 3 * sizeof(double));
+  p.anatomy_hash = XXH3_64bits(key + 3, 2 * sizeof(double));
   p.scene_hash = XXH3_64bits(key, sizeof key);
   p.robot_name = "synthetic-arc";
   p.scene_name = "synthetic-sphere";

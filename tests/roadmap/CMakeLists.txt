@@ -2,7 +2,7 @@ ctr_add_test(roadmap_test
   SOURCES sampler_test.cpp planner_test.cpp file_test.cpp build_test.cpp
   DEPS ctr_roadmap
   LABELS "sanitize;threads")
-if(TARGET ctr_scene)
+if(TARGET ctr_scene AND TARGET ctr_kinematics AND TARGET ctr_anatomy)
   ctr_add_test(roadmap_scene_test SOURCES scene_test.cpp DEPS ctr_roadmap LABELS "sanitize")
 endif()
 # The MPI build test needs mpirun and ctrguide-mpi.
@@ -11,6 +11,7 @@ if(TARGET ctrguide-mpi AND CTR_MPIRUN)
   add_test(NAME roadmap_mpi_2ranks
            COMMAND ${CMAKE_COMMAND} -DMPIRUN=${CTR_MPIRUN} -DEXE=$<TARGET_FILE:ctrguide-mpi>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi_test
+                   -DAPP=$<$<TARGET_EXISTS:ctrguide>:$<TARGET_FILE:ctrguide>>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.cmake)
   set_tests_properties(roadmap_mpi_2ranks PROPERTIES LABELS "mpi" TIMEOUT 120)
 endif()

@@ -43,7 +43,7 @@ TEST(Build, BuildsOnceThenRecognisesTheFile) {
   EXPECT_FALSE(a.already_done);
   EXPECT_EQ(a.vertices, 1500u);
   EXPECT_EQ(fileSize(journalPath(out)), -1) << "journal removed after success";
-  auto r = Roadmap::open(out, {problem.robot_hash, problem.scene_hash});
+  auto r = Roadmap::open(out, {problem.robot_hash, problem.anatomy_hash, problem.scene_hash});
   EXPECT_EQ(r->numVertices(), 1500u);
   const BuildReport b = buildRoadmap(problem, q);
   EXPECT_TRUE(b.already_done);
@@ -147,7 +147,7 @@ TEST(Build, KilledChildProcessResumesToAValidFile) {
   const BuildReport rep = buildRoadmap(syntheticProblem(), request(out, seed, 3000));
   ASSERT_TRUE(rep.complete);
   EXPECT_GT(rep.blocks_resumed, 0u);
-  auto r = Roadmap::open(out, {problem.robot_hash, problem.scene_hash});
+  auto r = Roadmap::open(out, {problem.robot_hash, problem.anatomy_hash, problem.scene_hash});
   EXPECT_EQ(r->numVertices(), 3000u);
   r->verify();
 }

@@ -37,6 +37,7 @@ struct Built {
     g = planEdges(v, computeCentrelines(problem, v, 2), ep, 2);
     rc.robot_hash = problem.robot_hash;
     rc.scene_hash = problem.scene_hash;
+    rc.anatomy_hash = problem.anatomy_hash;
     rc.robot_name = problem.robot_name;
     rc.scene_name = problem.scene_name;
     rc.random = r;
@@ -61,7 +62,7 @@ TEST(RoadmapFile, RoundTrip) {
   const std::string dir = test::tempDir("file");
   const std::string path = dir + "/a.rmap";
   writeRoadmap(path, b.rc);
-  auto r = Roadmap::open(path, {b.problem.robot_hash, b.problem.scene_hash});
+  auto r = Roadmap::open(path, {b.problem.robot_hash, b.problem.anatomy_hash, b.problem.scene_hash});
   ASSERT_EQ(r->numVertices(), b.v.size());
   EXPECT_EQ(r->numEdges(), b.g.numEdges());
   EXPECT_EQ(r->robotName(), "synthetic-arc");
@@ -95,13 +96,13 @@ TEST(RoadmapFile, RefusesOtherRobotOrScene) {
   const std::string path = test::tempDir("ident") + "/a.rmap";
   writeRoadmap(path, b.rc);
   try {
-    Roadmap::open(path, {b.problem.robot_hash + 1, 0});
+    Roadmap::open(path, {b.problem.robot_hash + 1, 0, 0});
     FAIL() << "accepted another robot";
   } catch (const RoadmapFileError& e) {
     EXPECT_NE(std::string(e.what()).find("another robot"), std::string::npos) << e.what();
   }
   try {
-    Roadmap::open(path, {b.problem.robot_hash, b.problem.scene_hash ^ 1});
+    Roadmap::open(path, {b.problem.robot_hash, b.problem.anatomy_hash ^ 1, 0});
     FAIL() << "accepted another scene";
   } catch (const RoadmapFileError& e) {
     EXPECT_NE(std::string(e.what()).find("another anatomy"), std::string::npos) << e.what();

@@ -122,6 +122,14 @@ class Journal {
   std::uint64_t replayed_ = 0;
 };
 
+/// Wire/journal encoding of a finished block (dims give the record layout).
+std::vector<unsigned char> encodeBlock(const BlockResult& block, const Dims& dims);
+/// Decodes; false for a malformed payload.
+bool decodeBlock(const unsigned char* data, std::size_t size, const Dims& dims, BlockResult& out);
+/// Encoding of a journal header (also the coordinator's configuration message).
+std::vector<unsigned char> encodeJournalHeader(const Journal::Header& header);
+bool decodeJournalHeader(const unsigned char* data, std::size_t size, Journal::Header& out);
+
 /// Progress snapshot passed to the progress callback.
 struct Progress {
   std::uint32_t stage = 0, num_stages = 0;

@@ -34,7 +34,7 @@ struct BuildInfo {
 
 /// Everything written to a roadmap file.
 struct RoadmapContents {
-  std::uint64_t robot_hash = 0, scene_hash = 0;
+  std::uint64_t robot_hash = 0, anatomy_hash = 0, scene_hash = 0;
   std::string robot_name, scene_name;
   RandomParams random;
   EdgeParams edge_params;
@@ -57,6 +57,7 @@ void writeRoadmap(const std::string& path, const RoadmapContents& contents);
 /// Identity the caller expects (0: do not check).
 struct ExpectedIdentity {
   std::uint64_t robot_hash = 0;
+  std::uint64_t anatomy_hash = 0;
   std::uint64_t scene_hash = 0;
 };
 
@@ -86,6 +87,7 @@ class Roadmap {
   std::uint64_t numEdges() const { return offsets_[n_] / 2; }
   const Dims& dims() const { return dims_; }
   std::uint64_t robotHash() const { return robot_hash_; }
+  std::uint64_t anatomyHash() const { return anatomy_hash_; }
   std::uint64_t sceneHash() const { return scene_hash_; }
   std::uint64_t paramsHash() const { return params_hash_; }
   const std::string& robotName() const { return robot_name_; }
@@ -141,7 +143,7 @@ class Roadmap {
   std::uint64_t size_ = 0;
   std::size_t n_ = 0;
   Dims dims_;
-  std::uint64_t robot_hash_ = 0, scene_hash_ = 0, params_hash_ = 0;
+  std::uint64_t robot_hash_ = 0, anatomy_hash_ = 0, scene_hash_ = 0, params_hash_ = 0;
   std::string robot_name_, scene_name_;
   const double *phi_ = nullptr, *alpha_tip_ = nullptr, *alpha_base_ = nullptr, *tip_ = nullptr;
   const float *d_col_ = nullptr, *d_sta_ = nullptr, *weights_ = nullptr;

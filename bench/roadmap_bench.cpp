@@ -1,0 +1,121 @@
+// Roadmap benchmarks (docs/bench/roadmap.md): samples per core-second with the full test (7)
+// per gamma_phi on the default scene, local planning, file open and verification.
+// Run: build/<dir>/bench/bench_roadmap --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <memory>
+
+#include "ctr/roadmap/build.h"
+#include "ctr/roadmap/synthetic.h"
+#if defined(CTR_ROADMAP_WITH_KINEMATICS) && defined(CTR_ROADMAP_WITH_SCENE)
+#include "ctr/roadmap/scene_evaluator.h"
+#include "ctr/scene/scene.h"
+#define CTR_BENCH_SCENE 1
+#endif
+
+namespace {
+using namespace ctr::roadmap;
+
+#ifdef CTR_BENCH_SCENE
+const SamplingProblem& sceneProblemOnce() {
+  static const SamplingProblem p = sceneProblem(ctr::scene::defaultScene());
+  return p;
+}
+
+// One block of samples at gamma_phi (arg / 100) through the whole test (7), one thread.
+void BM_SceneSamples(benchmark::State& state) {
+  const SamplingProblem& p = sceneProblemOnce();
+  auto ev = p.make_evaluator();
+  RandomParams r;
+  r.seeded = true;
+  r.seed = 1;
+  r.block_size = 2048;
+  const StageSpec spec{static_cast<double>(state.range(0)) / 100.0, 0, {}};
+  std::uint64_t block = 0, accepted = 0, evaluated = 0;
+  for (auto _ : state) {
+    const BlockResult b = evaluateBlock(p, *ev, r, spec, 0, block++);
+    accepted += b.vertices.size();
+    evaluated += b.evaluated;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(evaluated));
+  state.counters["acceptance_pct"] = 100.0 * static_cast<double>(accepted) /
+                                     static_cast<double>(std::max<std::uint64_t>(evaluated, 1));
+}
+BENCHMARK(BM_SceneSamples)->Arg(12)->Arg(25)->Arg(35)->Arg(70)->Arg(90)->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+
+void BM_SceneCentreline(benchmark::State& state) {
+  const SamplingProblem& p = sceneProblemOnce();
+  auto ev = p.make_evaluator();
+  std::mt19937 e(3);
+  double phi[kMaxSections], a[kMaxTubes];
+  std::vector<Eigen::Vector3d> pts;
+  for (auto _ : state) {
+    drawSample(e, p, 0.9, phi, a);
+    ev->centreline(phi, a, p.centreline_step, pts);
+    benchmark::DoNotOptimize(pts.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SceneCentreline);
+#endif
+
+// Local planning on a synthetic roadmap of range(0) vertices, all cores.
+void BM_PlanEdgesSynthetic(benchmark::State& state) {
+  const SamplingProblem p = syntheticProblem();
+  RandomParams r;
+  r.seeded = true;
+  r.seed = 2;
+  SamplingOptions o;
+  const auto out = sampleVertices(p, makeSchedule({0.12, 0.25, 0.35, 0.7, 0.9},
+                                                  static_cast<std::uint64_t>(state.range(0)), {}),
+                                  r, o);
+  const Centrelines c = computeCentrelines(p, out.vertices, 0);
+  std::uint64_t edges = 0;
+  for (auto _ : state) edges = planEdges(out.vertices, c, EdgeParams{}, 0).numEdges();
+  state.counters["edges"] = static_cast<double>(edges);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_PlanEdgesSynthetic)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Open (structure only) and full verification of a synthetic file of range(0) vertices.
+struct FileFixture {
+  std::string path;
+  explicit FileFixture(std::int64_t n) {
+    path = "/tmp/ctr_bench_roadmap_" + std::to_string(::getpid()) + "_" + std::to_string(n) +
+           ".rmap";
+    const SamplingProblem p = syntheticProblem();
+    BuildRequest q;
+    q.out_path = path;
+    q.stages = makeSchedule({0.12, 0.25, 0.35, 0.7, 0.9}, static_cast<std::uint64_t>(n), {});
+    q.random.seeded = true;
+    q.random.seed = 3;
+    q.force = true;
+    buildRoadmap(p, q);
+  }
+  ~FileFixture() { ::unlink(path.c_str()); }
+};
+
+void BM_OpenRoadmap(benchmark::State& state) {
+  static FileFixture f(state.range(0));
+  for (auto _ : state) {
+    auto r = Roadmap::open(f.path, {}, {false});
+    benchmark::DoNotOptimize(r->numEdges());
+  }
+}
+BENCHMARK(BM_OpenRoadmap)->Arg(200000)->Unit(benchmark::kMillisecond);
+
+void BM_VerifyRoadmap(benchmark::State& state) {
+  static FileFixture f(state.range(0));
+  for (auto _ : state) {
+    auto r = Roadmap::open(f.path, {}, {true});
+    benchmark::DoNotOptimize(r->numEdges());
+  }
+}
+BENCHMARK(BM_VerifyRoadmap)->Arg(200000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,103 @@
+#include "ctr/roadmap/scene_evaluator.h"
+
+#include "ctr/anatomy/anatomy.h"
+#include "ctr/kinematics/stability.h"
+#include "ctr/kinematics/tip_to_base.h"
+
+namespace ctr::roadmap {
+namespace {
+
+class SceneEvaluator final : public SampleEvaluator {
+ public:
+  explicit SceneEvaluator(const scene::Scene& s)
+      : robot_(s.robot),
+        anatomy_(s.anatomy),
+        X_WB_(s.X_WB),
+        th_(s.thresholds),
+        kin_(*s.robot, s.thresholds.arc_step_fk),
+        sta_(*s.robot, s.thresholds.arc_step_sta),
+        phi_(s.robot->numSections()),
+        tip_(s.robot->numTubes()) {}
+
+  bool evaluate(const double* phi, const double* alpha_tip, const AcceptThresholds& thr,
+                VertexRecord& out) override {
+    const int ns = robot_->numSections(), nt = robot_->numTubes();
+    for (int k = 0; k < ns; ++k) phi_[k] = phi[k];
+    for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
+    const Eigen::VectorXd s_end = robot_->tubeEndsFromPhi(phi_);
+    kinematics::PassOptions po;
+    po.arc_step = th_.arc_step_fk;
+    po.jacobian = true;
+    po.shape = true;
+    kinematics::solveTipToBase(*robot_, s_end, tip_, po, kin_);
+    if (!(kin_.S > 0)) return false;  // locally unstable: d_sta < 0 for sure
+    anatomy::CollisionOptions co;
+    co.arc_step = th_.arc_step_fk;
+    co.early_exit_below = thr.d_col;
+    const double d_col = anatomy::collisionDistance(*anatomy_, X_WB_, kin_, co);
+    if (!(d_col >= thr.d_col)) return false;
+    // Keep what the shape pass gave before the stability sweep reuses scratch.
+    for (int i = 0; i < nt; ++i) out.alpha_base[i] = kin_.alpha_base[i];
+    for (int k = 0; k < 3; ++k) out.tip[k] = kin_.p_BTip[k];
+    kinematics::StabilityOptions so;
+    so.arc_step = th_.arc_step_sta;
+    so.angle_step = th_.angle_step_sta;
+    const kinematics::StabilityResult st =
+        kinematics::stabilityFast(*robot_, s_end, tip_, so, sta_);
+    if (!(st.d_sta >= thr.d_sta)) return false;
+    out.d_col = static_cast<float>(d_col);
+    out.d_sta = static_cast<float>(st.d_sta);
+    return true;
+  }
+
+  void centreline(const double* phi, const double* alpha_tip, double step,
+                  std::vector<Eigen::Vector3d>& out) override {
+    const int ns = robot_->numSections(), nt = robot_->numTubes();
+    for (int k = 0; k < ns; ++k) phi_[k] = phi[k];
+    for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
+    const Eigen::VectorXd s_end = robot_->tubeEndsFromPhi(phi_);
+    kinematics::PassOptions po;
+    po.arc_step = th_.arc_step_fk;
+    po.jacobian = false;
+    po.shape = true;
+    kinematics::solveTipToBase(*robot_, s_end, tip_, po, kin_);
+    resamplePolyline(kin_.s.data(), kin_.p_BC.data(), kin_.num_points, step, out);
+  }
+
+ private:
+  std::shared_ptr<const kinematics::RobotModel> robot_;
+  std::shared_ptr<const anatomy::Anatomy> anatomy_;
+  Eigen::Isometry3d X_WB_;
+  scene::Thresholds th_;
+  kinematics::KinematicsData kin_;
+  kinematics::StabilityData sta_;
+  Eigen::VectorXd phi_, tip_;
+};
+
+}  // namespace
+
+AcceptThresholds sceneThresholds(const scene::Scene& s) {
+  return {s.thresholds.d_col, s.thresholds.d_sta};
+}
+
+SamplingProblem sceneProblem(const scene::Scene& s) {
+  SamplingProblem p;
+  const auto& robot = *s.robot;
+  p.dims = {robot.numSections(), robot.numTubes()};
+  if (p.dims.num_sections > kMaxSections || p.dims.num_tubes > kMaxTubes) {
+    throw std::invalid_argument("roadmap: robot has more sections/tubes than supported (8)");
+  }
+  for (int k = 0; k < robot.numSections(); ++k) p.phi_max.push_back(robot.section(k).phi_max);
+  p.max_reach = robot.maxReach() * 1.05 + 1e-3;
+  p.centreline_step = s.thresholds.arc_step_fk;
+  p.robot_hash = robot.hash();
+  p.anatomy_hash = s.anatomy->hash();
+  p.scene_hash = s.hash;
+  p.robot_name = robot.name();
+  p.scene_name = s.name;
+  const scene::Scene copy = s;
+  p.make_evaluator = [copy]() { return std::make_unique<SceneEvaluator>(copy); };
+  return p;
+}
+
+}  // namespace ctr::roadmap

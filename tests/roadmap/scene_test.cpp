@@ -1,0 +1,94 @@
+// The real sampler on the default scene: accepted vertices really pass (7) when re-checked
+// with the kinematics and anatomy code directly (exact d_col, the reference stability sweep),
+// edges meet (8) on real centre lines, and the file round-trips with the scene's identity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ctr/anatomy/anatomy.h"
+#include "ctr/kinematics/stability.h"
+#include "ctr/kinematics/tip_to_base.h"
+#include "ctr/roadmap/build.h"
+#include "ctr/roadmap/scene_evaluator.h"
+#include "ctr/scene/scene.h"
+#include "test_util.h"
+
+namespace ctr::roadmap {
+namespace {
+
+TEST(SceneRoadmap, AcceptedVerticesPassTheFullTestAndEdgesMeetTheCriteria) {
+  const scene::Scene s = scene::defaultScene();
+  const SamplingProblem p = sceneProblem(s);
+  BuildRequest q;
+  q.out_path = test::tempDir("scene") + "/s.rmap";
+  q.stages = makeSchedule({0.7, 0.9}, 600, sceneThresholds(s));
+  q.random.seeded = true;
+  q.random.seed = test::testSeed();
+  q.random.block_size = 512;
+  q.threads = 2;
+  const BuildReport rep = buildRoadmap(p, q);
+  ASSERT_TRUE(rep.complete);
+  for (const auto& st : rep.stats) {
+    std::printf("gamma %.2f: acceptance %.3f%% (%llu of %llu)\n", st.gamma, 100 * st.acceptance(),
+                static_cast<unsigned long long>(st.accepted),
+                static_cast<unsigned long long>(st.evaluated));
+  }
+  auto r = Roadmap::open(q.out_path, {s.robot->hash(), s.anatomy->hash(), s.hash});
+  ASSERT_EQ(r->numVertices(), 600u);
+
+  const auto& robot = *s.robot;
+  kinematics::KinematicsData kin(robot, s.thresholds.arc_step_fk);
+  kinematics::StabilityData sta(robot, s.thresholds.arc_step_sta);
+  kinematics::StabilityOptions so;
+  so.arc_step = s.thresholds.arc_step_sta;
+  so.angle_step = s.thresholds.angle_step_sta;
+  int stable_ref = 0, checked = 0;
+  for (std::size_t i = 0; i < r->numVertices(); i += 5) {
+    const Eigen::VectorXd phi = r->phi(i), tip = r->alphaTip(i);
+    const Eigen::VectorXd s_end = robot.tubeEndsFromPhi(phi);
+    kinematics::PassOptions po;
+    po.arc_step = s.thresholds.arc_step_fk;
+    kinematics::solveTipToBase(robot, s_end, tip, po, kin);
+    EXPECT_LT((kin.p_BTip - r->tip(i)).norm(), 1e-12);
+    EXPECT_LT((kin.alpha_base - r->alphaBase(i)).norm(), 1e-12);
+    EXPECT_GT(kin.S, 0);
+    anatomy::CollisionOptions co;
+    co.arc_step = s.thresholds.arc_step_fk;  // exact minimum: no early exit
+    const double d_col = anatomy::collisionDistance(*s.anatomy, s.X_WB, kin, co);
+    EXPECT_GE(d_col, s.thresholds.d_col) << "vertex " << i;
+    EXPECT_NEAR(d_col, r->dCol(i), 1e-6);
+    const auto ref = kinematics::stabilityReference(robot, s_end, tip, so, sta);
+    // stabilityFast agrees with the reference within 0.1 deg (SPEC 1.4).
+    EXPECT_GE(ref.d_sta, s.thresholds.d_sta - 0.1 * kPi / 180) << "vertex " << i;
+    stable_ref += ref.d_sta >= s.thresholds.d_sta;
+    ++checked;
+  }
+  EXPECT_GE(stable_ref, checked * 99 / 100);
+
+  // Edges on real centre lines.
+  VertexSet v;
+  v.dims = r->dims();
+  for (std::size_t i = 0; i < r->numVertices(); ++i) {
+    VertexRecord rec;
+    for (int k = 0; k < v.dims.num_sections; ++k) rec.phi[k] = r->phi(i)[k];
+    for (int k = 0; k < v.dims.num_tubes; ++k) {
+      rec.alpha_tip[k] = r->alphaTip(i)[k];
+      rec.alpha_base[k] = r->alphaBase(i)[k];
+    }
+    for (int k = 0; k < 3; ++k) rec.tip[k] = r->tip(i)[k];
+    v.append(rec);
+  }
+  const Centrelines c = computeCentrelines(p, v, 2);
+  for (std::size_t i = 0; i < r->numVertices(); ++i) {
+    const auto nb = r->neighbours(i);
+    EXPECT_LE(nb.size, 8u * r->edgeParams().k_e);
+    for (std::size_t q2 = 0; q2 < nb.size; ++q2) {
+      const EdgeCheck e = checkEdge(v, c, i, nb.ids[q2], r->edgeParams());
+      EXPECT_TRUE(e.ok);
+      EXPECT_NEAR(nb.weights[q2], e.weight, 1e-6 * e.weight);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ctr::roadmap
