@@ -8,4 +8,7 @@ if(TARGET ctrguide)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
                    ${CMAKE_CURRENT_BINARY_DIR}/demo_out)
   set_tests_properties(app_fk_cli app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  # The asan preset builds only target tests_sanitize (ctr_label_test_targets): make it build
+  # the executable these tests run.
+  set_property(GLOBAL APPEND PROPERTY CTR_TESTS_sanitize ctrguide)
 endif()
