@@ -40,6 +40,7 @@ namespace {
 using namespace ctr;
 using ik::kPi;
 
+#ifndef CTR_IK_HAS_SCENE
 std::shared_ptr<const kinematics::RobotModel> table2Robot() {
   using kinematics::SectionKind;
   using kinematics::SectionParams;
@@ -68,6 +69,7 @@ std::shared_ptr<const kinematics::RobotModel> table2Robot() {
   sections[2] = {SectionKind::kVariableCurvature, 2, 2, 66.47e-3};
   return std::make_shared<const kinematics::RobotModel>(tubes, sections, "paper-table2");
 }
+#endif
 
 struct BenchProblem {
   std::shared_ptr<const ik::IkProblem> problem;
@@ -153,26 +155,6 @@ void BM_CostEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_CostEvaluation)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
-// One J_damp step while tracking a set-point that moves 5 um per step (5 mm/s at 1 kHz),
-// Jacobian refreshes amortised (they are part of the average, as in the paper's figure).
-void BM_JdampStep(benchmark::State& state) {
-  const ik::IkProblem& prob = benchProblem();
-  ik::CostData d(prob);
-  std::mt19937 rng(5);
-  Eigen::VectorXd q = safeStart(prob, rng, d);
-  const Eigen::Vector3d p0 = ik::evaluate(prob, Eigen::Vector3d::Zero(), q, d).p_WTip;
-  ik::OptimizerConfig c = ik::defaultConfigs().front();
-  ik::JdampData jd(prob);
-  long k = 0;
-  for (auto _ : state) {
-    const double s = std::sin(1e-3 * static_cast<double>(k++));
-    const Eigen::Vector3d p = p0 + Eigen::Vector3d(5e-3 * s, 5e-3 * s, 0);
-    benchmark::DoNotOptimize(ik::jdampStep(prob, c, p, q, jd));
-  }
-  state.counters["passes/step"] = static_cast<double>(jd.passes) / static_cast<double>(k);
-}
-BENCHMARK(BM_JdampStep)->Unit(benchmark::kMicrosecond);
-
 // ---------------------------------------------------------------- trajectory mode
 struct Args {
   double duration_s = 60;
@@ -217,6 +199,40 @@ void buildPath(const ik::IkProblem& prob, const Eigen::VectorXd& q0, double leng
     tips.push_back(e.p_WTip);
   }
 }
+
+// One J_damp step while tracking a set-point that moves 5 um per step (5 mm/s at 1 kHz) back
+// and forth along a reachable path (tips of a chain of safe configurations), Jacobian refreshes
+// amortised (they are part of the average, as in the paper's figure).
+void BM_JdampStep(benchmark::State& state) {
+  const ik::IkProblem& prob = benchProblem();
+  ik::CostData d(prob);
+  std::mt19937 rng(5);
+  const Eigen::VectorXd q0 = safeStart(prob, rng, d);
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<Eigen::Vector3d> tips;
+  buildPath(prob, q0, 0.02, rng, qs, tips);
+  std::vector<Eigen::Vector3d> sp;  // resampled at 5 um
+  for (std::size_t i = 1; i < tips.size(); ++i) {
+    const double len = (tips[i] - tips[i - 1]).norm();
+    const int m = std::max(1, static_cast<int>(len / 5e-6));
+    for (int j = 0; j < m; ++j) sp.push_back(tips[i - 1] + (tips[i] - tips[i - 1]) * (double(j) / m));
+  }
+  Eigen::VectorXd q = q0;
+  ik::OptimizerConfig c = ik::defaultConfigs().front();
+  ik::JdampData jd(prob);
+  long k = 0;
+  double err = 0;
+  const long n = static_cast<long>(sp.size());
+  for (auto _ : state) {
+    const long j = k % (2 * n);
+    const Eigen::Vector3d& p = sp[static_cast<std::size_t>(j < n ? j : 2 * n - 1 - j)];
+    err += ik::jdampStep(prob, c, p, q, jd);
+    ++k;
+  }
+  state.counters["passes/step"] = static_cast<double>(jd.passes) / static_cast<double>(k);
+  state.counters["mean_err_um"] = err / static_cast<double>(k) * 1e6;
+}
+BENCHMARK(BM_JdampStep)->Unit(benchmark::kMicrosecond);
 
 double interQuartileMean(std::vector<double> v) {
   if (v.empty()) return 0;

@@ -73,11 +73,27 @@ double jdampStep(const IkProblem& problem, const OptimizerConfig& config,
   const double lambda2 = config.jdamp_lambda_mm * config.jdamp_lambda_mm;
   // Freeze a phi at its bound whose step points outwards (columns are restored afterwards).
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsForJdamp> Jw = data.J;
+  // Secondary task in the (damped) null space: keep phi away from its limits and the tip angles
+  // of neighbouring curved tubes together (the stable branch), without moving the tip.
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJointsForJdamp, 1> g(ns + nt);
+  g.setZero();
+  for (int k = 0; k < ns; ++k) {
+    const double range = model.section(k).phi_max / kPhiScale;
+    const double mid = 0.5 * range, x = q[k] / kPhiScale;
+    g[k] = -config.jdamp_limit_gain * (x - mid) / (0.5 * range);
+  }
+  for (int i : model.curvedPairs()) {
+    const double rel = kin::wrapPi(q[ns + i] - q[ns + i + 1]);
+    g[ns + i] -= config.jdamp_align_gain * rel;
+    g[ns + i + 1] += config.jdamp_align_gain * rel;
+  }
   for (int pass = 0; pass < 2; ++pass) {
     Eigen::Matrix3d A = Jw * Jw.transpose();
     A.diagonal().array() += lambda2;
-    const Eigen::Vector3d w = A.ldlt().solve(e_mm);
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+    const Eigen::Vector3d w = ldlt.solve(e_mm - Jw * g);
     data.dz.noalias() = Jw.transpose() * w;
+    data.dz += g;
     bool frozen = false;
     for (int k = 0; k < ns; ++k) {
       const double pmax = model.section(k).phi_max;
@@ -87,6 +103,7 @@ double jdampStep(const IkProblem& problem, const OptimizerConfig& config,
           frozen = true;
         }
         data.dz[k] = 0;
+        g[k] = 0;
       }
     }
     if (!frozen) break;

@@ -126,6 +126,11 @@ std::vector<OptimizerConfig> defaultConfigs() {
     c.jdamp_lambda_mm = 1.0;
     c.jdamp_max_step = 0.15;
   });
+  add(Algorithm::kJdamp, "l2-nullspace", [](OptimizerConfig& c) {
+    c.jdamp_lambda_mm = 2.0;
+    c.jdamp_limit_gain = 0.02;
+    c.jdamp_align_gain = 0.02;
+  });
   add(Algorithm::kNewuoa, "0.01", [](OptimizerConfig& c) { c.initial_step = 0.01; });
   add(Algorithm::kPraxis, "0.2", [](OptimizerConfig& c) { c.initial_step = 0.2; });
   add(Algorithm::kMlsl, "box20mm", [](OptimizerConfig& c) {

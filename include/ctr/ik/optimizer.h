@@ -50,6 +50,11 @@ struct OptimizerConfig {
   double jdamp_arc_step = 1e-3;          ///< J_damp model's arc step [m]
   double jdamp_jacobian_arc_step = 2e-3; ///< arc step of its finite-difference Jacobian [m]
   int jdamp_refresh = 10;                ///< steps between Jacobian refreshes (Broyden between)
+  /// Secondary task in the damped null space (0: off): pull of phi towards mid-range and of
+  /// curved neighbours' tip angles together, per step. Damping leaks it into the tip error
+  /// (micrometres), so only one default J_damp configuration uses it.
+  double jdamp_limit_gain = 0.0;
+  double jdamp_align_gain = 0.0;
 };
 
 /// The default pool: several parameterisations of each of the seven algorithms.
