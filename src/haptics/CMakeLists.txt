@@ -17,3 +17,15 @@ ctr_add_module(haptics
   PUBLIC_DEPS ${CTR_HAPTICS_PUBLIC_DEPS}
   PRIVATE_DEPS Boost::headers yaml-cpp util)
 target_compile_definitions(ctr_haptics PRIVATE CTR_HAPTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(CTR_SANITIZER STREQUAL "thread")
+  # Boost.Asio's headers use std::atomic_thread_fence, which GCC flags under TSan (-Wtsan).
+  set_source_files_properties(serial_device.cpp PROPERTIES COMPILE_OPTIONS -Wno-tsan)
+endif()
+# The app links every module that exists; tell cmd_haptics.cpp whether the anatomy and scene
+# modules are there (they are configured before haptics).
+if(TARGET ctr_anatomy AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anatomy_surface.cpp)
+  target_compile_definitions(ctr_haptics INTERFACE CTR_HAPTICS_HAS_ANATOMY=1)
+endif()
+if(TARGET ctr_scene)
+  target_compile_definitions(ctr_haptics INTERFACE CTR_HAPTICS_HAS_SCENE=1)
+endif()

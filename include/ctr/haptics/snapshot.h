@@ -30,10 +30,11 @@ class Seqlock {
   void write(const T& v) {
     const std::uint32_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
     std::uint64_t tmp[kWords] = {};
     std::memcpy(tmp, &v, sizeof(T));
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(tmp[i], std::memory_order_relaxed);
+    // Release stores (free on x86): a reader that sees any new word also sees the odd sequence.
+    // No standalone fences, which ThreadSanitizer cannot follow.
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(tmp[i], std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);
   }
 
@@ -42,8 +43,7 @@ class Seqlock {
     const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
     if (s1 & 1u) return false;
     std::uint64_t tmp[kWords];
-    for (std::size_t i = 0; i < kWords; ++i) tmp[i] = words_[i].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    for (std::size_t i = 0; i < kWords; ++i) tmp[i] = words_[i].load(std::memory_order_acquire);
     if (seq_.load(std::memory_order_relaxed) != s1) return false;
     std::memcpy(&out, tmp, sizeof(T));
     return true;
