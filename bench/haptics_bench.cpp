@@ -32,9 +32,11 @@ using Eigen::Vector3d;
 
 namespace {
 
+#if defined(CTR_HAPTICS_HAS_ANATOMY)
 const char* kSplEnlarged =
     "/../shared/assets/anatomy/spl-brain-atlas/derived/"
     "spl_lateral_ventricles_LR_enlarged5mm_synthetic.stl";
+#endif
 
 struct Workload {
   std::shared_ptr<const NearestSurface> surface;
