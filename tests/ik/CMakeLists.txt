@@ -3,3 +3,4 @@
 ctr_add_test(ik_cost_test SOURCES cost_test.cpp DEPS ctr_ik LABELS sanitize)
 ctr_add_test(ik_optimizer_test SOURCES optimizer_test.cpp DEPS ctr_ik LABELS sanitize)
 ctr_add_test(ik_pool_test SOURCES pool_test.cpp DEPS ctr_ik LABELS "sanitize;threads")
+ctr_add_test(ik_scene_test SOURCES scene_test.cpp DEPS ctr_ik LABELS sanitize)
