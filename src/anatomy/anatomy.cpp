@@ -189,6 +189,9 @@ struct MeshData {
   std::vector<std::uint8_t> label;             // inside label at grid nodes
 };
 
+constexpr std::uint8_t kFree = 1;       // node in free space
+constexpr std::uint8_t kTruncated = 2;  // node distance is only a lower bound
+
 struct Anatomy::Impl {
   AnatomyOptions options;
   std::vector<MeshData> meshes;
@@ -213,6 +216,25 @@ struct Anatomy::Impl {
     *index = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
     *dn = std::sqrt((u.x() - fx) * (u.x() - fx) + (u.y() - fy) * (u.y() - fy) +
                     (u.z() - fz) * (u.z() - fz)) * h;
+    return true;
+  }
+  // Bounds on the nearest-Gamma distance at p from its nearest grid node g (1-Lipschitz):
+  // lo <= d(p) <= hi; certain: p lies in g's surface-free ball (radius D - eps_Lat/sqrt(3)),
+  // so p has g's labels. false when p lies outside the grid. (Bounds from all 8 nodes around
+  // p are tighter but cost more than they save: measured in bench/anatomy_bench.cpp.)
+  struct Bounds {
+    double lo = 0, hi = kInf;
+    bool certain = false, free = false;
+  };
+  bool cellBounds(const Eigen::Vector3d& p, Bounds* b) const {
+    std::size_t k = 0;
+    double dn = 0;
+    if (!node(p, &k, &dn)) return false;
+    const double D = dist[k];
+    b->lo = D - dn;
+    b->hi = (free_label[k] & kTruncated) == 0 ? D + dn : kInf;
+    b->certain = D - cover > dn;
+    b->free = (free_label[k] & kFree) != 0;
     return true;
   }
   Eigen::Vector3d nodePoint(int ix, int iy, int iz) const {
@@ -498,7 +520,7 @@ void Anatomy::Impl::buildGrid() {
         for (int ix = 0; ix < nx; ++ix) {
           const std::size_t k = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
           const Eigen::Vector3d p = nodePoint(ix, iy, iz);
-          const bool exact = free_label[k] != 0;
+          const bool exact = (free_label[k] & kFree) != 0;
           double bound = prev + h * (1 + 1e-9) + 1e-12;
           if (!exact) bound = std::min(bound, far);
           double d = kInf;
@@ -507,7 +529,14 @@ void Anatomy::Impl::buildGrid() {
             m.tree->findNeighbors(rs, p.data(), nanoflann::SearchParams(32, 0, false));
             if (rs.found) d = std::min(d, std::sqrt(rs.worst_sq));
           }
-          if (!(d < kInf)) d = exact || bound < far ? nearestAll(p) : far;
+          if (!(d < kInf)) {
+            if (exact || bound < far) {
+              d = nearestAll(p);
+            } else {
+              d = far;
+              free_label[k] |= kTruncated;
+            }
+          }
           prev = d;
           dist[k] = floorToFloat(d);
         }
@@ -648,8 +677,10 @@ double collisionMargin(MarginRule rule, double arc_step, double lattice_step) {
 
 // d_col (1). Two passes, no allocation:
 //  1. Grid bounds only: an upper bound U on d_col (early exit if U < threshold).
-//  2. Exact nearest-Gamma distance only for points whose grid lower bound is below
-//     min(U, best so far); their side from the grid where provably right, else exact.
+//  2. Exact values, the point that gave U first; then a point provably in free space is
+//     searched only within min(D + dn, min(U, best) + margin + r) (nothing found: it cannot
+//     lower the minimum), other points in full, their side from the grid where provably
+//     right, else exact.
 // The result equals (1) exactly (min over points of +-d_NN - margin - r), or on early exit
 // some value below the threshold.
 double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d* p_B,
@@ -660,39 +691,63 @@ double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Ve
   const Eigen::Matrix3d R = X_WB.linear();
   const Eigen::Vector3d t = X_WB.translation();
   double upper = kInf;
+  int arg_upper = -1;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = R * p_B[i] + t;
     const double mr = margin + radius[i];
-    std::size_t k = 0;
-    double dn;
+    Impl::Bounds b;
     double up;
-    if (im.node(p, &k, &dn)) {
-      const double D = im.dist[k];
-      if (D - im.cover > dn && im.free_label[k] == 0) up = -(D - dn) - mr;
-      else up = D + dn - mr;
+    if (im.cellBounds(p, &b)) {
+      up = (b.certain && !b.free) ? -b.lo - mr : b.hi - mr;
     } else {
       up = im.has_cavity ? -mr : kInf;
     }
     if (up < upper) {
       upper = up;
+      arg_upper = i;
       if (upper < thr) return upper;
     }
   }
-  double best = kInf;
-  for (int i = 0; i < n; ++i) {
+  // Exact value of point i, or +inf when it provably cannot go below `cut`.
+  auto exact = [&](int i, double cut) -> double {
     const Eigen::Vector3d p = R * p_B[i] + t;
     const double mr = margin + radius[i];
-    std::size_t k = 0;
-    double dn = 0;
-    const bool in_grid = im.node(p, &k, &dn);
-    const double D = in_grid ? static_cast<double>(im.dist[k]) : 0.0;
-    const bool certain = in_grid && D - im.cover > dn;
-    if (certain && im.free_label[k] != 0 && D - dn - mr >= std::min(upper, best)) continue;
-    const double d = im.nearestAll(p);
-    bool free;
-    if (certain || (in_grid && d - im.cover > dn)) free = im.free_label[k] != 0;
-    else free = im.freeExact(p);
-    const double value = (free ? d : -d) - mr;
+    Impl::Bounds b;
+    const bool in_grid = im.cellBounds(p, &b);
+    double bound = in_grid ? b.hi : kInf;
+    if (in_grid && b.certain && b.free) {
+      // free for sure: value = d - mr, below cut only if d < cut + mr
+      if (b.lo - mr >= cut) return kInf;
+      bound = std::min(bound, cut + mr);
+    }
+    double d = kInf;
+    if (bound < kInf) {
+      // slack above the float rounding of the grid distances (relative 2^-24)
+      const double r = bound * (1 + 2e-7) + 1e-12;
+      for (const MeshData& m : im.meshes) {
+        BoundedNearest rs(std::min(d, r));
+        m.tree->findNeighbors(rs, p.data(), nanoflann::SearchParams(32, 0, false));
+        if (rs.found) d = std::min(d, std::sqrt(rs.worst_sq));
+      }
+      if (!(d < kInf)) {
+        if (in_grid && b.certain && b.free) return kInf;  // nothing within cut + mr
+        d = im.nearestAll(p);                              // (rounding at hi)
+      }
+    } else {
+      d = im.nearestAll(p);
+    }
+    const bool free = in_grid && b.certain ? b.free : im.freeExact(p);
+    return (free ? d : -d) - mr;
+  };
+  // The point that gave the upper bound first: it makes the cut tight from the start.
+  double best = kInf;
+  if (arg_upper >= 0) {
+    best = exact(arg_upper, kInf);
+    if (best < thr) return best;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (i == arg_upper) continue;
+    const double value = exact(i, std::min(upper, best));
     if (value < best) {
       best = value;
       if (best < thr) return best;
