@@ -2,11 +2,10 @@
 # procedural ventricle generator (OpenVDB volume to mesh). Heavy headers stay in their .cpp.
 find_package(assimp REQUIRED)
 find_package(nanoflann REQUIRED)
-find_package(TBB REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 
 ctr_add_module(anatomy
   SOURCES mesh_io.cpp mesh_ops.cpp anatomy.cpp collision.cpp generator.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS assimp::assimp nanoflann::nanoflann TBB::tbb OpenVDB::openvdb)
+  PRIVATE_DEPS assimp::assimp nanoflann::nanoflann OpenVDB::openvdb Threads::Threads)

@@ -10,15 +10,15 @@
 
 #include <nanoflann.hpp>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <atomic>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 #include "ctr/anatomy/anatomy.h"
@@ -513,8 +513,11 @@ void Anatomy::Impl::buildGrid() {
   // stops at kFar: a node with no Gamma point within kFar stores kFar. kFar exceeds the
   // largest |p - node| + eps_Lat/sqrt(3), so every node whose bound is truncated is "certain".
   const double far = std::max(3e-3, 2.0 * (0.5 * std::sqrt(3.0) * h + cover));
-  tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
-    for (int iz = r.begin(); iz < r.end(); ++iz) {
+  // Plain std::threads over z slices (visible to ThreadSanitizer, unlike an uninstrumented
+  // TBB).
+  std::atomic<int> next_slice{0};
+  auto work = [&] {
+    for (int iz = next_slice++; iz < nz; iz = next_slice++) {
       for (int iy = 0; iy < ny; ++iy) {
         double prev = kInf;
         for (int ix = 0; ix < nx; ++ix) {
@@ -542,7 +545,12 @@ void Anatomy::Impl::buildGrid() {
         }
       }
     }
-  });
+  };
+  const int workers = static_cast<int>(std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
 }
 
 Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)

@@ -134,7 +134,12 @@ fcl::CollisionObjectd* CollisionTest::obj_ = nullptr;
 TEST_F(CollisionTest, NeverMoreOptimisticThanExactClearance) {
   const std::uint32_t seed = test::testSeed(424242);
   const char* env = std::getenv("CTR_DCOL_SHAPES");
-  const int shapes = env != nullptr ? std::atoi(env) : 2000;
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  const int default_shapes = 300;  // sanitizer builds: the same checks, fewer shapes
+#else
+  const int default_shapes = 2000;
+#endif
+  const int shapes = env != nullptr ? std::atoi(env) : default_shapes;
   std::printf("seed %u (CTR_TEST_SEED overrides), %d shapes (CTR_DCOL_SHAPES)\n", seed, shapes);
   std::mt19937 rng(seed);
   const Reference ref{obj_, &anatomy_->mesh(0)};
