@@ -144,6 +144,15 @@ void BM_ClosestPointOnPath1000(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosestPointOnPath1000)->Unit(benchmark::kMicrosecond);
 
+void BM_PathIndex1000(benchmark::State& state) {
+  const Workload& w = workload();
+  PathIndex index;
+  index.update(*w.path);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(index.closest(w.hand[i++ % w.hand.size()]));
+}
+BENCHMARK(BM_PathIndex1000)->Unit(benchmark::kMicrosecond);
+
 void BM_NearestAnatomy(benchmark::State& state) {
   const Workload& w = workload();
   std::size_t i = 0;

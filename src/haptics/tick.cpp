@@ -53,7 +53,8 @@ void HapticTick::step(const TickInput& in, TickOutput& out) {
   const bool in_collision = in.ik && in.ik->seq != 0 && in.ik->d_col < 0.0;
   bool gvf_on = false;
   if (in.path && in.path->n >= 2) {
-    const PathHit hit = closestPointOnPath(*in.path, out.p_W);
+    path_index_.update(*in.path);  // O(n) only when a new path was published
+    const PathHit hit = path_index_.closest(out.p_W);
     out.d_path = hit.distance;
     gvf_on = !clutch && !in_collision && (follow || in.path->approaching);
     if (gvf_on) {

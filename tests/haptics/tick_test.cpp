@@ -80,6 +80,24 @@ TEST(Constraints, ClosestPointMatchesDenseSampling) {
   }
 }
 
+TEST(Constraints, PathIndexAgreesWithTheReference) {
+  auto path = wigglyPath(1001, 8);
+  PathIndex index;
+  EXPECT_TRUE(index.update(*path));
+  EXPECT_FALSE(index.update(*path));
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 5e-3);
+  for (int it = 0; it < 200; ++it) {
+    const Vector3d p(n(rng), n(rng), n(rng) + 5e-3);
+    const PathHit a = closestPointOnPath(*path, p), b = index.closest(p);
+    ASSERT_NEAR(a.distance, b.distance, 1e-12);
+    ASSERT_NEAR((a.point_W - b.point_W).norm(), 0.0, 1e-12);
+  }
+  path->id = 3;  // a new path is picked up
+  path->p_W[0] = {1, 1, 1};
+  EXPECT_TRUE(index.update(*path));
+}
+
 TEST(Constraints, SphereCavity) {
   SphereCavity s(Vector3d(1, 0, 0), 0.01);
   auto h = s.nearest(Vector3d(1.004, 0, 0));

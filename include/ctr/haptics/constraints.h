@@ -27,6 +27,28 @@ struct PathHit {
 /// Exhaustive closest point over the n - 1 segments of path (SPEC 5). O(n), no allocation.
 PathHit closestPointOnPath(const GuidancePath& path, const Eigen::Vector3d& p_W);
 
+/// The same query over a structure-of-arrays copy of a path with precomputed segment vectors and
+/// inverse squared lengths: the per-tick loop is branch-light and vectorises (rebuild once per
+/// published path, O(n), on the loop thread). Fixed capacity, allocated once at construction.
+class PathIndex {
+ public:
+  PathIndex();
+  ~PathIndex();
+  PathIndex(PathIndex&&) noexcept;
+  PathIndex& operator=(PathIndex&&) noexcept;
+  /// Copies path (if its id, n or time changed since the last call); returns true if rebuilt.
+  bool update(const GuidancePath& path);
+  PathHit closest(const Eigen::Vector3d& p_W) const;
+  int size() const { return n_; }
+
+ private:
+  struct Soa;
+  std::unique_ptr<Soa> s_;
+  int n_ = 0;
+  std::uint64_t id_ = 0;
+  double t_s_ = -1;
+};
+
 /// Nearest point of a forbidden region's boundary.
 struct SurfaceHit {
   bool valid = false;

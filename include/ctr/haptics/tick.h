@@ -83,6 +83,7 @@ class HapticTick {
   TickConfig cfg_;
   std::shared_ptr<const NearestSurface> anatomy_;
   ElastoPlasticFriction gvf_, frvf_;
+  PathIndex path_index_;
   Eigen::Vector3d offset_W_;
   Eigen::Vector3d p_D_prev_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_W_hold_ = Eigen::Vector3d::Zero();
