@@ -76,6 +76,9 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
   build->add_option("--k-e", o->k_e, "Edges kept per octant")->capture_default_str();
   build->add_option("--eps-cl-mm", o->eps_cl_mm, "h_cl threshold of (8) [mm]")
       ->capture_default_str();
+  build->add_option("--max-candidates", o->max_candidates,
+                    "Nearest tips examined per vertex by the local planner (0: all within eps_max)")
+      ->capture_default_str();
   build->add_option("--block-size", o->block_size, "Samples per work block")
       ->capture_default_str();
   build->add_flag("--force", o->force, "Rebuild even if --out already holds this roadmap");

@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <ctime>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,6 +25,13 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// CPU time of the calling thread [s] (true core-seconds even on a loaded machine).
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 }  // namespace
 
 BlockResult evaluateBlock(const SamplingProblem& problem, SampleEvaluator& evaluator,
@@ -35,7 +44,7 @@ BlockResult evaluateBlock(const SamplingProblem& problem, SampleEvaluator& evalu
   std::mt19937 engine = blockEngine(random, stage, block);
   VertexRecord v;
   v.stage = static_cast<std::uint8_t>(stage);
-  const auto t0 = Clock::now();
+  const double c0 = threadCpuSeconds();
   for (std::uint32_t i = 0; i < random.block_size; ++i) {
     drawSample(engine, problem, spec.gamma, v.phi.data(), v.alpha_tip.data());
     if (evaluator.evaluate(v.phi.data(), v.alpha_tip.data(), spec.thresholds, v)) {
@@ -43,7 +52,7 @@ BlockResult evaluateBlock(const SamplingProblem& problem, SampleEvaluator& evalu
       r.vertices.push_back(v);
     }
   }
-  r.cpu_s = since(t0);
+  r.cpu_s = threadCpuSeconds() - c0;
   return r;
 }
 

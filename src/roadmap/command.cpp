@@ -48,6 +48,7 @@ BuildRequest makeBuildRequest(const BuildCliOptions& o, const AcceptThresholds& 
   q.random.block_size = o.block_size;
   q.edges.k_e = o.k_e;
   q.edges.eps_cl = o.eps_cl_mm * 1e-3;
+  q.edges.max_candidates = o.max_candidates;
   q.threads = o.threads;
   q.force = o.force;
   if (!o.quiet) {

@@ -88,6 +88,9 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
      << ", vertex digest " << std::hex << digest << std::dec << "\n";
   os << "  vertices " << n << ", edges " << r.numEdges() << " (undirected; "
      << b.planner.selected << " directed octant selections)\n";
+  os << "  local planner: " << b.planner.candidates << " candidates (nearest "
+     << r.edgeParams().max_candidates << " within eps_max), " << b.planner.passed
+     << " met (8) unpruned\n";
   os << "  gamma_phi  vertices    evaluated  acceptance   time[s]   cpu[s]\n";
   for (std::size_t s = 0; s < r.stages().size(); ++s) {
     const auto& st = r.stages()[s];

@@ -44,10 +44,9 @@ void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_
   for (auto& th : pool) th.join();
 }
 
-double wrapPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a <= 0) a += 2.0 * kPi;
-  return a - kPi;
+/// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used).
+inline double wrapPi(double a) {
+  return a - 2.0 * kPi * std::rint(a * (0.5 / kPi));
 }
 
 }  // namespace
@@ -257,6 +256,26 @@ void TipIndex::radius(const double* p, double r, std::vector<std::uint32_t>& out
   impl_->tree.findNeighbors(col, p, nanoflann::SearchParams(32, 0, false));
 }
 
+void TipIndex::nearest(const double* p, double r, int k, std::vector<std::uint32_t>& out) const {
+  if (k <= 0) {
+    radius(p, r, out);
+    return;
+  }
+  thread_local std::vector<std::uint32_t> idx;
+  thread_local std::vector<double> dist;
+  idx.resize(static_cast<std::size_t>(k));
+  dist.resize(static_cast<std::size_t>(k));
+  nanoflann::KNNResultSet<double, std::uint32_t> rs(static_cast<std::uint32_t>(k));
+  rs.init(idx.data(), dist.data());
+  impl_->tree.findNeighbors(rs, p, nanoflann::SearchParams());
+  const std::size_t found = rs.size();
+  out.clear();
+  const double r2 = r * r * (1 + 1e-12);
+  for (std::size_t i = 0; i < found; ++i) {
+    if (dist[i] < r2) out.push_back(idx[i]);
+  }
+}
+
 Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIndex& index,
                            const EdgeParams& prm, std::size_t first, std::size_t last,
                            int threads, PlannerStats* stats) {
@@ -272,7 +291,9 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIn
     std::vector<std::uint32_t> near;
     std::uint64_t n_cand = 0, n_pass = 0, n_sel = 0;
     for (std::size_t j = b; j < e; ++j) {
-      index.radius(&v.tip[3 * j], prm.eps_max, near);
+      // One more than the cap: the vertex itself is among its nearest.
+      index.nearest(&v.tip[3 * j], prm.eps_max, prm.max_candidates > 0 ? prm.max_candidates + 1 : 0,
+                    near);
       std::uint32_t* ids = &sel.ids[(j - first) * slots];
       float* ws = &sel.weights[(j - first) * slots];
       double wd[8 * 16];  // exact weights for ordering (k_E <= 16)

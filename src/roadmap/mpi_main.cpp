@@ -384,6 +384,7 @@ int main(int argc, char** argv) {
   app.add_option("--d-sta-deg", o.d_sta_deg, "d_sta threshold [deg]");
   app.add_option("--k-e", o.k_e, "Edges kept per octant");
   app.add_option("--eps-cl-mm", o.eps_cl_mm, "h_cl threshold [mm]");
+  app.add_option("--max-candidates", o.max_candidates, "Nearest tips per vertex (0: all)");
   app.add_option("--block-size", o.block_size, "Samples per work block (one batch)");
   app.add_option("--control", control,
                  "File polled by the coordinator: gamma=, d_col_mm=, d_sta_deg= lines change "

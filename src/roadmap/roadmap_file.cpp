@@ -72,6 +72,7 @@ struct MetaBlock {
   double sampling_s, centreline_s, edges_s, total_s;
   std::uint64_t candidates, passed, selected, edges;
   double select_s, csr_s;
+  std::uint64_t max_candidates;
 };
 
 struct StageBlock {
@@ -120,7 +121,7 @@ std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages
     os << " stage " << s.gamma << ' ' << s.target << ' ' << s.thresholds.d_col << ' '
        << s.thresholds.d_sta;
   }
-  os << " edges " << e.eps_min << ' ' << e.eps_max << ' ' << e.delta_phi << ' ' << e.delta_alpha
+  os << " edges " << e.max_candidates << ' ' << e.eps_min << ' ' << e.eps_max << ' ' << e.delta_phi << ' ' << e.delta_alpha
      << ' ' << e.eps_cl << ' ' << e.w_phi << ' ' << e.w_alpha << ' ' << e.w_cl << ' ' << e.k_e
      << " step " << step;
   const std::string s = os.str();
@@ -166,6 +167,7 @@ void writeRoadmap(const std::string& path, const RoadmapContents& c) {
   meta.edges = g.numEdges();
   meta.select_s = c.info.planner.select_s;
   meta.csr_s = c.info.planner.csr_s;
+  meta.max_candidates = static_cast<std::uint64_t>(std::max(0, e.max_candidates));
   std::vector<StageBlock> stages;
   for (const auto& s : c.stages) {
     stages.push_back({s.gamma, s.thresholds.d_col, s.thresholds.d_sta, s.target, s.accepted,
@@ -366,7 +368,8 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
     scene_name_ = z == std::string::npos ? "" : names.substr(z + 1);
   }
   edge_params_ = {meta.eps_min, meta.eps_max, meta.delta_phi, meta.delta_alpha, meta.eps_cl,
-                  meta.w_phi,   meta.w_alpha, meta.w_cl,      static_cast<int>(meta.k_e)};
+                  meta.w_phi,   meta.w_alpha, meta.w_cl,      static_cast<int>(meta.k_e),
+                  static_cast<int>(meta.max_candidates)};
   info_.sampling_s = meta.sampling_s;
   info_.centreline_s = meta.centreline_s;
   info_.edges_s = meta.edges_s;

@@ -31,6 +31,7 @@ struct Fixture {
     params.eps_max = 8e-3;
     params.delta_phi = 10e-3;
     params.delta_alpha = 60 * kPi / 180;
+    params.max_candidates = 0;  // exact: every tip within eps_max
   }
 };
 
@@ -128,6 +129,28 @@ TEST(Planner, SelectionIsTheKCheapestPerOctantByBruteForce) {
         EXPECT_EQ(sel.ids[j * 8 * ke + o * ke + q], want) << "vertex " << j << " octant " << o;
       }
     }
+  }
+}
+
+TEST(Planner, CandidateCapKeepsTheNearestWithinRadius) {
+  Fixture f(test::testSeed() + 2, 2000);
+  TipIndex index(f.v);
+  std::vector<std::uint32_t> all, capped;
+  for (std::size_t j = 0; j < f.v.size(); j += 11) {
+    index.radius(&f.v.tip[3 * j], 4e-3, all);
+    index.nearest(&f.v.tip[3 * j], 4e-3, 16, capped);
+    EXPECT_EQ(capped.size(), std::min<std::size_t>(all.size(), 16));
+    double worst = 0;
+    for (auto k : capped) {
+      const Eigen::Map<const Eigen::Vector3d> pj(&f.v.tip[3 * j]), pk(&f.v.tip[3 * k]);
+      worst = std::max(worst, (pj - pk).norm());
+    }
+    std::size_t closer = 0;  // every tip closer than the worst kept one is kept
+    for (auto k : all) {
+      const Eigen::Map<const Eigen::Vector3d> pj(&f.v.tip[3 * j]), pk(&f.v.tip[3 * k]);
+      closer += (pj - pk).norm() < worst * (1 - 1e-12);
+    }
+    EXPECT_LE(closer, capped.size());
   }
 }
 

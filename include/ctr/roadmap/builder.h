@@ -23,7 +23,7 @@ struct BlockResult {
   std::uint32_t stage = 0;
   std::uint64_t block = 0;
   std::uint32_t evaluated = 0;              ///< samples evaluated (the block size)
-  double cpu_s = 0;                         ///< evaluator time
+  double cpu_s = 0;                         ///< evaluator thread CPU time [s]
   std::vector<std::uint32_t> index;         ///< index of each accepted sample in the block
   std::vector<VertexRecord> vertices;       ///< accepted samples, in index order
 };

@@ -88,6 +88,8 @@ class TipIndex {
   TipIndex& operator=(const TipIndex&) = delete;
   /// Indices within radius [m] of point p (unsorted).
   void radius(const double* p, double radius, std::vector<std::uint32_t>& out) const;
+  /// The k nearest indices within radius [m] (all within radius when k <= 0).
+  void nearest(const double* p, double radius, int k, std::vector<std::uint32_t>& out) const;
 
  private:
   struct Impl;
