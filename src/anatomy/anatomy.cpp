@@ -624,7 +624,6 @@ NearestResult Anatomy::nearest(const Eigen::Vector3d& p_W) const {
       r.distance = d;
       r.point_W = m.cloud.pts[idx];
       r.normal_W = m.gamma_normal[idx];
-      if (m.spec.role == MeshRole::kForbiddenStructure) r.normal_W = m.gamma_normal[idx];
       r.mesh = j;
     }
   }
