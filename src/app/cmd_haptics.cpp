@@ -141,15 +141,18 @@ void runHaptics(const RunCli& c) {
 
   std::unique_ptr<haptics::SimulatedDevice> sim;
   std::unique_ptr<haptics::HapticDevice> dev;
+  std::string port = c.port;
   if (c.keyboard) {
     dev = haptics::makeKeyboardDevice({});
   } else {
     haptics::SerialOptions so;
     so.port = c.port;
     if (c.sim) {
-      sim = std::make_unique<haptics::SimulatedDevice>(simOptions(c.simcli));
+      SimCli sc = c.simcli;
+      sc.fifo = cfg.loop.realtime.fifo;  // a starved simulator would trip the 5 ms host watchdog
+      sim = std::make_unique<haptics::SimulatedDevice>(simOptions(sc));
       sim->start();
-      so.port = sim->portName();
+      so.port = port = sim->portName();
     }
     so.state_timeout_s = cfg.state_timeout_s;
     so.io_priority = cfg.loop.realtime.fifo ? cfg.loop.realtime.priority - 5 : 0;
@@ -162,7 +165,7 @@ void runHaptics(const RunCli& c) {
   }
   haptics::HapticTick tick(cfg.tick, loadSurface(c.anatomy));
   auto channels = std::make_unique<haptics::HapticChannels>();
-  const std::string header = "device = " + std::string(dev->kind()) + " " + c.port +
+  const std::string header = "device = " + std::string(dev->kind()) + " " + port +
                              "\nconfig = " + cfg_path + "\nanatomy = " + c.anatomy + "\n";
   haptics::HapticLoop loop(*dev, tick, *channels, cfg.loop, c.log, header);
   loop.start();  // first: the loop must be sending FORCE before the device watchdog runs

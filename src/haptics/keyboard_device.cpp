@@ -50,9 +50,7 @@ class KeyboardDevice final : public HapticDevice {
     return armed_.load();
   }
   bool readState(DeviceState& out) override {
-    KeySample s;
-    while (!state_.tryRead(s)) {
-    }
+    const KeySample s = state_.read();
     if (s.count == 0) return false;
     out.t_s = out.t_device_s = s.t_s;
     out.p_D = Eigen::Vector3d(s.p[0], s.p[1], s.p[2]);

@@ -139,9 +139,7 @@ class SerialDevice final : public HapticDevice {
   }
 
   bool readState(DeviceState& out) override {
-    StateSample s;
-    while (!state_.tryRead(s)) {
-    }
+    const StateSample s = state_.read();
     if (s.count == 0) return false;
     out.t_s = s.t_s;
     out.t_device_s = s.t_device_s;
@@ -282,7 +280,6 @@ class SerialDevice final : public HapticDevice {
       seqs_.reset();
     }
     loss_.reset();
-    last_rx_time_ = monotonicSeconds();
     fd_.store(port_->native_handle());
     open_.store(true);
     startRead();
@@ -366,7 +363,6 @@ class SerialDevice final : public HapticDevice {
 
   // Runs with mu_ held, on the I/O thread. Faults are deferred (pending_fault_) until mu_ drops.
   void onFrameLocked(const wire::Frame& f) {
-    last_rx_time_ = monotonicSeconds();
     const bool version_ok = wire::versionMajor(f.version) == wire::kVersionMajor;
     if (f.type == wire::MsgType::kHelloAck) {
       wire::HelloAck a;
@@ -549,7 +545,7 @@ class SerialDevice final : public HapticDevice {
 
   // I/O thread only.
   bool arming_ = false, want_open_ = false, reconnecting_ = false;
-  double arm_time_ = 0, last_state_time_ = 0, last_rx_time_ = 0, last_heartbeat_ = 0;
+  double arm_time_ = 0, last_state_time_ = 0, last_heartbeat_ = 0;
   double next_reconnect_ = 0;
   std::uint64_t state_count_ = 0;
   std::atomic<std::uint64_t> io_tx_frames_{0};

@@ -1,5 +1,7 @@
 #include "ctr/haptics/sim_device.h"
 
+#include "ctr/haptics/snapshots.h"
+
 #include <fcntl.h>
 #include <pthread.h>
 #include <pty.h>
@@ -89,11 +91,6 @@ struct ActiveFault {
   FaultSpec spec;
   std::int64_t start_tick, end_tick;  // end < 0: never
 };
-double nowSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 }  // namespace
 
 struct SimulatedDevice::Impl {
@@ -483,7 +480,7 @@ struct SimulatedDevice::Impl {
       }
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
       }
-      const double late = nowSeconds() - (next.tv_sec + next.tv_nsec * 1e-9);
+      const double late = monotonicSeconds() - (next.tv_sec + next.tv_nsec * 1e-9);
       if (late > 4.0 * period_ns * 1e-9) clock_gettime(CLOCK_MONOTONIC, &next);  // skip ahead
       tickOnce();
       ++k;
