@@ -64,7 +64,7 @@ std::string formatMm(double v_mm) {
 
 /// Which of two alternative keys a file used (e.g. outer_diameter_mm / outer_radius_mm).
 struct Choice {
-  std::string key;  // empty: neither given
+  std::string key;
   double value = 0;
 };
 
@@ -126,16 +126,14 @@ class Reader {
     return number(n, path + name);
   }
 
-  /// Exactly one (or, with optional, at most one) of two alternative keys.
-  Choice oneOf(const YAML::Node& map, const std::string& path, const char* a, const char* b,
-               bool optional) const {
+  /// Exactly one of two alternative keys (e.g. outer_diameter_mm or outer_radius_mm).
+  Choice oneOf(const YAML::Node& map, const std::string& path, const char* a, const char* b) const {
     const YAML::Node na = map[a];
     const YAML::Node nb = map[b];
     if (na.IsDefined() && nb.IsDefined()) {
       fail(nb, path + b, std::string("expected only one of ") + a + " and " + b);
     }
     if (!na.IsDefined() && !nb.IsDefined()) {
-      if (optional) return {};
       fail(map, path + a, std::string("missing; expected ") + a + " or " + b);
     }
     const char* k = na.IsDefined() ? a : b;
@@ -218,11 +216,11 @@ TubeEntry readTube(const Reader& r, const YAML::Node& node, int index, double de
     r.fail(node, p + "poisson_ratio", "missing; expected poisson_ratio here or at the top level");
   }
 
-  const Choice outer = r.oneOf(node, p, "outer_diameter_mm", "outer_radius_mm", false);
+  const Choice outer = r.oneOf(node, p, "outer_diameter_mm", "outer_radius_mm");
   r.checkPositive(node[outer.key], p + outer.key, outer.value);
   t.outer_key = outer.key;
   tp.outer_radius = (outer.key == "outer_diameter_mm" ? 0.5 : 1.0) * outer.value * kMm;
-  const Choice inner = r.oneOf(node, p, "inner_diameter_mm", "inner_radius_mm", false);
+  const Choice inner = r.oneOf(node, p, "inner_diameter_mm", "inner_radius_mm");
   r.checkNonNegative(node[inner.key], p + inner.key, inner.value);
   tp.inner_radius = (inner.key == "inner_diameter_mm" ? 0.5 : 1.0) * inner.value * kMm;
   if (tp.inner_radius >= tp.outer_radius) {
@@ -232,7 +230,7 @@ TubeEntry readTube(const Reader& r, const YAML::Node& node, int index, double de
   }
 
   const Choice stiff =
-      r.oneOf(node, p, "youngs_modulus_gpa", "relative_bending_stiffness", false);
+      r.oneOf(node, p, "youngs_modulus_gpa", "relative_bending_stiffness");
   r.checkPositive(node[stiff.key], p + stiff.key, stiff.value);
   if (stiffness_form.empty()) stiffness_form = stiff.key;
   if (stiff.key != stiffness_form) {
