@@ -427,7 +427,9 @@ void Anatomy::Impl::buildMesh(MeshData& m) {
     const double l = n.norm();
     if (l > 0) n /= l;
   }
-  m.tree = std::make_unique<Tree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  // Leaves of 32: queries from inside a cavity descend through many kd cells that span the empty
+  // interior; bigger leaves halve their cost (measured: 46 -> 27 us for deep interior points).
+  m.tree = std::make_unique<Tree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(32));
 }
 
 void Anatomy::Impl::buildGrid() {
