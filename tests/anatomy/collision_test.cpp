@@ -72,8 +72,9 @@ Shape randomShape(std::mt19937& rng, double step) {
   return out;
 }
 
-// The same shape sampled `factor` times denser (for the continuous reference): recompute with a
-// smaller step, the arcs are the same for the same random draws.
+// Exact point-to-mesh distance by FCL (a tiny sphere against the triangle BVH: distance only,
+// FCL's signed depths on meshes are not used). The denser copy of a shape for the continuous
+// reference comes from replaying the same random draws with a smaller step.
 struct Reference {
   fcl::CollisionObjectd* mesh_obj;
   const TriangleMesh* mesh;
