@@ -1,6 +1,11 @@
 // The tick: mapping and clutch, the two constraints, saturation, and the proof that a tick (and
 // the loop's whole tickOnce) allocates nothing: operator new is counted during ticks. Also the
 // loop's deadline schedule and histograms, on a simulated clock.
+// The replaced operator new/delete below pair malloc with free correctly; GCC's
+// -Wmismatched-new-delete cannot see that once they are inlined into gtest's factories.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 #include <gtest/gtest.h>
 
 #include <atomic>
