@@ -5,6 +5,8 @@
 
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <memory>
 
 #include "ctr/roadmap/build.h"
@@ -60,6 +62,46 @@ void BM_SceneCentreline(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_SceneCentreline);
+
+// Centre lines and local planning of the vertices of CTR_ROADMAP_FILE (a default-scene file).
+void BM_PlanFile(benchmark::State& state) {
+  const char* path = std::getenv("CTR_ROADMAP_FILE");
+  if (!path) {
+    state.SkipWithError("set CTR_ROADMAP_FILE");
+    return;
+  }
+  const SamplingProblem& p = sceneProblemOnce();
+  auto r = Roadmap::open(path);
+  VertexSet v;
+  v.dims = r->dims();
+  for (std::size_t i = 0; i < r->numVertices(); ++i) {
+    VertexRecord rec;
+    for (int k = 0; k < v.dims.num_sections; ++k) rec.phi[k] = r->phi(i)[k];
+    for (int k = 0; k < v.dims.num_tubes; ++k) {
+      rec.alpha_tip[k] = r->alphaTip(i)[k];
+      rec.alpha_base[k] = r->alphaBase(i)[k];
+    }
+    for (int k = 0; k < 3; ++k) rec.tip[k] = r->tip(i)[k];
+    v.append(rec);
+  }
+  EdgeParams ep;
+  ep.max_candidates = static_cast<int>(state.range(0));
+  PlannerStats st;
+  double cl_s = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Centrelines c = computeCentrelines(p, v, 0);
+    cl_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    st = PlannerStats{};
+    benchmark::DoNotOptimize(planEdges(v, c, ep, 0, &st).numEdges());
+  }
+  state.counters["centrelines_s"] = cl_s;
+  state.counters["select_s"] = st.select_s;
+  state.counters["candidates_per_vertex"] = static_cast<double>(st.candidates) / static_cast<double>(v.size());
+  state.counters["edges"] = static_cast<double>(st.edges);
+  state.counters["selected"] = static_cast<double>(st.selected);
+}
+BENCHMARK(BM_PlanFile)->Arg(256)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 #endif
 
 // Local planning on a synthetic roadmap of range(0) vertices, all cores.
@@ -78,7 +120,7 @@ void BM_PlanEdgesSynthetic(benchmark::State& state) {
   state.counters["edges"] = static_cast<double>(edges);
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_PlanEdgesSynthetic)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PlanEdgesSynthetic)->Arg(20000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Open (structure only) and full verification of a synthetic file of range(0) vertices.
 struct FileFixture {
@@ -115,6 +157,22 @@ void BM_VerifyRoadmap(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_VerifyRoadmap)->Arg(200000)->Unit(benchmark::kMillisecond);
+
+// The same on an existing file: CTR_ROADMAP_FILE=path bench_roadmap --benchmark_filter=File
+void BM_OpenFile(benchmark::State& state) {
+  const char* path = std::getenv("CTR_ROADMAP_FILE");
+  if (!path) {
+    state.SkipWithError("set CTR_ROADMAP_FILE");
+    return;
+  }
+  const bool verify = state.range(0) != 0;
+  for (auto _ : state) {
+    auto r = Roadmap::open(path, {}, {verify});
+    benchmark::DoNotOptimize(r->numEdges());
+  }
+  state.SetLabel(verify ? "full verification" : "structure only");
+}
+BENCHMARK(BM_OpenFile)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

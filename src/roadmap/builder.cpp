@@ -59,6 +59,8 @@ BlockResult evaluateBlock(const SamplingProblem& problem, SampleEvaluator& evalu
 // ---------------------------------------------------------------------------------------------
 BlockLedger::BlockLedger(std::vector<StageSpec> stages, std::uint32_t block_size)
     : stages_(std::move(stages)), st_(stages_.size()), block_size_(block_size) {
+  if (block_size_ == 0) throw std::invalid_argument("block size must be positive");
+  if (stages_.size() > 255) throw std::invalid_argument("at most 255 gamma stages");
   current_ = 0;
   while (current_ < stages_.size() && stages_[current_].count == 0) {
     st_[current_].complete = true;

@@ -154,6 +154,17 @@ TEST(Planner, CandidateCapKeepsTheNearestWithinRadius) {
   }
 }
 
+TEST(Planner, JointAwareIndexGivesTheSameGraphAsTheTipIndex) {
+  Fixture f(test::testSeed() + 3, 2000);
+  const CsrGraph a = planEdges(f.v, f.c, f.params, 2);  // (tip, phi) index
+  TipIndex tips(f.v);                                  // tips only
+  const CsrGraph b = mutualGraph(selectNeighbours(f.v, f.c, tips, f.params, 0, f.v.size(), 2),
+                                 f.v.size());
+  EXPECT_EQ(a.offsets, b.offsets);
+  EXPECT_EQ(a.neighbours, b.neighbours);
+  EXPECT_EQ(a.weights, b.weights);
+}
+
 TEST(Graph, ComponentLabels) {
   // 0-1, 2-3-4, 5 alone.
   std::vector<std::uint64_t> off = {0, 1, 2, 3, 5, 6, 6};

@@ -23,7 +23,7 @@ struct BuildCliOptions {
   std::optional<double> d_col_mm, d_sta_deg;  ///< default: the scene's thresholds
   int k_e = 2;
   double eps_cl_mm = 3.0;
-  int max_candidates = 256;
+  int max_candidates = 0;
   std::uint32_t block_size = 4096;
   bool force = false;
   bool quiet = false;

@@ -79,10 +79,12 @@ struct CsrGraph {
   std::uint64_t numEdges() const { return neighbours.size() / 2; }
 };
 
-/// A k-d tree over the tips (opaque; build once, query from many threads).
+/// A k-d tree over the tips (opaque; build once, query from many threads). With phi_scale > 0
+/// it indexes (tip, phi * phi_scale) in 3 + sections dimensions and queries take such points.
 class TipIndex {
  public:
-  explicit TipIndex(const VertexSet& vertices);
+  explicit TipIndex(const VertexSet& vertices, double phi_scale = 0);
+  int dimension() const;
   ~TipIndex();
   TipIndex(const TipIndex&) = delete;
   TipIndex& operator=(const TipIndex&) = delete;

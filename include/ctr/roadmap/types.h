@@ -73,10 +73,9 @@ struct EdgeParams {
   double w_alpha = 0.0056;                 ///< [1/deg]
   double w_cl = 20.0;                      ///< [1/m]
   int k_e = 2;                             ///< cheapest edges kept per octant
-  /// Candidates examined per vertex: the nearest this many tips within eps_max (0: all within
-  /// eps_max). [decision] Bounds the local planner's cost, which otherwise grows with the
-  /// square of the vertex density (see docs/roadmap.md); exact wherever fewer lie within eps_max.
-  int max_candidates = 256;
+  /// Candidates examined per vertex: the nearest this many (0, the default: all). An
+  /// approximation that bounds the cost but loses edges (measured in docs/bench/roadmap.md).
+  int max_candidates = 0;
 };
 
 /// One accepted configuration. Rotations compared by the local planner are the actuator base
