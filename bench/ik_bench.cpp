@@ -121,6 +121,15 @@ Eigen::VectorXd safeStart(const ik::IkProblem& prob, std::mt19937& rng, ik::Cost
 }
 
 // ---------------------------------------------------------------- Google Benchmark cases
+/// Per-call wall-clock percentiles [us] as counters (the machine is shared: read them with the
+/// CPU time Google Benchmark reports).
+void percentileCounters(benchmark::State& state, std::vector<double>& us) {
+  if (us.empty()) return;
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+}
+using BenchClock = std::chrono::steady_clock;
 void BM_TipToBasePassFk(benchmark::State& state) {
   const ik::IkProblem& prob = benchProblem();
   ik::CostData d(prob);
@@ -150,7 +159,14 @@ void BM_CostEvaluation(benchmark::State& state) {
   }
   const Eigen::Vector3d p = ik::evaluate(*prob, Eigen::Vector3d::Zero(), q0, d).p_WTip;
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(ik::evaluate(*prob, p, qs[i++ % qs.size()], d));
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = BenchClock::now();
+    benchmark::DoNotOptimize(ik::evaluate(*prob, p, qs[i++ % qs.size()], d));
+    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(BenchClock::now() - t0).count());
+  }
+  percentileCounters(state, us);
   state.SetLabel(state.range(0) == 0 ? "reference d_sta" : state.range(0) == 1 ? "stabilityFast" : "gated (default)");
 }
 BENCHMARK(BM_CostEvaluation)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
@@ -168,7 +184,7 @@ struct Args {
 /// Chain of safe configurations whose tip polyline is at least `length` long.
 void buildPath(const ik::IkProblem& prob, const Eigen::VectorXd& q0, double length,
                std::mt19937& rng, std::vector<Eigen::VectorXd>& qs,
-               std::vector<Eigen::Vector3d>& tips) {
+               std::vector<Eigen::Vector3d>& tips, int max_fails = 200000) {
   ik::CostData d(prob);
   const int n = prob.numVariables(), ns = prob.robot->numSections();
   std::normal_distribution<double> g(0, 1);
@@ -177,7 +193,7 @@ void buildPath(const ik::IkProblem& prob, const Eigen::VectorXd& q0, double leng
   tips = {ik::evaluate(prob, Eigen::Vector3d::Zero(), q, d).p_WTip};
   double total = 0;
   int fails = 0;
-  while (total < length && fails < 200000) {
+  while (total < length && fails < max_fails) {
     // Smooth random walk: a velocity with inertia; joint steps ~0.15 mm / 0.3 deg.
     Eigen::VectorXd vn = v;
     for (int k = 0; k < n; ++k) vn[k] = 0.95 * v[k] + 0.3 * g(rng) * (k < ns ? 1.5e-4 : 5e-3);
@@ -207,32 +223,52 @@ void BM_JdampStep(benchmark::State& state) {
   const ik::IkProblem& prob = benchProblem();
   ik::CostData d(prob);
   std::mt19937 rng(5);
-  const Eigen::VectorXd q0 = safeStart(prob, rng, d);
+  // Start at the given extension (percent of every phi_max), tubes aligned, or the nearest
+  // clear configuration found by a seeded search around it.
+  const double frac = static_cast<double>(state.range(0)) / 100.0;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(prob.numVariables());
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int t = 0; t < 3000; ++t) {
+    for (int k = 0; k < prob.robot->numSections(); ++k)
+      q0[k] = std::clamp(frac + (t ? 0.15 * u(rng) : 0.0), 0.0, 1.0) * prob.robot->section(k).phi_max;
+    const double base = t ? kPi * u(rng) : 0.0;
+    for (int i = 0; i < prob.robot->numTubes(); ++i)
+      q0[prob.robot->numSections() + i] = base + (t ? 0.2 * u(rng) : 0.0);
+    if (clear(ik::evaluate(prob, Eigen::Vector3d::Zero(), q0, d))) break;
+  }
+  state.counters["tip_arc_mm"] = q0.head(prob.robot->numSections()).sum() * 1e3;
   std::vector<Eigen::VectorXd> qs;
   std::vector<Eigen::Vector3d> tips;
-  buildPath(prob, q0, 0.02, rng, qs, tips);
+  buildPath(prob, q0, 0.01, rng, qs, tips, 3000);
   std::vector<Eigen::Vector3d> sp;  // resampled at 5 um
   for (std::size_t i = 1; i < tips.size(); ++i) {
     const double len = (tips[i] - tips[i - 1]).norm();
     const int m = std::max(1, static_cast<int>(len / 5e-6));
     for (int j = 0; j < m; ++j) sp.push_back(tips[i - 1] + (tips[i] - tips[i - 1]) * (double(j) / m));
   }
+  if (sp.empty()) sp.push_back(tips.front());
   Eigen::VectorXd q = q0;
   ik::OptimizerConfig c = ik::defaultConfigs().front();
   ik::JdampData jd(prob);
   long k = 0;
   double err = 0;
   const long n = static_cast<long>(sp.size());
+  std::vector<double> us;
+  us.reserve(1 << 20);
   for (auto _ : state) {
     const long j = k % (2 * n);
     const Eigen::Vector3d& p = sp[static_cast<std::size_t>(j < n ? j : 2 * n - 1 - j)];
+    const auto t0 = BenchClock::now();
     err += ik::jdampStep(prob, c, p, q, jd);
+    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(BenchClock::now() - t0).count());
     ++k;
   }
+  percentileCounters(state, us);
   state.counters["passes/step"] = static_cast<double>(jd.passes) / static_cast<double>(k);
-  state.counters["mean_err_um"] = err / static_cast<double>(k) * 1e6;
+  state.counters["mean_err_um"] = benchmark::Counter(err / static_cast<double>(k) * 1e6, benchmark::Counter::kDefaults, benchmark::Counter::kIs1000);
+  state.counters["path_mm"] = static_cast<double>(sp.size()) * 5e-3;
 }
-BENCHMARK(BM_JdampStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_JdampStep)->Arg(35)->Arg(60)->Arg(85)->Unit(benchmark::kMicrosecond);
 
 double interQuartileMean(std::vector<double> v) {
   if (v.empty()) return 0;

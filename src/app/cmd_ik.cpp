@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 struct IkOptions {
   std::string scene;
   std::string target_mm;
+  int target_index = -1;
   std::string from_phi_mm, from_alpha_deg;
   bool from_tip_angles = false;
   double time_ms = 200;
@@ -53,11 +55,13 @@ Eigen::VectorXd listArg(const std::string& flag, const std::string& text, int ex
 void runIk(const IkOptions& o) {
   std::shared_ptr<const ik::IkProblem> problem;
   std::string scene_name;
+  std::vector<Eigen::Vector3d> scene_targets;
 #ifdef CTR_IK_HAS_SCENE
   try {
     const scene::Scene sc = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
     problem = ik::makeSceneProblem(sc);
     scene_name = sc.name;
+    scene_targets = sc.targets_W;
   } catch (const std::runtime_error& e) {
     throw UsageError{std::string("--scene: ") + e.what()};
   }
@@ -71,7 +75,18 @@ void runIk(const IkOptions& o) {
 #endif
   const kinematics::RobotModel& model = *problem->robot;
   const int ns = model.numSections(), nt = model.numTubes();
-  const Eigen::VectorXd target = listArg("--target-mm", o.target_mm, 3, "x,y,z in the scene's world frame", 1e-3);
+  Eigen::VectorXd target(3);
+  if (o.target_index >= 0) {
+    if (!o.target_mm.empty()) throw UsageError{"--target-index and --target-mm exclude each other"};
+    if (o.target_index >= static_cast<int>(scene_targets.size()))
+      throw UsageError{"--target-index: the scene has " + std::to_string(scene_targets.size()) +
+                       " targets"};
+    target = scene_targets[o.target_index];
+  } else if (o.target_mm.empty()) {
+    throw UsageError{"--target-mm (or --target-index) is required"};
+  } else {
+    target = listArg("--target-mm", o.target_mm, 3, "x,y,z in the scene's world frame", 1e-3);
+  }
   if (!(o.time_ms > 0) || o.time_ms > 600000)
     throw UsageError{"--time-ms: expected a budget in (0, 600000] ms"};
 
@@ -101,6 +116,25 @@ void runIk(const IkOptions& o) {
     }
   } else if (o.from_tip_angles) {
     throw UsageError{"--from-tip-angles needs --from-alpha-deg"};
+  }
+  if (o.from_phi_mm.empty() && o.from_alpha_deg.empty()) {
+    // Cold start: the default start may be unsafe in a scene; take the cheapest of 2000 seeded
+    // configurations with nearly aligned tubes (cost (11) at the target, so safe ones first).
+    ik::CostData cd(*problem);
+    ik::Evaluation best = ik::evaluate(*problem, target, q0, cd);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(0, 1);
+    Eigen::VectorXd q(ns + nt);
+    for (int t = 0; t < 2000; ++t) {
+      for (int k = 0; k < ns; ++k) q[k] = u(rng) * model.section(k).phi_max;
+      const double base = (2 * u(rng) - 1) * ik::kPi;
+      for (int i = 0; i < nt; ++i) q[ns + i] = base + (2 * u(rng) - 1) * 0.3;
+      const ik::Evaluation e = ik::evaluate(*problem, target, q, cd);
+      if (e.cost < best.cost) {
+        best = e;
+        q0 = q;
+      }
+    }
   }
 
   ik::SolveOptions so;
@@ -158,8 +192,9 @@ const CommandRegistrar kRegisterIk("ik", [](CLI::App& root) {
       "and prints the safest cheapest configuration found (cost (11), Table V). Exit code 0 "
       "solved (see status: converged, approximate or unsafe), 2 bad input.");
   sub->add_option("--scene", opts->scene, "scene YAML file (default: the embedded default scene)");
-  sub->add_option("--target-mm", opts->target_mm, "target tip position X,Y,Z in the world frame [mm]")
-      ->required();
+  sub->add_option("--target-mm", opts->target_mm, "target tip position X,Y,Z in the world frame [mm]");
+  sub->add_option("--target-index", opts->target_index,
+                  "instead of --target-mm: the scene's task target number (0-based)");
   sub->add_option("--from-phi-mm", opts->from_phi_mm,
                   "start: extension of each section, innermost first [mm] (default 35% of phi_max)");
   sub->add_option("--from-alpha-deg", opts->from_alpha_deg,
