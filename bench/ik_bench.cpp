@@ -246,7 +246,17 @@ void BM_JdampStep(benchmark::State& state) {
     const int m = std::max(1, static_cast<int>(len / 5e-6));
     for (int j = 0; j < m; ++j) sp.push_back(tips[i - 1] + (tips[i] - tips[i - 1]) * (double(j) / m));
   }
-  if (sp.empty()) sp.push_back(tips.front());
+  if (sp.size() < 200) {
+    // The safe walk found (almost) no step from here: track a 1 mm circle about the start tip
+    // instead (5 um per step), which the redundant robot reaches locally.
+    sp.clear();
+    const int m = static_cast<int>(2 * kPi * 1e-3 / 5e-6);
+    for (int j = 0; j < m; ++j) {
+      const double a = 2 * kPi * j / m;
+      sp.push_back(tips.front() + prob.X_WB.linear() *
+                                      Eigen::Vector3d(1e-3 * (std::cos(a) - 1), 1e-3 * std::sin(a), 0));
+    }
+  }
   Eigen::VectorXd q = q0;
   ik::OptimizerConfig c = ik::defaultConfigs().front();
   ik::JdampData jd(prob);
