@@ -39,6 +39,8 @@ Sweep makeSweep(double theta, double angle_step) {
 }
 
 // Relative base angle alpha^B_i - alpha^B_{i+1} with tube i's tip at alpha^T_{i+1} + theta'.
+// The pass gives alpha^B as a continuous function of the tip angles (never wrapped), so finite
+// differences along the sweep are taken unwrapped: a wrap would turn a steep rise into a fall.
 double relativeBase(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
                     const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, int i, double theta_p,
                     const PassOptions& pass, StabilityData& data) {
@@ -63,7 +65,7 @@ double intervalSlope(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
   const double a = sw.at(k), b = sw.at(k + 1);
   const double ba = relativeBase(model, s_end, alpha_tip, i, a, pass, data);
   const double bb = relativeBase(model, s_end, alpha_tip, i, b, pass, data);
-  return wrapPi(bb - ba) / (b - a);
+  return (bb - ba) / (b - a);
 }
 
 StabilityResult finish(double sigma, int pair, int passes) {
@@ -103,7 +105,7 @@ StabilityResult stabilityReference(const RobotModel& model,
       for (int k = 0; k < sw.intervals; ++k) {
         const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
         ++passes;
-        sigma_i = std::min(sigma_i, wrapPi(cur - prev) / (sw.at(k + 1) - sw.at(k)));
+        sigma_i = std::min(sigma_i, (cur - prev) / (sw.at(k + 1) - sw.at(k)));
         prev = cur;
       }
     }
@@ -194,7 +196,7 @@ StabilityResult stabilityFast(const RobotModel& model,
       for (int k = lo; k < hi; ++k) {
         const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
         ++passes;
-        sigma_i = std::min(sigma_i, wrapPi(cur - prev) / (sw.at(k + 1) - sw.at(k)));
+        sigma_i = std::min(sigma_i, (cur - prev) / (sw.at(k + 1) - sw.at(k)));
         prev = cur;
       }
     }

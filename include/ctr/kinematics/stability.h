@@ -15,7 +15,7 @@ struct StabilityOptions {
   double angle_step = 0.017453292519943295;  ///< eps_alpha,Sta [rad] (1 degree)
   /// stabilityFast only: analytic slopes every coarse_stride sweep points locate the minimum;
   /// refine_intervals finite differences are then taken at the steep end of a monotone sweep.
-  int coarse_stride = 12;
+  int coarse_stride = 10;
   int refine_intervals = 2;
 };
 
