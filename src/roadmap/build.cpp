@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <thread>
 
 namespace ctr::roadmap {
@@ -116,6 +117,12 @@ BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
     rep.stats = out.stats;
     rep.blocks_resumed = out.blocks_resumed;
     return rep;
+  }
+  // Everything sampled is in the journal now: let Ctrl-C interrupt the (not interruptible)
+  // local planning at once; a re-run resumes from the complete journal.
+  if (request.stop) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
   }
   BuildReport rep = finishRoadmap(problem, request, out.vertices, out.stats, info);
   rep.blocks_resumed = out.blocks_resumed;
