@@ -1,4 +1,4 @@
-// Haptics benchmarks (docs/bench/haptics.md):
+// Haptics benchmarks (docs/benchmarks.md, haptics section):
 //  BM_Tick: one tick's work (mapping, guidance over a 1000-segment path, forbidden region on the
 //           enlarged SPL ventricles, both friction models); per-tick p50/p99 as counters.
 //  BM_Loop: the whole 1 kHz loop against the simulated device over a pty, with an IK-like busy

@@ -1,4 +1,4 @@
-// IK benchmarks (docs/bench/ik.md).
+// IK benchmarks (docs/benchmarks.md (IK section)).
 //   bench_ik [Google Benchmark flags]   : J_damp step, cost evaluation, tip-to-base pass.
 //   bench_ik --trajectory [--duration-s 60] [--speed-mm-s 5] [--threads N] [--seed S]
 //            [--scene FILE]

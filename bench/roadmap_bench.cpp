@@ -1,4 +1,4 @@
-// Roadmap benchmarks (docs/bench/roadmap.md): samples per core-second with the full test (7)
+// Roadmap benchmarks (docs/benchmarks.md (roadmap section)): samples per core-second with the full test (7)
 // per gamma_phi on the default scene, local planning, file open and verification.
 // Run: build/<dir>/bench/bench_roadmap --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
