@@ -1,4 +1,4 @@
-// Anatomy benchmarks (docs/bench/anatomy.md): Gamma + 3-d tree build for the enlarged SPL
+// Anatomy benchmarks (docs/benchmarks.md, anatomy section): Gamma + 3-d tree build for the enlarged SPL
 // ventricles at eps_Lat 0.5 mm (skipped without ../shared), the full anatomy build, and d_col (1)
 // of default-robot configurations in the default scene at eps_Arc 1 mm, per call with median
 // and p99 as counters (each call timed on its own).
