@@ -24,16 +24,6 @@ struct CheckOptions {
   bool json = false;
 };
 
-Eigen::VectorXd values(const std::string& flag, const std::string& text, int expected, const char* what,
-                       double scale) {
-  const std::vector<double> v = parseList(flag, text);
-  if (static_cast<int>(v.size()) != expected) {
-    throw UsageError{flag + ": expected " + std::to_string(expected) + " values (one per " + what +
-                     ", innermost first), got " + std::to_string(v.size())};
-  }
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), expected) * scale;
-}
-
 void runCheck(const CheckOptions& o) {
   scene::Scene s;
   try {
@@ -50,9 +40,12 @@ void runCheck(const CheckOptions& o) {
   req.arc_step = s.thresholds.arc_step_fk;
   req.tip_angles = o.tip_angles;
   req.s_end = o.beta_mm.empty()
-                  ? model.tubeEndsFromPhi(values("--phi-mm", o.phi_mm, model.numSections(), "section", 1e-3))
-                  : model.tubeEndsFromBeta(values("--beta-mm", o.beta_mm, model.numTubes(), "tube", 1e-3));
-  req.alpha = values("--alpha-deg", o.alpha_deg, model.numTubes(), "tube", kDeg);
+                  ? model.tubeEndsFromPhi(parseVector("--phi-mm", o.phi_mm, model.numSections(),
+                                                      "one per section, innermost first", 1e-3))
+                  : model.tubeEndsFromBeta(parseVector("--beta-mm", o.beta_mm, model.numTubes(),
+                                                       "one per tube, innermost first", 1e-3));
+  req.alpha = parseVector("--alpha-deg", o.alpha_deg, model.numTubes(),
+                          "one per tube, innermost first", kDeg);
   checkPlacement(model, req.s_end);
 
   kinematics::KinematicsData data(model, req.arc_step);
@@ -67,7 +60,8 @@ void runCheck(const CheckOptions& o) {
     so.arc_step = t.arc_step_sta;
     so.angle_step = t.angle_step_sta;
     if (so.arc_step != kinematics::StabilityOptions{}.arc_step ||
-        so.angle_step != kinematics::StabilityOptions{}.angle_step) {  // solveFk swept with the defaults
+        so.angle_step !=
+            kinematics::StabilityOptions{}.angle_step) {  // solveFk swept with the defaults
       kinematics::StabilityData sdata(model, so.arc_step);
       r.stability = kinematics::stabilityReference(model, req.s_end, data.alpha_tip, so, sdata);
     }
@@ -80,13 +74,14 @@ void runCheck(const CheckOptions& o) {
   }
   const Eigen::Vector3d tip_W = s.X_WB * data.p_BTip;
   if (o.json) {
-    std::printf("{\n  \"scene\": %s,\n  \"source\": %s,\n", jsonString(s.name).c_str(), jsonString(s.source).c_str());
+    std::printf("{\n  \"scene\": %s,\n  \"source\": %s,\n", jsonString(s.name).c_str(),
+                jsonString(s.source).c_str());
     std::printf("  \"converged\": %s,\n", r.bvp.converged ? "true" : "false");
     std::printf("  \"tip_W_mm\": %s,\n", r.bvp.converged ? jsonArray(tip_W * 1e3).c_str() : "null");
-    std::printf("  \"d_col_mm\": %s,\n  \"d_col_threshold_mm\": %s,\n", jsonNumber(d_col * 1e3).c_str(),
-                jsonNumber(t.d_col * 1e3).c_str());
-    std::printf("  \"d_sta_deg\": %s,\n  \"d_sta_threshold_deg\": %s,\n", jsonNumber(d_sta / kDeg).c_str(),
-                jsonNumber(t.d_sta / kDeg).c_str());
+    std::printf("  \"d_col_mm\": %s,\n  \"d_col_threshold_mm\": %s,\n",
+                jsonNumber(d_col * 1e3).c_str(), jsonNumber(t.d_col * 1e3).c_str());
+    std::printf("  \"d_sta_deg\": %s,\n  \"d_sta_threshold_deg\": %s,\n",
+                jsonNumber(d_sta / kDeg).c_str(), jsonNumber(t.d_sta / kDeg).c_str());
     std::printf("  \"inside\": %s,\n  \"outside_points\": %d,\n  \"centre_line_points\": %d,\n",
                 inside ? "true" : "false", outside_points, data.num_points);
     std::printf("  \"accepted\": %s\n}\n", accepted ? "true" : "false");
@@ -95,12 +90,14 @@ void runCheck(const CheckOptions& o) {
     if (!r.bvp.converged) {
       std::printf("solver      did not converge: no equilibrium, nothing to check\n");
     } else {
-      std::printf("tip (world) %.3f, %.3f, %.3f mm\n", tip_W.x() * 1e3, tip_W.y() * 1e3, tip_W.z() * 1e3);
+      std::printf("tip (world) %.3f, %.3f, %.3f mm\n", tip_W.x() * 1e3, tip_W.y() * 1e3,
+                  tip_W.z() * 1e3);
       std::printf("d_col       %.3f mm (threshold %.3g mm)\n", d_col * 1e3, t.d_col * 1e3);
       std::printf("d_sta       %.3f deg (threshold %.3g deg)\n", d_sta / kDeg, t.d_sta / kDeg);
-      std::printf("inside      %s (%d of %d centre-line points outside the free space)\n", inside ? "yes" : "no",
-                  outside_points, data.num_points);
-      std::printf("accepted    %s (7: d_col >= threshold and d_sta >= threshold)\n", accepted ? "yes" : "no");
+      std::printf("inside      %s (%d of %d centre-line points outside the free space)\n",
+                  inside ? "yes" : "no", outside_points, data.num_points);
+      std::printf("accepted    %s (7: d_col >= threshold and d_sta >= threshold)\n",
+                  accepted ? "yes" : "no");
     }
   }
   std::fflush(stdout);
@@ -111,14 +108,18 @@ const CommandRegistrar kRegisterCheck("check", [](CLI::App& root) {
   auto opts = std::make_shared<CheckOptions>();
   CLI::App* sub = root.add_subcommand(
       "check",
-      "One configuration against a scene: d_col (mm), d_sta (deg), inside/outside and the acceptance "
+      "One configuration against a scene: d_col (mm), d_sta (deg), inside/outside and the "
+      "acceptance "
       "decision (7). Lists are comma separated, innermost first. Exit code 0 checked (accepted or "
       "not), 1 no equilibrium found, 2 bad input.");
   sub->add_option("--scene", opts->scene, "scene YAML file (default: the embedded default scene)");
-  sub->add_option("--beta-mm", opts->beta_mm, "clamp position of each tube relative to the base plane [mm]");
+  sub->add_option("--beta-mm", opts->beta_mm,
+                  "clamp position of each tube relative to the base plane [mm]");
   sub->add_option("--phi-mm", opts->phi_mm, "extension of each section [mm]");
-  sub->add_option("--alpha-deg", opts->alpha_deg, "base angle of each tube [deg] (tip angles with --tip-angles)");
-  sub->add_flag("--tip-angles", opts->tip_angles, "--alpha-deg gives tip angles (one tip-to-base pass)");
+  sub->add_option("--alpha-deg", opts->alpha_deg,
+                  "base angle of each tube [deg] (tip angles with --tip-angles)");
+  sub->add_flag("--tip-angles", opts->tip_angles,
+                "--alpha-deg gives tip angles (one tip-to-base pass)");
   sub->add_flag("--json", opts->json, "print JSON: d_col_mm, d_sta_deg, inside, accepted, ...");
   sub->callback([opts] { runCheck(*opts); });
 });

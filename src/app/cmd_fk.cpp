@@ -26,18 +26,6 @@ struct FkOptions {
   bool json = false;
 };
 
-Eigen::VectorXd listArg(const std::string& flag, const std::string& text, int expected,
-                        const char* what, double scale) {
-  const std::vector<double> v = parseList(flag, text);
-  if (static_cast<int>(v.size()) != expected) {
-    throw UsageError{flag + ": expected " + std::to_string(expected) + " values (one per " + what +
-                     ", innermost first), got " + std::to_string(v.size())};
-  }
-  Eigen::VectorXd out(expected);
-  for (int i = 0; i < expected; ++i) out[i] = v[i] * scale;
-  return out;
-}
-
 std::string joined(const Eigen::VectorXd& v, double scale, const char* fmt) {
   std::string out;
   char buf[64];
@@ -124,17 +112,21 @@ void runFk(const FkOptions& o) {
   if (o.alpha_deg.empty()) throw UsageError{"--alpha-deg: required (one angle per tube)"};
   const std::vector<double> step = parseList("--arc-step-mm", o.arc_step_mm);
   if (step.size() != 1 || !(step[0] >= 0.01 && step[0] <= 10)) {
-    throw UsageError{"--arc-step-mm: expected one step in [0.01, 10] mm, got '" + o.arc_step_mm + "'"};
+    throw UsageError{"--arc-step-mm: expected one step in [0.01, 10] mm, got '" + o.arc_step_mm +
+                     "'"};
   }
   FkRequest req;
   req.arc_step = step[0] * 1e-3;
   req.tip_angles = o.tip_angles;
   if (!o.beta_mm.empty()) {
-    req.s_end = model->tubeEndsFromBeta(listArg("--beta-mm", o.beta_mm, model->numTubes(), "tube", 1e-3));
+    req.s_end = model->tubeEndsFromBeta(parseVector("--beta-mm", o.beta_mm, model->numTubes(),
+                                                    "one per tube, innermost first", 1e-3));
   } else {
-    req.s_end = model->tubeEndsFromPhi(listArg("--phi-mm", o.phi_mm, model->numSections(), "section", 1e-3));
+    req.s_end = model->tubeEndsFromPhi(parseVector("--phi-mm", o.phi_mm, model->numSections(),
+                                                   "one per section, innermost first", 1e-3));
   }
-  req.alpha = listArg("--alpha-deg", o.alpha_deg, model->numTubes(), "tube", kDeg);
+  req.alpha = parseVector("--alpha-deg", o.alpha_deg, model->numTubes(),
+                          "one per tube, innermost first", kDeg);
   checkPlacement(*model, req.s_end);
 
   kinematics::KinematicsData data(*model, req.arc_step);
@@ -199,8 +191,8 @@ FkResult solveFk(const kinematics::RobotModel& model, const FkRequest& request,
     kinematics::BvpOptions bvp;
     bvp.arc_step = request.arc_step;
     bvp.explore_all_roots = true;
-    r.bvp = kinematics::solveBaseToTip(model, request.s_end, request.alpha, Eigen::VectorXd(),
-                                       bvp, data);
+    r.bvp = kinematics::solveBaseToTip(model, request.s_end, request.alpha, Eigen::VectorXd(), bvp,
+                                       data);
   }
   if (r.bvp.converged) {
     kinematics::StabilityData sdata(model);
@@ -231,7 +223,8 @@ std::string jsonString(const std::string& s) {
       out += c;
     } else if (static_cast<unsigned char>(c) < 0x20) {
       char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      std::snprintf(buf, sizeof buf, "\\u%04x",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
       out += buf;
     } else {
       out += c;

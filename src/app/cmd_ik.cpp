@@ -40,18 +40,6 @@ struct IkOptions {
   bool json = false;
 };
 
-Eigen::VectorXd listArg(const std::string& flag, const std::string& text, int expected,
-                        const char* what, double scale) {
-  const std::vector<double> v = parseList(flag, text);
-  if (static_cast<int>(v.size()) != expected) {
-    throw UsageError{flag + ": expected " + std::to_string(expected) + " values (" + what +
-                     "), got " + std::to_string(v.size())};
-  }
-  Eigen::VectorXd out(expected);
-  for (int i = 0; i < expected; ++i) out[i] = v[i] * scale;
-  return out;
-}
-
 void runIk(const IkOptions& o) {
   std::shared_ptr<const ik::IkProblem> problem;
   std::string scene_name;
@@ -85,7 +73,7 @@ void runIk(const IkOptions& o) {
   } else if (o.target_mm.empty()) {
     throw UsageError{"--target-mm (or --target-index) is required"};
   } else {
-    target = listArg("--target-mm", o.target_mm, 3, "x,y,z in the scene's world frame", 1e-3);
+    target = parseVector("--target-mm", o.target_mm, 3, "x,y,z in the scene's world frame", 1e-3);
   }
   if (!(o.time_ms > 0) || o.time_ms > 600000)
     throw UsageError{"--time-ms: expected a budget in (0, 600000] ms"};
@@ -95,12 +83,14 @@ void runIk(const IkOptions& o) {
   for (int k = 0; k < ns; ++k) q0[k] = 0.35 * model.section(k).phi_max;
   q0.tail(nt).setZero();
   if (!o.from_phi_mm.empty()) {
-    q0.head(ns) = listArg("--from-phi-mm", o.from_phi_mm, ns, "one per section, innermost first", 1e-3);
+    q0.head(ns) =
+        parseVector("--from-phi-mm", o.from_phi_mm, ns, "one per section, innermost first", 1e-3);
     const std::string why = model.checkPhi(q0.head(ns));
     if (!why.empty()) throw UsageError{"--from-phi-mm: " + why};
   }
   if (!o.from_alpha_deg.empty()) {
-    const Eigen::VectorXd a = listArg("--from-alpha-deg", o.from_alpha_deg, nt, "one per tube, innermost first", kDeg);
+    const Eigen::VectorXd a = parseVector("--from-alpha-deg", o.from_alpha_deg, nt,
+                                          "one per tube, innermost first", kDeg);
     if (o.from_tip_angles) {
       q0.tail(nt) = a;
     } else {
@@ -111,7 +101,8 @@ void runIk(const IkOptions& o) {
       const Eigen::VectorXd s_end = model.tubeEndsFromPhi(q0.head(ns));
       const kinematics::BvpResult r =
           kinematics::solveBaseToTip(model, s_end, a, Eigen::VectorXd(), bo, kd);
-      if (!r.converged) throw UsageError{"--from-alpha-deg: no equilibrium found for these base angles"};
+      if (!r.converged)
+        throw UsageError{"--from-alpha-deg: no equilibrium found for these base angles"};
       q0.tail(nt) = kd.alpha_tip;
     }
   } else if (o.from_tip_angles) {
@@ -166,9 +157,9 @@ void runIk(const IkOptions& o) {
   } else {
     std::printf("status      %s\n", ik::toString(r.status));
     std::printf("scene       %s\n", scene_name.c_str());
-    std::printf("tip         %.4f %.4f %.4f mm (target %.4f %.4f %.4f mm)\n", r.eval.p_WTip[0] * 1e3,
-                r.eval.p_WTip[1] * 1e3, r.eval.p_WTip[2] * 1e3, target[0] * 1e3, target[1] * 1e3,
-                target[2] * 1e3);
+    std::printf("tip         %.4f %.4f %.4f mm (target %.4f %.4f %.4f mm)\n",
+                r.eval.p_WTip[0] * 1e3, r.eval.p_WTip[1] * 1e3, r.eval.p_WTip[2] * 1e3,
+                target[0] * 1e3, target[1] * 1e3, target[2] * 1e3);
     std::printf("error       %.5f mm\n", r.eval.error * 1e3);
     std::printf("d_col       %.3f mm\n", r.eval.d_col * 1e3);
     std::printf("d_sta       %.3f deg\n", r.eval.d_sta / kDeg);
@@ -192,11 +183,13 @@ const CommandRegistrar kRegisterIk("ik", [](CLI::App& root) {
       "and prints the safest cheapest configuration found (cost (11), Table V). Exit code 0 "
       "solved (see status: converged, approximate or unsafe), 2 bad input.");
   sub->add_option("--scene", opts->scene, "scene YAML file (default: the embedded default scene)");
-  sub->add_option("--target-mm", opts->target_mm, "target tip position X,Y,Z in the world frame [mm]");
+  sub->add_option("--target-mm", opts->target_mm,
+                  "target tip position X,Y,Z in the world frame [mm]");
   sub->add_option("--target-index", opts->target_index,
                   "instead of --target-mm: the scene's task target number (0-based)");
-  sub->add_option("--from-phi-mm", opts->from_phi_mm,
-                  "start: extension of each section, innermost first [mm] (default 35% of phi_max)");
+  sub->add_option(
+      "--from-phi-mm", opts->from_phi_mm,
+      "start: extension of each section, innermost first [mm] (default 35% of phi_max)");
   sub->add_option("--from-alpha-deg", opts->from_alpha_deg,
                   "start: base (actuator) angle of each tube, innermost first [deg] (default 0); "
                   "tip angles with --from-tip-angles");

@@ -34,7 +34,8 @@ std::vector<double> parseList(const std::string& flag, const std::string& text) 
   if (text.empty()) throw UsageError{flag + ": expected a comma-separated list of numbers, got ''"};
   while (pos <= text.size()) {
     std::size_t comma = text.find(',', pos);
-    std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    std::string item =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     char* end = nullptr;
     errno = 0;
     double v = std::strtod(item.c_str(), &end);
@@ -45,6 +46,18 @@ std::vector<double> parseList(const std::string& flag, const std::string& text) 
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }
+  return out;
+}
+
+Eigen::VectorXd parseVector(const std::string& flag, const std::string& text, int expected,
+                            const std::string& what, double scale) {
+  const std::vector<double> v = parseList(flag, text);
+  if (static_cast<int>(v.size()) != expected) {
+    throw UsageError{flag + ": expected " + std::to_string(expected) + " values (" + what +
+                     "), got " + std::to_string(v.size())};
+  }
+  Eigen::VectorXd out(expected);
+  for (int i = 0; i < expected; ++i) out[i] = v[i] * scale;
   return out;
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace CLI {
 class App;
 }
@@ -31,6 +33,11 @@ void setupCommands(CLI::App& root);
 
 /// Parses "1.5,2,3" into numbers; throws UsageError naming the flag on malformed input.
 std::vector<double> parseList(const std::string& flag, const std::string& text);
+
+/// parseList, checked to hold `expected` values, each multiplied by `scale` (to SI units). The
+/// message names the flag and what a value is (`what`, e.g. "one per tube, innermost first").
+Eigen::VectorXd parseVector(const std::string& flag, const std::string& text, int expected,
+                            const std::string& what, double scale);
 
 /// The sub-command's exit code, set by its callback (CLI11 callbacks return void).
 int& exitCode();
