@@ -9,46 +9,24 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "ctr/config/robot_file.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 
 namespace ctr::kinematics {
 namespace {
 
-// The paper's Table II robot, as config/robots/paper-table2.yaml defines it (kept in code so the
-// benchmark has no file dependency).
-RobotModel paperRobot() {
-  auto tube = [](double length, double curved, double kappa, double k, double od, double id) {
-    TubeParams t;
-    t.length = length;
-    t.curved_length = curved;
-    t.kappa = kappa;
-    t.bending_stiffness = k;
-    t.torsional_stiffness = k / 1.33;
-    t.outer_radius = od / 2;
-    t.inner_radius = id / 2;
-    return t;
-  };
-  std::vector<TubeParams> tubes = {tube(0.19582, 0.01265, 0.0, 0.05, 0.8e-3, 0.5e-3),
-                                   tube(0.17317, 0.06670, 52.63, 1.0, 1.4e-3, 1.0e-3),
-                                   tube(0.16647, 0.06647, 52.2, 5.0, 2.0e-3, 1.6e-3),
-                                   tube(0.16647, 0.06647, 52.2, 5.0, 2.5e-3, 2.1e-3)};
-  std::vector<SectionParams> sections(3);
-  sections[0] = {SectionKind::kZeroCurvature, 0, 1, 0.01265};
-  sections[1] = {SectionKind::kFixedCurvature, 1, 1, 0.06670};
-  sections[2] = {SectionKind::kVariableCurvature, 2, 2, 0.06647};
-  return RobotModel(tubes, sections, "paper-table2");
-}
-
+// The default robot (config/robots/paper-table2.yaml, embedded at build time).
 const RobotModel& robot() {
-  static const RobotModel m = paperRobot();
-  return m;
+  static const std::shared_ptr<const RobotModel> m = config::loadDefaultRobot();
+  return *m;
 }
 
 struct Sample {

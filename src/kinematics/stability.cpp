@@ -59,13 +59,20 @@ double analyticSlope(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
 }
 
 // Finite-difference slope of interval k of the sweep.
-double intervalSlope(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
-                     const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, int i, const Sweep& sw,
-                     int k, const PassOptions& pass, StabilityData& data) {
-  const double a = sw.at(k), b = sw.at(k + 1);
-  const double ba = relativeBase(model, s_end, alpha_tip, i, a, pass, data);
-  const double bb = relativeBase(model, s_end, alpha_tip, i, b, pass, data);
-  return (bb - ba) / (b - a);
+// Smallest finite-difference slope over the sweep intervals [lo, hi); counts its passes.
+double minIntervalSlope(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                        const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, int i, const Sweep& sw,
+                        int lo, int hi, const PassOptions& pass, StabilityData& data, int& passes) {
+  double slope = std::numeric_limits<double>::infinity();
+  double prev = relativeBase(model, s_end, alpha_tip, i, sw.at(lo), pass, data);
+  ++passes;
+  for (int k = lo; k < hi; ++k) {
+    const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
+    ++passes;
+    slope = std::min(slope, (cur - prev) / (sw.at(k + 1) - sw.at(k)));
+    prev = cur;
+  }
+  return slope;
 }
 
 StabilityResult finish(double sigma, int pair, int passes) {
@@ -99,15 +106,8 @@ StabilityResult stabilityReference(const RobotModel& model,
       ++passes;
     } else {
       pass.jacobian = false;
-      sigma_i = std::numeric_limits<double>::infinity();
-      double prev = relativeBase(model, s_end, alpha_tip, i, sw.at(0), pass, data);
-      ++passes;
-      for (int k = 0; k < sw.intervals; ++k) {
-        const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
-        ++passes;
-        sigma_i = std::min(sigma_i, (cur - prev) / (sw.at(k + 1) - sw.at(k)));
-        prev = cur;
-      }
+      sigma_i =
+          minIntervalSlope(model, s_end, alpha_tip, i, sw, 0, sw.intervals, pass, data, passes);
     }
     if (sigma_i < sigma) {
       sigma = sigma_i;
@@ -123,8 +123,8 @@ StabilityResult stabilityFast(const RobotModel& model,
                               const StabilityOptions& options, StabilityData& data) {
   // Coarse analytic slopes every kCoarse sweep points. Where they do not increase towards the
   // sweep's far end (the usual S-curve, steepest descent of the slope towards theta = pi) the
-  // minimum finite difference is taken in the last kRefine intervals; otherwise the finite
-  // differences are taken within kCoarse intervals either side of the coarse minimum.
+  // minimum finite difference is taken in the last kRefine intervals; otherwise a golden-section
+  // search of the analytic slope within one stride of the coarse minimum picks the intervals.
   const int kCoarse = std::max(1, options.coarse_stride);
   const int kRefine = std::max(1, options.refine_intervals);
   PassOptions pass;
@@ -142,10 +142,8 @@ StabilityResult stabilityFast(const RobotModel& model,
       ++passes;
     } else if (sw.intervals <= 2 * kRefine + 1) {
       pass.jacobian = false;
-      for (int k = 0; k < sw.intervals; ++k) {
-        sigma_i = std::min(sigma_i, intervalSlope(model, s_end, alpha_tip, i, sw, k, pass, data));
-        passes += 2;
-      }
+      sigma_i =
+          minIntervalSlope(model, s_end, alpha_tip, i, sw, 0, sw.intervals, pass, data, passes);
     } else {
       // Sweep direction: the end nearer pi is where the slope usually falls. For theta <= pi
       // that is the far end (index K); for theta > pi it is the start (index 0).
@@ -191,14 +189,7 @@ StabilityResult stabilityFast(const RobotModel& model,
         hi = std::min(K, b + 1);
       }
       pass.jacobian = false;
-      double prev = relativeBase(model, s_end, alpha_tip, i, sw.at(lo), pass, data);
-      ++passes;
-      for (int k = lo; k < hi; ++k) {
-        const double cur = relativeBase(model, s_end, alpha_tip, i, sw.at(k + 1), pass, data);
-        ++passes;
-        sigma_i = std::min(sigma_i, (cur - prev) / (sw.at(k + 1) - sw.at(k)));
-        prev = cur;
-      }
+      sigma_i = minIntervalSlope(model, s_end, alpha_tip, i, sw, lo, hi, pass, data, passes);
     }
     if (sigma_i < sigma) {
       sigma = sigma_i;

@@ -46,9 +46,11 @@ RobotModel paperRobot() {
     t.inner_radius = id / 2;
     return t;
   };
-  std::vector<TubeParams> tubes = {tube(0.19582, 0.01265, 0.0, 0.05, 0.8e-3, 0.5e-3),
-                                   tube(0.17317, 0.06670, 52.63, 1.0, 1.4e-3, 1.0e-3),
-                                   tube(0.16647, 0.06647, 52.2, 5.0, 2.0e-3, 1.6e-3),
+  // The lengths of config/robots/paper-table2.yaml (coded here so these tests do not depend on
+  // the YAML loader, which tests/config checks against the same numbers).
+  std::vector<TubeParams> tubes = {tube(0.27582, 0.01265, 0.0, 0.05, 0.8e-3, 0.5e-3),
+                                   tube(0.25317, 0.06670, 52.63, 1.0, 1.4e-3, 1.0e-3),
+                                   tube(0.17647, 0.06647, 52.2, 5.0, 2.0e-3, 1.6e-3),
                                    tube(0.16647, 0.06647, 52.2, 5.0, 2.5e-3, 2.1e-3)};
   std::vector<SectionParams> sections(3);
   sections[0] = {SectionKind::kZeroCurvature, 0, 1, 0.01265};
