@@ -1,4 +1,10 @@
 // Cost (11)-(13): ramps, components, frames, the fake anatomy, no allocation per evaluation.
+// The replaced operator new/delete below pair malloc with free correctly; GCC 12 cannot see
+// through the replacement once it inlines them into gtest's `new TestClass` and warns (an error
+// under -Werror in the sanitizer build), as in tests/haptics/tick_test.cpp.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
