@@ -200,5 +200,13 @@ TEST(MeshOps, SubdivisionBoundAndCover) {
   EXPECT_TRUE(analyseMesh(subdivide(test::cube(0.04), 1e-3)).watertight());
 }
 
+TEST(AnatomyHash, IsPinned) {
+  // Roadmap files store Anatomy::hash(): refactoring the hasher must not move it.
+  AnatomyOptions o;
+  o.lattice_step = 2e-3;
+  const Anatomy a({{"sphere", test::icosphere(0.01, 1), MeshRole::kCavityWall}}, o);
+  EXPECT_EQ(a.hash(), 0x8122d27f53cbf5d1ull);
+}
+
 }  // namespace
 }  // namespace ctr::anatomy

@@ -432,5 +432,14 @@ TEST(RobotModel, RejectsBadPlacementsWithReasons) {
                std::invalid_argument);
 }
 
+TEST(RobotModel, HashIsPinned) {
+  // Roadmap files store RobotModel::hash(): refactoring the hasher must not move it. A robot
+  // built here (not test::paperRobot(), whose lengths follow the shipped YAML) keeps it fixed.
+  const RobotModel m({test::makeTube(0.2, 0.05, 10, 1.0e-3, 0.8e-3),
+                      test::makeTube(0.15, 0.04, 5, 1.4e-3, 1.2e-3)},
+                     {}, "pinned");
+  EXPECT_EQ(m.hash(), 0xf363fef4b6963dceull);
+}
+
 }  // namespace
 }  // namespace ctr::kinematics

@@ -149,5 +149,20 @@ TEST(Scene, SplAtlasScenes) {
   }
 }
 
+TEST(Scene, HashIsPinned) {
+  // Roadmap files store the scene hash: refactoring the hasher must not move it. No robot and
+  // no anatomy (their own hashes are pinned in their modules' tests), fixed pose and thresholds.
+  Scene s;
+  s.X_WB = Eigen::Isometry3d::Identity();
+  s.X_WB.translation() = Eigen::Vector3d(0.01, -0.02, 0.03);
+  s.thresholds.d_col = 1e-3;
+  s.thresholds.d_sta = 0.1;
+  s.thresholds.arc_step_fk = 1e-3;
+  s.thresholds.arc_step_sta = 2e-3;
+  s.thresholds.angle_step_sta = 0.02;
+  s.thresholds.lattice_step = 1e-3;
+  EXPECT_EQ(sceneHash(s), 0x9cb429453dd819dcull);
+}
+
 }  // namespace
 }  // namespace ctr::scene
