@@ -117,7 +117,7 @@ TEST(IkPool, SolvesSeededReachableTargets) {
       if (evaluate(*prob, p, q0, data).safe) break;
     }
     SolveOptions so;
-    so.time_s = 4.0;  // a generous budget (sanitizers, loaded machine): solves end on convergence
+    so.time_s = 4.0 * testing::kSolveBudgetScale;  // generous: solves end on convergence
     so.num_threads = 2;
     const SolveResult r = solveOnce(prob, p, q0, so);
     std::printf("target %d: %s error %.5f mm d_col %.2f mm d_sta %.2f deg in %.0f ms\n", t,

@@ -64,7 +64,7 @@ TEST(IkScene, SolvesReachableTargetsInTheDefaultScene) {
       if (evaluate(*prob, p, q0, data).safe) break;
     }
     SolveOptions so;
-    so.time_s = 4.0;
+    so.time_s = 4.0 * testing::kSolveBudgetScale;  // generous: solves end on convergence
     so.num_threads = 2;
     const SolveResult r = solveOnce(prob, p, q0, so);
     std::printf("scene target %d: %s error %.5f mm d_col %.2f mm d_sta %.2f deg in %.0f ms\n", t,

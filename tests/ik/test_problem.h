@@ -57,6 +57,15 @@ inline std::shared_ptr<IkProblem> makeSphereProblem(CostParams params = {}) {
   return p;
 }
 
+/// Wall-clock budgets of the one-shot solve tests are scaled by this: sanitizer builds run the
+/// solvers 5-10x slower, and a racing solve is judged by what it reached when its time ran out
+/// (CI once saw a 4 s ASan solve stop at 0.15 mm, one a release build reaches in 0.1-4 s).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr double kSolveBudgetScale = 8.0;
+#else
+constexpr double kSolveBudgetScale = 1.0;
+#endif
+
 inline unsigned testSeed(unsigned fallback) {
   unsigned seed = fallback;
   if (const char* s = std::getenv("CTR_TEST_SEED")) seed = static_cast<unsigned>(std::atoi(s));
