@@ -18,6 +18,7 @@ PACKAGES=(
   libxxhash-dev            # roadmap file checksums
   libopenmpi-dev openmpi-bin  # distributed roadmap builds
   libboost-dev             # Boost.Asio serial port, lock-free queues
+  libboost-iostreams-dev   # required by OpenVDB's CMake package (not a dependency of libopenvdb-dev)
   socat                    # out-of-process pseudo-terminal pairs for device tests
 )
 
