@@ -134,7 +134,7 @@ void BM_TipToBasePassFk(benchmark::State& state) {
   const ik::IkProblem& prob = benchProblem();
   ik::CostData d(prob);
   const Eigen::VectorXd q = homeQ(prob);
-  ik::tubeEndsFromPhi(*prob.robot, q.data(), d.s_end.data());
+  prob.robot->tubeEndsFromPhi(q.data(), d.s_end.data());
   kinematics::PassOptions po;
   po.arc_step = prob.params.arc_step_fk;
   for (auto _ : state) {

@@ -40,18 +40,6 @@ CostData::CostData(const IkProblem& problem)
       phi(problem.robot->numSections()),
       alpha_tip(problem.robot->numTubes()) {}
 
-void tubeEndsFromPhi(const kin::RobotModel& model, const double* phi, double* s_end) {
-  // A section's distal end stands phi beyond the next outer section's distal end; the
-  // outermost (last) section's beyond the base plane. Both tubes of a VC section end together.
-  const int ns = model.numSections();
-  double end = 0;
-  for (int k = ns - 1; k >= 0; --k) {
-    end += phi[k];
-    const kin::SectionParams& sec = model.section(k);
-    for (int t = 0; t < sec.num_tubes; ++t) s_end[sec.first_tube + t] = end;
-  }
-}
-
 void jointBounds(const kin::RobotModel& model, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
   const int ns = model.numSections(), nt = model.numTubes();
   lower.resize(ns + nt);
@@ -82,7 +70,7 @@ Evaluation evaluateImpl(const IkProblem& problem, const Eigen::Vector3d& p_WD,
     const double v = q[ns + i];
     data.alpha_tip[i] = std::isfinite(v) ? v : 0.0;
   }
-  tubeEndsFromPhi(model, data.phi.data(), data.s_end.data());
+  model.tubeEndsFromPhi(data.phi.data(), data.s_end.data());
 
   kin::PassOptions pass;
   pass.arc_step = par.arc_step_fk;

@@ -26,7 +26,7 @@ namespace {
 Eigen::Vector3d tipAt(const kin::RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                       double h, JdampData& d) {
   const int ns = model.numSections(), nt = model.numTubes();
-  tubeEndsFromPhi(model, q.data(), d.s_end.data());
+  model.tubeEndsFromPhi(q.data(), d.s_end.data());
   kin::PassOptions po;
   po.arc_step = h;
   po.jacobian = false;

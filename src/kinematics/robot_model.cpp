@@ -94,14 +94,20 @@ RobotModel::RobotModel(std::vector<TubeParams> tubes, std::vector<SectionParams>
   }
 }
 
-Eigen::VectorXd RobotModel::tubeEndsFromPhi(const Eigen::Ref<const Eigen::VectorXd>& phi) const {
-  Eigen::VectorXd s_end(numTubes());
+void RobotModel::tubeEndsFromPhi(const double* phi, double* s_end) const {
+  // A section's distal end stands phi beyond the next outer section's distal end, the outermost
+  // (last) section's beyond the base plane. Both tubes of a VC section end together.
   double base = 0;  // distal end of the next outer section
   for (int k = numSections() - 1; k >= 0; --k) {
     const double end = base + phi[k];
     for (int j = 0; j < sections_[k].num_tubes; ++j) s_end[sections_[k].first_tube + j] = end;
     base = end;
   }
+}
+
+Eigen::VectorXd RobotModel::tubeEndsFromPhi(const Eigen::Ref<const Eigen::VectorXd>& phi) const {
+  Eigen::VectorXd s_end(numTubes());
+  tubeEndsFromPhi(phi.data(), s_end.data());
   return s_end;
 }
 

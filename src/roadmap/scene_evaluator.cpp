@@ -16,20 +16,19 @@ class SceneEvaluator final : public SampleEvaluator {
         th_(s.thresholds),
         kin_(*s.robot, s.thresholds.arc_step_fk),
         sta_(*s.robot, s.thresholds.arc_step_sta),
-        phi_(s.robot->numSections()),
+        s_end_(s.robot->numTubes()),
         tip_(s.robot->numTubes()) {}
 
   bool evaluate(const double* phi, const double* alpha_tip, const AcceptThresholds& thr,
                 VertexRecord& out) override {
-    const int ns = robot_->numSections(), nt = robot_->numTubes();
-    for (int k = 0; k < ns; ++k) phi_[k] = phi[k];
+    const int nt = robot_->numTubes();
     for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
-    const Eigen::VectorXd s_end = robot_->tubeEndsFromPhi(phi_);
+    robot_->tubeEndsFromPhi(phi, s_end_.data());
     kinematics::PassOptions po;
     po.arc_step = th_.arc_step_fk;
     po.jacobian = true;
     po.shape = true;
-    kinematics::solveTipToBase(*robot_, s_end, tip_, po, kin_);
+    kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
     if (!(kin_.S > 0)) return false;  // locally unstable: d_sta < 0 for sure
     anatomy::CollisionOptions co;
     co.arc_step = th_.arc_step_fk;
@@ -43,7 +42,7 @@ class SceneEvaluator final : public SampleEvaluator {
     so.arc_step = th_.arc_step_sta;
     so.angle_step = th_.angle_step_sta;
     const kinematics::StabilityResult st =
-        kinematics::stabilityFast(*robot_, s_end, tip_, so, sta_);
+        kinematics::stabilityFast(*robot_, s_end_, tip_, so, sta_);
     if (!(st.d_sta >= thr.d_sta)) return false;
     out.d_col = static_cast<float>(d_col);
     out.d_sta = static_cast<float>(st.d_sta);
@@ -52,15 +51,14 @@ class SceneEvaluator final : public SampleEvaluator {
 
   void centreline(const double* phi, const double* alpha_tip, double step,
                   std::vector<Eigen::Vector3d>& out) override {
-    const int ns = robot_->numSections(), nt = robot_->numTubes();
-    for (int k = 0; k < ns; ++k) phi_[k] = phi[k];
+    const int nt = robot_->numTubes();
     for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
-    const Eigen::VectorXd s_end = robot_->tubeEndsFromPhi(phi_);
+    robot_->tubeEndsFromPhi(phi, s_end_.data());
     kinematics::PassOptions po;
     po.arc_step = th_.arc_step_fk;
     po.jacobian = false;
     po.shape = true;
-    kinematics::solveTipToBase(*robot_, s_end, tip_, po, kin_);
+    kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
     resamplePolyline(kin_.s.data(), kin_.p_BC.data(), kin_.num_points, step, out);
   }
 
@@ -71,7 +69,7 @@ class SceneEvaluator final : public SampleEvaluator {
   scene::Thresholds th_;
   kinematics::KinematicsData kin_;
   kinematics::StabilityData sta_;
-  Eigen::VectorXd phi_, tip_;
+  Eigen::VectorXd s_end_, tip_;  // scratch of this evaluator (one per thread): no per-sample alloc
 };
 
 }  // namespace

@@ -44,19 +44,6 @@ TEST(IkCost, RampsFollowEquations12And13) {
   EXPECT_NEAR(rampCost(1 * kDegToRad, 0, 5 * kDegToRad), 0.8, 1e-12);
 }
 
-TEST(IkCost, TubeEndsMatchTheModel) {
-  auto prob = makeSphereProblem();
-  std::mt19937 rng(testing::testSeed(3));
-  for (int t = 0; t < 50; ++t) {
-    const Eigen::VectorXd q = testing::randomQ(*prob->robot, rng);
-    const Eigen::VectorXd phi = q.head(prob->robot->numSections());
-    const Eigen::VectorXd ref = prob->robot->tubeEndsFromPhi(phi);
-    Eigen::VectorXd mine(prob->robot->numTubes());
-    tubeEndsFromPhi(*prob->robot, phi.data(), mine.data());
-    EXPECT_LT((ref - mine).cwiseAbs().maxCoeff(), 1e-15);
-  }
-}
-
 TEST(IkCost, ComponentsAndUnits) {
   auto prob = makeSphereProblem();
   CostData data(*prob);

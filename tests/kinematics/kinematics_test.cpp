@@ -432,6 +432,28 @@ TEST(RobotModel, RejectsBadPlacementsWithReasons) {
                std::invalid_argument);
 }
 
+TEST(RobotModel, TubeEndsOverloadsAgree) {
+  // The allocation-free overload (hot paths) and the Eigen convenience form give the same
+  // s_end on every test robot (VC, FC and ZC sections), at random phi in [0, phi_max].
+  const std::uint32_t seed = test::testSeed(11);
+  std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const RobotModel& m :
+       {oneTube(10, 0.3, 0.2), twoTubes(8, 0.1), threeTubes(), paperRobot()}) {
+    for (int t = 0; t < 20; ++t) {
+      Eigen::VectorXd phi(m.numSections());
+      for (int k = 0; k < m.numSections(); ++k) phi[k] = u(rng) * m.section(k).phi_max;
+      const Eigen::VectorXd ref = m.tubeEndsFromPhi(phi);
+      Eigen::VectorXd mine = Eigen::VectorXd::Constant(m.numTubes(), -1.0);
+      m.tubeEndsFromPhi(phi.data(), mine.data());
+      ASSERT_EQ(ref.size(), m.numTubes());
+      EXPECT_EQ(ref, mine) << m.name() << " sample " << t;
+      EXPECT_TRUE(m.phiFromTubeEnds(mine).isApprox(phi, 1e-12)) << m.name();
+    }
+  }
+}
+
 TEST(RobotModel, HashIsPinned) {
   // Roadmap files store RobotModel::hash(): refactoring the hasher must not move it. A robot
   // built here (not test::paperRobot(), whose lengths follow the shipped YAML) keeps it fixed.

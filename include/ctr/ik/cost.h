@@ -127,9 +127,6 @@ class CostData {
   long evaluations = 0;       ///< evaluations made with this scratch
 };
 
-/// Distal-end positions from phi without allocating (same as RobotModel::tubeEndsFromPhi).
-void tubeEndsFromPhi(const kinematics::RobotModel& model, const double* phi, double* s_end);
-
 /// Cost (11)-(13) of q = [phi, alpha^T] for the set-point p_WD (world frame). Leaves the pass
 /// (alpha^B, centre line) in data.kin. Out-of-range phi is clamped to [0, phi_max] first.
 Evaluation evaluate(const IkProblem& problem, const Eigen::Vector3d& p_WD,

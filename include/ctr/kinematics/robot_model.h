@@ -58,7 +58,11 @@ class RobotModel {
   int sectionOfTube(int i) const { return section_of_tube_[i]; }
 
   /// Distal-end arc-length positions s_end (m, numTubes) from section extensions phi (m).
+  /// Convenience form (allocates the result); per-sample code uses the overload below.
   Eigen::VectorXd tubeEndsFromPhi(const Eigen::Ref<const Eigen::VectorXd>& phi) const;
+  /// Allocation-free form for hot paths: reads phi[0, numSections), writes
+  /// s_end[0, numTubes) into caller-owned storage (per-thread scratch). s_end must not overlap phi.
+  void tubeEndsFromPhi(const double* phi, double* s_end) const;
   /// Distal-end positions from the clamp positions beta (m, numTubes): s_end = beta + length.
   Eigen::VectorXd tubeEndsFromBeta(const Eigen::Ref<const Eigen::VectorXd>& beta) const;
   /// Section extensions phi from distal-end positions (inverse of tubeEndsFromPhi; a VC
