@@ -34,6 +34,10 @@ endif()
 # a subset while other modules are being worked on.
 set(CTR_MODULES kinematics config anatomy scene roadmap ik haptics app CACHE STRING
     "Modules to build, in dependency order")
+# core (header-only basics, include/ctr/core) lies under every module: always configured first,
+# whatever CTR_MODULES lists (also in build directories that cached the list before it existed).
+list(REMOVE_ITEM CTR_MODULES core)
+list(PREPEND CTR_MODULES core)
 foreach(m IN LISTS CTR_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})

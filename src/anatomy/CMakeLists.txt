@@ -8,4 +8,4 @@ find_package(OpenVDB REQUIRED)
 ctr_add_module(anatomy
   SOURCES mesh_io.cpp mesh_ops.cpp anatomy.cpp collision.cpp generator.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS assimp::assimp nanoflann::nanoflann OpenVDB::openvdb Threads::Threads)
+  PRIVATE_DEPS ctr_core assimp::assimp nanoflann::nanoflann OpenVDB::openvdb Threads::Threads)

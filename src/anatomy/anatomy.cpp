@@ -22,6 +22,7 @@
 #include <unordered_map>
 
 #include "ctr/anatomy/anatomy.h"
+#include "ctr/core/fnv1a.h"
 
 namespace ctr::anatomy {
 
@@ -161,16 +162,6 @@ inline float floorToFloat(double d) {
   if (static_cast<double>(f) > d) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
   return f;
 }
-
-struct Hasher {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
-  }
-  void d(double v) { bytes(&v, sizeof v); }
-  void i(std::int64_t v) { bytes(&v, sizeof v); }
-};
 
 }  // namespace
 
@@ -564,9 +555,9 @@ Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)
   Impl& im = *impl_;
   im.options = options;
   im.meshes.resize(meshes.size());
-  Hasher hs;
-  hs.d(options.lattice_step);
-  hs.d(options.grid_step);
+  core::Fnv1a64 hs(core::kContentHashOffset);
+  hs.f64(options.lattice_step);
+  hs.f64(options.grid_step);
   for (std::size_t j = 0; j < meshes.size(); ++j) {
     MeshData& m = im.meshes[j];
     m.spec = std::move(meshes[j]);
@@ -575,12 +566,12 @@ Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)
     im.total_gamma += static_cast<int>(m.cloud.pts.size());
     if (j == 0) im.bounds = m.box;
     else im.bounds.extend(m.box);
-    hs.i(static_cast<int>(m.spec.role));
-    hs.i(static_cast<std::int64_t>(m.spec.mesh.vertices.size()));
+    hs.i64(static_cast<int>(m.spec.role));
+    hs.i64(static_cast<std::int64_t>(m.spec.mesh.vertices.size()));
     for (const Eigen::Vector3d& p : m.spec.mesh.vertices) hs.bytes(p.data(), 24);
     for (const Eigen::Vector3i& t : m.spec.mesh.triangles) hs.bytes(t.data(), 12);
   }
-  im.hash = hs.h;
+  im.hash = hs.digest();
   im.buildGrid();
 }
 

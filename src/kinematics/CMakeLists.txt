@@ -1,4 +1,6 @@
-# ctr_kinematics: tube mechanics. Links Eigen only (STYLE: the link lines are the architecture).
+# ctr_kinematics: tube mechanics. Links Eigen and the header-only ctr_core (the content hash)
+# only (STYLE: the link lines are the architecture).
 ctr_add_module(kinematics
   SOURCES robot_model.cpp tip_to_base.cpp base_to_tip.cpp stability.cpp jacobian.cpp
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS ctr_core)

@@ -5,22 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ctr/core/fnv1a.h"
+
 namespace ctr::kinematics {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
 bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
-
-// FNV-1a over raw bytes: a stable content hash without a dependency (the roadmap module uses
-// XXH3 for file sections; this one only identifies a model).
-void mix(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-}
 
 }  // namespace
 
@@ -174,19 +166,19 @@ std::string RobotModel::checkPhi(const Eigen::Ref<const Eigen::VectorXd>& phi) c
 }
 
 std::uint64_t RobotModel::hash() const {
-  std::uint64_t h = 1469598103934665603ull;
+  core::Fnv1a64 h(core::kContentHashOffset);
   for (const TubeParams& t : tubes_) {
     const double v[] = {
         t.length,       t.curved_length, t.kappa, t.bending_stiffness, t.torsional_stiffness,
         t.outer_radius, t.inner_radius};
-    mix(h, v, sizeof(v));
+    h.bytes(v, sizeof(v));
   }
   for (const SectionParams& s : sections_) {
     const int iv[] = {static_cast<int>(s.kind), s.first_tube, s.num_tubes};
-    mix(h, iv, sizeof(iv));
-    mix(h, &s.phi_max, sizeof(double));
+    h.bytes(iv, sizeof(iv));
+    h.f64(s.phi_max);
   }
-  return h;
+  return h.digest();
 }
 
 }  // namespace ctr::kinematics

@@ -9,4 +9,4 @@ find_package(yaml-cpp REQUIRED)
 ctr_add_module(scene
   SOURCES scene.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
   PUBLIC_DEPS ctr_anatomy ctr_config ctr_kinematics
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS ctr_core yaml-cpp)

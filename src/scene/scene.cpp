@@ -17,6 +17,7 @@
 
 #include "ctr/anatomy/generator.h"
 #include "ctr/config/robot_file.h"
+#include "ctr/core/fnv1a.h"
 
 namespace ctr::scene {
 
@@ -123,16 +124,6 @@ GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel, const an
   return e;
 }
 
-struct Hasher {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
-  }
-  void d(double v) { bytes(&v, sizeof v); }
-  void u(std::uint64_t v) { bytes(&v, sizeof v); }
-};
-
 std::string fmt(double v) {
   std::ostringstream os;
   os.precision(4);
@@ -168,15 +159,15 @@ anatomy::CollisionOptions collisionOptions(const Thresholds& t, bool early_exit)
 }
 
 std::uint64_t sceneHash(const Scene& s) {
-  Hasher h;
-  h.u(s.robot ? s.robot->hash() : 0);
-  h.u(s.anatomy ? s.anatomy->hash() : 0);
+  core::Fnv1a64 h(core::kContentHashOffset);
+  h.u64(s.robot ? s.robot->hash() : 0);
+  h.u64(s.anatomy ? s.anatomy->hash() : 0);
   h.bytes(s.X_WB.matrix().data(), sizeof(double) * 16);
   for (double v : {s.thresholds.d_col, s.thresholds.d_sta, s.thresholds.arc_step_fk,
                    s.thresholds.arc_step_sta, s.thresholds.angle_step_sta, s.thresholds.lattice_step}) {
-    h.d(v);
+    h.f64(v);
   }
-  return h.h;
+  return h.digest();
 }
 
 Scene loadSceneText(const std::string& text, const std::string& name_for_errors, const std::string& base_dir) {
