@@ -5,7 +5,7 @@ find_package(yaml-cpp REQUIRED)
 set(CTR_HAPTICS_SOURCES
   crc32c.cpp cobs.cpp protocol.cpp friction.cpp constraints.cpp tick.cpp
   serial_device.cpp sim_device.cpp keyboard_device.cpp session_log.cpp loop.cpp config.cpp)
-set(CTR_HAPTICS_PUBLIC_DEPS Eigen3::Eigen Threads::Threads)
+set(CTR_HAPTICS_PUBLIC_DEPS ctr_core Eigen3::Eigen Threads::Threads)
 if(TARGET ctr_anatomy AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anatomy_surface.cpp)
   list(APPEND CTR_HAPTICS_SOURCES anatomy_surface.cpp)
   list(APPEND CTR_HAPTICS_PUBLIC_DEPS ctr_anatomy)

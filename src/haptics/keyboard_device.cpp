@@ -50,7 +50,7 @@ class KeyboardDevice final : public HapticDevice {
     return armed_.load();
   }
   bool readState(DeviceState& out) override {
-    const KeySample s = state_.read();
+    const KeySample s = state_.load();
     if (s.count == 0) return false;
     out.t_s = out.t_device_s = s.t_s;
     out.p_D = Eigen::Vector3d(s.p[0], s.p[1], s.p[2]);
@@ -128,7 +128,7 @@ class KeyboardDevice final : public HapticDevice {
       s.t_s = monotonicSeconds();
       s.buttons = buttons_;
       s.count = ++count;
-      state_.write(s);
+      state_.store(s);
     }
   }
 

@@ -228,7 +228,7 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
   if (!fresh) stale_.store(stale_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   ch_.path.update();
   const GuidancePath& path = ch_.path.front();
-  ch_.ik.tryRead(ik_);  // keeps the previous snapshot while a write is in progress
+  ch_.ik.tryLoad(ik_);  // keeps the previous snapshot while a write is in progress
 
   TickInput in;
   in.t_s = t_s;
@@ -251,7 +251,7 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
   for (int i = 0; i < 3; ++i) sp.p_W[i] = out_.p_W[i];
   sp.buttons = state_.buttons;
   sp.mode = out_.mode;
-  ch_.set_point.write(sp);
+  ch_.set_point.store(sp);
 
   if (logger_) {
     LogRecord r;

@@ -139,7 +139,7 @@ class SerialDevice final : public HapticDevice {
   }
 
   bool readState(DeviceState& out) override {
-    const StateSample s = state_.read();
+    const StateSample s = state_.load();
     if (s.count == 0) return false;
     out.t_s = s.t_s;
     out.t_device_s = s.t_device_s;
@@ -449,7 +449,7 @@ class SerialDevice final : public HapticDevice {
     x.status = s.status;
     x.seq = f.seq;
     x.count = ++state_count_;
-    state_.write(x);
+    state_.store(x);
 
     if (arming_) {
       if ((s.status & wire::kStForcesOn) && !(s.status & wire::kStWatchdogTripped)) {

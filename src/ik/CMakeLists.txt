@@ -3,7 +3,7 @@
 # users (the app, the bench) whether it is there.
 find_package(NLopt REQUIRED)
 set(CTR_IK_SOURCES cost.cpp optimizer.cpp jdamp.cpp pool.cpp)
-set(CTR_IK_PUBLIC_DEPS ctr_kinematics Threads::Threads)
+set(CTR_IK_PUBLIC_DEPS ctr_core ctr_kinematics Threads::Threads)
 if(TARGET ctr_scene AND TARGET ctr_anatomy)
   list(APPEND CTR_IK_SOURCES scene_collision.cpp)
   list(APPEND CTR_IK_PUBLIC_DEPS ctr_scene ctr_anatomy)

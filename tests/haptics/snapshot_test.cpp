@@ -31,13 +31,13 @@ TEST(Seqlock, NoTornReads) {
       Big b;
       b.stamp = i;
       b.words.fill(i * 2654435761u);
-      s.write(b);
+      s.store(b);
     }
     done.store(true);
   });
   std::uint64_t last = 0, reads = 0;
   while (!done.load() || last < kWrites) {
-    const Big b = s.read();
+    const Big b = s.load();
     ASSERT_TRUE(consistent(b)) << "torn read at stamp " << b.stamp;
     ASSERT_GE(b.stamp, last);
     last = b.stamp;
@@ -82,14 +82,14 @@ TEST(HapticChannels, SetPointAndIkRoundTrip) {
   SetPointSnapshot sp;
   sp.tick = 7;
   sp.p_W = {1, 2, 3};
-  ch->set_point.write(sp);
-  EXPECT_EQ(ch->set_point.read().p_W[2], 3);
+  ch->set_point.store(sp);
+  EXPECT_EQ(ch->set_point.load().p_W[2], 3);
   IkSnapshot ik;
   ik.seq = 9;
   ik.q_opt[15] = 0.5;
-  ch->ik.write(ik);
+  ch->ik.store(ik);
   IkSnapshot got;
-  ASSERT_TRUE(ch->ik.tryRead(got));
+  ASSERT_TRUE(ch->ik.tryLoad(got));
   EXPECT_EQ(got.q_opt[15], 0.5);
   EXPECT_EQ(ch->ik.version(), 2u);  // the constructor's and ours
 }

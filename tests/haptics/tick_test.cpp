@@ -260,7 +260,7 @@ TEST(Tick, AllocatesNothing) {
   IkSnapshot ik;
   ik.seq = 3;
   ik.d_col = 1e-3;
-  channels->ik.write(ik);
+  channels->ik.store(ik);
   FakeDevice dev;
   LoopConfig lc;
   lc.use_realtime = false;

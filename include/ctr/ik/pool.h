@@ -20,9 +20,9 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/seqlock.h"
 #include "ctr/ik/cost.h"
 #include "ctr/ik/optimizer.h"
-#include "ctr/ik/seqlock.h"
 
 namespace ctr::ik {
 
@@ -144,8 +144,8 @@ class IkPool {
   int num_threads_ = 1;
   std::vector<std::thread> threads_;
   std::atomic<bool> stop_{false};
-  Seqlock<SetpointSnapshot> setpoint_;
-  Seqlock<IkOutput> output_;
+  core::Seqlock<SetpointSnapshot> setpoint_;
+  core::Seqlock<IkOutput> output_;
   std::shared_ptr<const GuidancePath> guidance_;  // std::atomic_load / atomic_store
 
   mutable std::mutex arb_mutex_;  // solver threads only
