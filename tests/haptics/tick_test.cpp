@@ -1,38 +1,17 @@
 // The tick: mapping and clutch, the two constraints, saturation, and the proof that a tick (and
-// the loop's whole tickOnce) allocates nothing: operator new is counted during ticks. Also the
-// loop's deadline schedule and histograms, on a simulated clock.
-// The replaced operator new/delete below pair malloc with free correctly; GCC's
-// -Wmismatched-new-delete cannot see that once they are inlined into gtest's factories.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
+// the loop's whole tickOnce) allocates nothing: operator new is counted during ticks
+// (tests/support/counting_new.h, included first). Also the loop's deadline schedule and
+// histograms, on a simulated clock.
+#include "../support/counting_new.h"
+
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "ctr/haptics/constraints.h"
 #include "ctr/haptics/loop.h"
 #include "ctr/haptics/tick.h"
 #include "test_seed.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_news{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_news.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace ctr::haptics;
 using Eigen::Vector3d;
@@ -268,8 +247,7 @@ TEST(Tick, AllocatesNothing) {
   HapticLoop loop(dev, tick, *channels, lc, log, "alloc test");
   // Warm up (first use of anything lazy), then count.
   for (int i = 0; i < 10; ++i) loop.tickOnce(i * 1e-3, 0);
-  g_news.store(0);
-  g_counting.store(true);
+  ctr::test_support::startCountingAllocations();
   TickInput in;
   TickOutput out;
   in.path = path.get();
@@ -280,8 +258,8 @@ TEST(Tick, AllocatesNothing) {
     tick.step(in, out);
     loop.tickOnce(i * 1e-3, 0);
   }
-  g_counting.store(false);
-  EXPECT_EQ(g_news.load(), 0) << "operator new called during ticks";
+  const long allocations = ctr::test_support::stopCountingAllocations();
+  EXPECT_EQ(allocations, 0) << "operator new called during ticks";
   EXPECT_GT(out.f_D.norm() + dev.last.norm(), 0.0);  // the ticks did render something
   loop.stop();
 }

@@ -1,33 +1,14 @@
-// Cost (11)-(13): ramps, components, frames, the fake anatomy, no allocation per evaluation.
-// The replaced operator new/delete below pair malloc with free correctly; GCC 12 cannot see
-// through the replacement once it inlines them into gtest's `new TestClass` and warns (an error
-// under -Werror in the sanitizer build), as in tests/haptics/tick_test.cpp.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-#include <atomic>
+// Cost (11)-(13): ramps, components, frames, the fake anatomy, no allocation per evaluation
+// (operator new is counted: tests/support/counting_new.h, included first).
+#include "../support/counting_new.h"
+
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "ctr/ik/cost.h"
 #include "test_problem.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ctr::ik {
 namespace {
@@ -119,13 +100,12 @@ TEST(IkCost, EvaluationDoesNotAllocate) {
   for (int t = 0; t < 50; ++t) qs.push_back(testing::randomQ(*prob->robot, rng));
   const Eigen::Vector3d p(0.01, 0.0, 0.08);
   for (const auto& q : qs) evaluate(*prob, p, q, data);  // warm up
-  g_allocations = 0;
-  g_counting = true;
+  test_support::startCountingAllocations();
   double sum = 0;
   for (const auto& q : qs) sum += evaluate(*prob, p, q, data).cost;
-  g_counting = false;
+  const long allocations = test_support::stopCountingAllocations();
   EXPECT_TRUE(std::isfinite(sum));
-  EXPECT_EQ(g_allocations.load(), 0) << "allocations in 50 evaluations";
+  EXPECT_EQ(allocations, 0) << "allocations in 50 evaluations";
 }
 
 }  // namespace

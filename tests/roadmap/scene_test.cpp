@@ -1,9 +1,15 @@
 // The real sampler on the default scene: accepted vertices really pass (7) when re-checked
 // with the kinematics and anatomy code directly (exact d_col, the reference stability sweep),
-// edges meet (8) on real centre lines, and the file round-trips with the scene's identity.
+// edges meet (8) on real centre lines, the file round-trips with the scene's identity, and the
+// evaluator allocates nothing per sample (operator new counted: tests/support/counting_new.h).
+#include "../support/counting_new.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/kinematics/stability.h"
@@ -88,6 +94,26 @@ TEST(SceneRoadmap, AcceptedVerticesPassTheFullTestAndEdgesMeetTheCriteria) {
       EXPECT_NEAR(nb.weights[q2], e.weight, 1e-6 * e.weight);
     }
   }
+}
+
+TEST(SceneRoadmap, EvaluatorAllocatesNothingPerSample) {
+  const scene::Scene s = scene::defaultScene();
+  const SamplingProblem p = sceneProblem(s);
+  std::unique_ptr<SampleEvaluator> ev = p.make_evaluator();
+  std::mt19937 engine(test::testSeed());
+  constexpr int kSamples = 200;
+  std::vector<VertexRecord> v(kSamples);
+  for (VertexRecord& r : v) drawSample(engine, p, 0.9, r.phi.data(), r.alpha_tip.data());
+  const AcceptThresholds thr = sceneThresholds(s);
+  int accepted = 0;
+  for (VertexRecord& r : v) accepted += ev->evaluate(r.phi.data(), r.alpha_tip.data(), thr, r);
+  test_support::startCountingAllocations();
+  int again = 0;
+  for (VertexRecord& r : v) again += ev->evaluate(r.phi.data(), r.alpha_tip.data(), thr, r);
+  const long allocations = test_support::stopCountingAllocations();
+  EXPECT_EQ(again, accepted);
+  EXPECT_EQ(allocations, 0) << "operator new calls in " << kSamples << " evaluations";
+  std::printf("%d of %d accepted, %ld allocations\n", accepted, kSamples, allocations);
 }
 
 }  // namespace
