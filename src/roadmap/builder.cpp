@@ -528,7 +528,12 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem,
   // Supervisor: progress, journal sync, wall-time accounting per stage.
   auto last_sync = Clock::now();
   auto last_tick = Clock::now();
+  // Samples already in the ledger (replayed from a journal) are not this run's rate.
   std::uint64_t last_eval = 0;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    for (std::uint32_t k = 0; k < stages.size(); ++k) last_eval += ledger.evaluatedSoFar(k);
+  }
   double rate = 0;
   std::uint32_t tick_stage = 0;
   auto account = [&](bool final) {
