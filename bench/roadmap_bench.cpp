@@ -102,6 +102,57 @@ void BM_PlanFile(benchmark::State& state) {
   state.counters["selected"] = static_cast<double>(st.selected);
 }
 BENCHMARK(BM_PlanFile)->Arg(256)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Selection for range(0) vertices of CTR_ROADMAP_FILE from vertex range(1) * 1000 on (files
+// are in schedule order: pick the gamma_phi stage by the offset), against the candidate index
+// of all of them: the per-vertex cost of the local planner at the file's density without
+// planning the whole file.
+void BM_SelectSample(benchmark::State& state) {
+  const char* path = std::getenv("CTR_ROADMAP_FILE");
+  if (!path) {
+    state.SkipWithError("set CTR_ROADMAP_FILE");
+    return;
+  }
+  const SamplingProblem& p = sceneProblemOnce();
+  auto r = Roadmap::open(path);
+  VertexSet v;
+  v.dims = r->dims();
+  for (std::size_t i = 0; i < r->numVertices(); ++i) {
+    VertexRecord rec;
+    for (int k = 0; k < v.dims.num_sections; ++k) rec.phi[k] = r->phi(i)[k];
+    for (int k = 0; k < v.dims.num_tubes; ++k) {
+      rec.alpha_tip[k] = r->alphaTip(i)[k];
+      rec.alpha_base[k] = r->alphaBase(i)[k];
+    }
+    for (int k = 0; k < 3; ++k) rec.tip[k] = r->tip(i)[k];
+    v.append(rec);
+  }
+  const EdgeParams ep;
+  const Centrelines c = computeCentrelines(p, v, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CandidateIndex index(v, ep);
+  const double index_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::size_t first = std::min<std::size_t>(v.size(), static_cast<std::size_t>(state.range(1)) * 1000);
+  const std::size_t n = std::min<std::size_t>(v.size() - first, static_cast<std::size_t>(state.range(0)));
+  PlannerStats st;
+  for (auto _ : state) {
+    st = PlannerStats{};
+    benchmark::DoNotOptimize(selectNeighbours(v, c, index, ep, first, first + n, 1, &st).ids.data());
+  }
+  state.counters["index_s"] = index_s;
+  state.counters["us_per_vertex"] = st.select_s / static_cast<double>(n) * 1e6;
+  state.counters["candidates_per_vertex"] = static_cast<double>(st.candidates) / static_cast<double>(n);
+  state.counters["passed_per_vertex"] = static_cast<double>(st.passed) / static_cast<double>(n);
+  state.counters["selected_per_vertex"] = static_cast<double>(st.selected) / static_cast<double>(n);
+}
+BENCHMARK(BM_SelectSample)
+    ->Args({10000, 0})
+    ->Args({10000, 420})
+    ->Args({10000, 640})
+    ->Args({10000, 1000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
 #endif
 
 // Local planning on a synthetic roadmap of range(0) vertices, all cores.

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <numeric>
+#include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #include <nanoflann.hpp>
 
@@ -213,29 +216,33 @@ EdgeCheck checkEdge(const VertexSet& v, const Centrelines& c, std::size_t j, std
 namespace {
 struct TipCloud {
   const VertexSet* v;
-  double phi_scale;  // 0: tips only (3-d); else tips and phi * phi_scale (3 + sections)
   std::size_t kdtree_get_point_count() const { return v->tip.size() / 3; }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    if (d < 3) return v->tip[3 * i + d];
-    return v->phi[i * static_cast<std::size_t>(v->dims.num_sections) + (d - 3)] * phi_scale;
-  }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const { return v->tip[3 * i + d]; }
   template <class B>
   bool kdtree_get_bbox(B&) const {
     return false;
   }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, TipCloud>,
-                                                 TipCloud, -1, std::uint32_t>;
+                                                 TipCloud, 3, std::uint32_t>;
 
-struct IndexCollector {
+template <class T>
+struct RadiusCollector {
+  using DistanceType = double;
+  using IndexType = std::uint32_t;
   double radius;
-  std::vector<std::uint32_t>* out;
+  std::vector<T>* out;
   void init() {}
   void clear() { out->clear(); }
   std::size_t size() const { return out->size(); }
   bool full() const { return true; }
   bool addPoint(double dist, std::uint32_t index) {
-    if (dist < radius) out->push_back(index);
+    if (dist < radius) {
+      if constexpr (std::is_same_v<T, std::uint32_t>)
+        out->push_back(index);
+      else
+        out->emplace_back(dist, index);
+    }
     return true;
   }
   double worstDist() const { return radius; }
@@ -244,25 +251,19 @@ struct IndexCollector {
 
 struct TipIndex::Impl {
   TipCloud cloud;
-  int dim;
   Tree tree;
-  Impl(const VertexSet& v, double phi_scale)
-      : cloud{&v, phi_scale},
-        dim(phi_scale > 0 ? 3 + v.dims.num_sections : 3),
-        tree(dim, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+  explicit Impl(const VertexSet& v)
+      : cloud{&v}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
     tree.buildIndex();
   }
 };
 
-TipIndex::TipIndex(const VertexSet& vertices, double phi_scale)
-    : impl_(new Impl(vertices, phi_scale)) {}
-
-int TipIndex::dimension() const { return impl_->dim; }
+TipIndex::TipIndex(const VertexSet& vertices) : impl_(new Impl(vertices)) {}
 TipIndex::~TipIndex() { delete impl_; }
 
 void TipIndex::radius(const double* p, double r, std::vector<std::uint32_t>& out) const {
   out.clear();
-  IndexCollector col{r * r * (1 + 1e-12), &out};
+  RadiusCollector<std::uint32_t> col{r * r * (1 + 1e-12), &out};
   impl_->tree.findNeighbors(col, p, nanoflann::SearchParams(32, 0, false));
 }
 
@@ -274,19 +275,7 @@ void TipIndex::nearest(const double* p, double r, int k, std::vector<std::uint32
   // All within the radius (cheap per point), then the k nearest of them (O(count)).
   thread_local std::vector<std::pair<double, std::uint32_t>> found;
   found.clear();
-  struct Collector {
-    double radius;
-    std::vector<std::pair<double, std::uint32_t>>* out;
-    void init() {}
-    void clear() { out->clear(); }
-    std::size_t size() const { return out->size(); }
-    bool full() const { return true; }
-    bool addPoint(double dist, std::uint32_t index) {
-      if (dist < radius) out->emplace_back(dist, index);
-      return true;
-    }
-    double worstDist() const { return radius; }
-  } col{r * r * (1 + 1e-12), &found};
+  RadiusCollector<std::pair<double, std::uint32_t>> col{r * r * (1 + 1e-12), &found};
   impl_->tree.findNeighbors(col, p, nanoflann::SearchParams(32, 0, false));
   if (found.size() > static_cast<std::size_t>(k)) {
     std::nth_element(found.begin(), found.begin() + k, found.end());
@@ -296,9 +285,277 @@ void TipIndex::nearest(const double* p, double r, int k, std::vector<std::uint32
   for (const auto& f : found) out.push_back(f.second);
 }
 
-Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIndex& index,
+// ---------------------------------------------------------------------------------------------
+// Candidate index: box queries on nanoflann's k-d tree through a "distance" that is a lower
+// bound of (9) inside the unit box and kOutside beyond it in any coordinate. nanoflann prunes a
+// subtree when the summed per-coordinate distance to its cut planes exceeds the result set's
+// worst distance, i.e. when the box misses the subtree in one coordinate (a box query) or when
+// the bound already exceeds what the visitor can use (branch and bound), with the tree built
+// (splitting on the widest normalised coordinate) by the library.
+namespace {
+// Point storage strides: dim coordinates padded with zeros (which add nothing to the metric).
+constexpr std::size_t kNarrow = 8;                          // up to 5 tubes (default: 7 coords)
+constexpr std::size_t kWide = 12;                           // up to kMaxTubes = 8 tubes
+static_assert(3 + kMaxTubes <= kWide, "kWide must hold the tip and every alpha^B");
+struct BoxCloud {
+  std::vector<float> xyz;  // stride per vertex, normalised so that the query box is [-1, 1]^dim
+  std::size_t dim = 0;
+  std::size_t stride = 0;  // kNarrow or kWide
+  // Lower-bound coefficients of (9) per normalised coordinate: w_alpha Delta_alpha [deg] for
+  // alpha^B, shrunk by 1e-4 so that float rounding never lifts the bound above the exact
+  // weight; 0 for the tip (f_ee is worth < 2 % of (9) within the box).
+  float weight[kWide] = {};
+  float min_tip2 = 0;  // (eps_min / eps_max)^2, shrunk by 1e-3 against rounding
+  std::size_t kdtree_get_point_count() const { return stride ? xyz.size() / stride : 0; }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return xyz[i * stride + d]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+};
+
+struct BoxMetric {
+  using ElementType = float;
+  using DistanceType = float;
+  // float coordinates: the slack keeps the box a superset of (8) despite rounding (relative
+  // 1e-4 of a window: 0.4 um of tip, 0.004 deg of alpha^B).
+  static constexpr float kHalf = 1.0f + 1e-4f;
+  static constexpr float kOutside = 1e30f;
+  const BoxCloud& cloud;
+  explicit BoxMetric(const BoxCloud& c) : cloud(c) {}
+  // Branch-free over a fixed padded width, so that the compiler vectorises it: at 1M vertices
+  // a query evaluates thousands of points.
+  template <std::size_t kStride>
+  static float boxDistance(const float* a, const float* b, const float* w) {
+    float e[kStride];
+    for (std::size_t d = 0; d < kStride; ++d) e[d] = std::abs(a[d] - b[d]);
+    float worst = 0, sum = 0;
+    for (std::size_t d = 0; d < kStride; ++d) {
+      worst = std::max(worst, e[d]);
+      sum += w[d] * e[d];
+    }
+    return worst > kHalf ? kOutside : sum;
+  }
+  float evalMetric(const float* a, std::size_t i, std::size_t) const {
+    const float* b = &cloud.xyz[i * cloud.stride];
+    return cloud.stride == kNarrow ? boxDistance<kNarrow>(a, b, cloud.weight)
+                                   : boxDistance<kWide>(a, b, cloud.weight);
+  }
+  template <class U, class V>
+  float accum_dist(const U a, const V b, std::size_t d) const {
+    const float e = std::abs(a - b);
+    return e > kHalf ? kOutside : cloud.weight[d] * e;
+  }
+};
+using BoxTree = nanoflann::KDTreeSingleIndexAdaptor<BoxMetric, BoxCloud, -1, std::uint32_t>;
+
+struct VisitCollector {
+  using DistanceType = float;
+  using IndexType = std::uint32_t;
+  CandidateIndex::Visitor* visitor;
+  const std::uint32_t* vertex_of;
+  const BoxCloud* cloud;
+  const float* query;
+  void init() {}
+  void clear() {}
+  std::size_t size() const { return 0; }
+  bool full() const { return true; }
+  bool addPoint(float lower_bound, std::uint32_t slot) {
+    // From the cached float tips (units of eps_max): drop what is surely outside
+    // eps_min <= f_ee <= eps_max, and tell the octant where no difference is within rounding of 0.
+    const float* x = &cloud->xyz[slot * cloud->stride];
+    float e[3], r2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      e[d] = x[d] - query[d];
+      r2 += e[d] * e[d];
+    }
+    if (r2 > BoxMetric::kHalf * BoxMetric::kHalf || r2 < cloud->min_tip2) return true;
+    int octant = 0;
+    for (int d = 0; d < 3; ++d) {
+      if (std::abs(e[d]) < 1e-3f) {
+        octant = -1;
+        break;
+      }
+      octant |= e[d] >= 0 ? 1 << d : 0;
+    }
+    visitor->visit(vertex_of[slot], lower_bound, octant);
+    return true;
+  }
+  // Below kOutside: the box always prunes.
+  float worstDist() const { return static_cast<float>(std::min(visitor->bound(), 1e29)); }
+};
+
+struct BoxVisitor final : CandidateIndex::Visitor {
+  std::vector<std::uint32_t>* out = nullptr;
+  double bound() const override { return std::numeric_limits<double>::infinity(); }
+  void visit(std::uint32_t k, double, int) override { out->push_back(k); }
+};
+}  // namespace
+
+struct CandidateIndex::Impl {
+  BoxCloud cloud;
+  int num_periodic = 0;   // alpha^B coordinates (after the tip), period `period`
+  float period = 0;       // 2 pi / Delta_alpha
+  std::unique_ptr<BoxTree> tree;
+  std::vector<std::uint32_t> vertex_of;  // slot (leaf order) -> vertex
+  std::vector<std::uint32_t> slot_of;    // vertex -> slot
+};
+
+CandidateIndex::CandidateIndex(const VertexSet& v, const EdgeParams& prm) : impl_(new Impl) {
+  if (!(prm.eps_max > 0) || !(prm.delta_alpha > 0))
+    throw std::invalid_argument("CandidateIndex: eps_max and Delta_alpha must be > 0");
+  const int nt = v.dims.num_tubes;
+  if (nt > kMaxTubes) throw std::invalid_argument("CandidateIndex: too many tubes");
+  // With Delta_alpha >= pi every rotation difference passes: no alpha^B coordinates. Below,
+  // the two windows of a periodic coordinate (centre and centre -+ period) never overlap.
+  impl_->num_periodic = prm.delta_alpha < kPi ? nt : 0;
+  impl_->period = static_cast<float>(2.0 * kPi / prm.delta_alpha);
+  const int np = impl_->num_periodic;
+  const std::size_t dim = 3 + static_cast<std::size_t>(np);
+  const std::size_t n = v.size();
+  BoxCloud& c = impl_->cloud;
+  c.dim = dim;
+  c.stride = dim <= kNarrow ? kNarrow : kWide;
+  const std::size_t stride = c.stride;
+  c.xyz.assign(n * stride, 0.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    float* x = &c.xyz[i * stride];
+    for (int d = 0; d < 3; ++d) x[d] = static_cast<float>(v.tip[3 * i + d] / prm.eps_max);
+    for (int t = 0; t < np; ++t) {
+      x[3 + t] = static_cast<float>(wrapPi(v.alpha_base[i * nt + t]) / prm.delta_alpha);
+    }
+  }
+  const double r_min = prm.eps_min / prm.eps_max;
+  c.min_tip2 = static_cast<float>(r_min * r_min * (1.0 - 1e-3));
+  const float shrink = 1.0f - 1e-4f;
+  for (int t = 0; t < np; ++t) {
+    c.weight[3 + t] = static_cast<float>(prm.w_alpha * prm.delta_alpha * 180.0 / kPi) * shrink;
+  }
+  impl_->tree = std::make_unique<BoxTree>(dim, c, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  impl_->tree->buildIndex();
+  // Store the points in the tree's leaf order: a leaf's points become contiguous (at 1M
+  // vertices a query reads thousands of them). nanoflann reads point vAcc[i] for slot i of a
+  // node's range, so permuting the points by vAcc and making vAcc the identity leaves every
+  // node, bound and result unchanged.
+  std::vector<std::uint32_t>& vacc = impl_->tree->vAcc;
+  impl_->vertex_of = vacc;
+  impl_->slot_of.assign(n, 0);
+  std::vector<float> sorted(c.xyz.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    impl_->slot_of[vacc[i]] = static_cast<std::uint32_t>(i);
+    std::copy_n(&c.xyz[vacc[i] * stride], stride, &sorted[i * stride]);
+  }
+  c.xyz.swap(sorted);
+  for (std::size_t i = 0; i < n; ++i) vacc[i] = static_cast<std::uint32_t>(i);
+}
+
+CandidateIndex::~CandidateIndex() { delete impl_; }
+
+int CandidateIndex::dimension() const { return static_cast<int>(impl_->cloud.dim); }
+
+const std::vector<std::uint32_t>& CandidateIndex::leafOrder() const { return impl_->vertex_of; }
+
+void CandidateIndex::search(std::size_t j, Visitor& visitor) const {
+  const BoxCloud& c = impl_->cloud;
+  const int np = impl_->num_periodic;
+  float q[kWide] = {};
+  const std::size_t slot = impl_->slot_of[j];
+  std::copy_n(&c.xyz[slot * c.stride], c.stride, q);
+  // A periodic window that crosses +-pi is also searched one period over; the two windows are
+  // disjoint, so every vertex is found at most once. 2^m queries for m crossing coordinates.
+  const float half_period = 0.5f * impl_->period;
+  int crossing[kMaxTubes];
+  float shifted[kMaxTubes];
+  int m = 0;
+  for (int t = 0; t < np; ++t) {
+    const float a = q[3 + t];
+    if (a - BoxMetric::kHalf < -half_period) {
+      crossing[m] = t;
+      shifted[m++] = a + impl_->period;
+    } else if (a + BoxMetric::kHalf > half_period) {
+      crossing[m] = t;
+      shifted[m++] = a - impl_->period;
+    }
+  }
+  float qs[kWide];
+  VisitCollector col{&visitor, impl_->vertex_of.data(), &c, qs};
+  for (unsigned mask = 0; mask < (1u << m); ++mask) {
+    std::copy(q, q + kWide, qs);
+    for (int b = 0; b < m; ++b) {
+      if (mask & (1u << b)) qs[3 + crossing[b]] = shifted[b];
+    }
+    impl_->tree->findNeighbors(col, qs, nanoflann::SearchParams(32, 0, false));
+  }
+}
+
+void CandidateIndex::candidates(std::size_t j, std::vector<std::uint32_t>& out) const {
+  out.clear();
+  BoxVisitor all;
+  all.out = &out;
+  search(j, all);
+}
+
+namespace {
+/// One vertex's selection: the k_E cheapest per octant, ties broken by index. bound() is the
+/// largest of the octants' k_E-th best weights (infinite while an octant is not full); a visit
+/// whose lower bound already exceeds its own octant's is dropped before the exact test.
+class OctantSelector final : public CandidateIndex::Visitor {
+ public:
+  OctantSelector(const VertexSet& v, const Centrelines& c, const EdgeParams& prm, std::size_t j,
+                 std::uint32_t* ids, float* ws)
+      : v_(v), c_(c), prm_(prm), j_(j), ids_(ids), ws_(ws) {
+    for (double& b : bounds_) b = std::numeric_limits<double>::infinity();
+  }
+  double bound() const override { return worst_; }
+  void visit(std::uint32_t k, double lower_bound, int octant) override {
+    if (k == j_) return;
+    if (octant >= 0 && lower_bound > bounds_[octant]) return;
+    ++candidates;
+    const Candidate cand = evaluatePair(v_, c_, j_, k, prm_, tipDistance(v_, j_, k), nullptr, bounds_);
+    if (!cand.ok) return;
+    ++passed;
+    const int ke = prm_.k_e;
+    std::uint32_t* oid = ids_ + cand.octant * ke;
+    double* ow = wd_ + cand.octant * ke;
+    float* of = ws_ + cand.octant * ke;
+    int pos = ke;
+    while (pos > 0 && (oid[pos - 1] == Selection::kNoVertex || cand.weight < ow[pos - 1] ||
+                       (cand.weight == ow[pos - 1] && k < oid[pos - 1]))) {
+      --pos;
+    }
+    if (pos >= ke) return;
+    for (int q = ke - 1; q > pos; --q) {
+      oid[q] = oid[q - 1];
+      ow[q] = ow[q - 1];
+      of[q] = of[q - 1];
+    }
+    oid[pos] = k;
+    ow[pos] = cand.weight;
+    of[pos] = static_cast<float>(cand.weight);
+    if (oid[ke - 1] != Selection::kNoVertex) {
+      bounds_[cand.octant] = ow[ke - 1];
+      worst_ = *std::max_element(bounds_, bounds_ + 8);
+    }
+  }
+  std::uint64_t candidates = 0, passed = 0;
+
+ private:
+  const VertexSet& v_;
+  const Centrelines& c_;
+  const EdgeParams& prm_;
+  std::size_t j_;
+  std::uint32_t* ids_;
+  float* ws_;
+  double wd_[8 * 16];  // exact weights for ordering (k_E <= 16)
+  double bounds_[8];   // the k_E-th best weight per octant (infinity until full)
+  double worst_ = std::numeric_limits<double>::infinity();
+};
+}  // namespace
+
+Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const CandidateIndex& index,
                            const EdgeParams& prm, std::size_t first, std::size_t last,
-                           int threads, PlannerStats* stats) {
+                           int threads, PlannerStats* stats,
+                           std::atomic<std::uint64_t>* vertices_done) {
   const auto t0 = Clock::now();
   Selection sel;
   sel.k_e = prm.k_e;
@@ -307,56 +564,46 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIn
   sel.ids.assign((last - first) * slots, Selection::kNoVertex);
   sel.weights.assign((last - first) * slots, 0.0f);
   std::atomic<std::uint64_t> candidates{0}, passed{0}, selected{0};
-  parallelChunks(first, last, threads, 256, [&](std::size_t b, std::size_t e) {
+  // Vertices in the index's leaf order (cache reuse between consecutive queries); the result
+  // of each does not depend on the order.
+  std::vector<std::uint32_t> todo;
+  todo.reserve(last - first);
+  for (std::uint32_t j : index.leafOrder()) {
+    if (j >= first && j < last) todo.push_back(j);
+  }
+  parallelChunks(0, todo.size(), threads, 256, [&](std::size_t b, std::size_t e) {
     std::vector<std::uint32_t> near;
     std::uint64_t n_cand = 0, n_pass = 0, n_sel = 0;
-    for (std::size_t j = b; j < e; ++j) {
-      // Query point: the tip, and phi scaled as the index was built (see planEdges).
-      double qp[3 + kMaxSections];
-      for (int d = 0; d < 3; ++d) qp[d] = v.tip[3 * j + d];
-      const double scale = prm.eps_max / prm.delta_phi;
-      for (int d = 0; d < v.dims.num_sections; ++d) qp[3 + d] = v.phi[j * v.dims.num_sections + d] * scale;
-      const double reach = index.dimension() > 3
-                               ? prm.eps_max * std::sqrt(1.0 + v.dims.num_sections)
-                               : prm.eps_max;
-      // One more than the cap: the vertex itself is among its nearest.
-      index.nearest(qp, reach, prm.max_candidates > 0 ? prm.max_candidates + 1 : 0, near);
+    for (std::size_t t = b; t < e; ++t) {
+      const std::size_t j = todo[t];
       std::uint32_t* ids = &sel.ids[(j - first) * slots];
       float* ws = &sel.weights[(j - first) * slots];
-      double wd[8 * 16];  // exact weights for ordering (k_E <= 16)
-      double bounds[8];   // the k_E-th best weight per octant (infinity until full)
-      for (double& b0 : bounds) b0 = std::numeric_limits<double>::infinity();
-      for (std::uint32_t k : near) {
-        if (k == j) continue;
-        ++n_cand;
-        const Candidate cand = evaluatePair(v, c, j, k, prm, tipDistance(v, j, k), nullptr, bounds);
-        if (!cand.ok) continue;
-        ++n_pass;
-        // Insert into the octant's sorted list of k_E (ties broken by index).
-        std::uint32_t* oid = ids + cand.octant * prm.k_e;
-        double* ow = wd + cand.octant * prm.k_e;
-        float* of = ws + cand.octant * prm.k_e;
-        int pos = prm.k_e;
-        while (pos > 0 && (oid[pos - 1] == Selection::kNoVertex || cand.weight < ow[pos - 1] ||
-                           (cand.weight == ow[pos - 1] && k < oid[pos - 1]))) {
-          --pos;
+      OctantSelector selector(v, c, prm, j, ids, ws);
+      if (prm.max_candidates > 0) {
+        // The approximation: only the max_candidates nearest tips of the box (one more: the
+        // vertex itself is among them).
+        index.candidates(j, near);
+        const std::size_t keep = static_cast<std::size_t>(prm.max_candidates) + 1;
+        if (near.size() > keep) {
+          std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(keep),
+                           near.end(), [&](std::uint32_t x, std::uint32_t y) {
+                             const double dx = tipDistance(v, j, x), dy = tipDistance(v, j, y);
+                             return dx < dy || (dx == dy && x < y);
+                           });
+          near.resize(keep);
         }
-        if (pos >= prm.k_e) continue;
-        for (int q = prm.k_e - 1; q > pos; --q) {
-          oid[q] = oid[q - 1];
-          ow[q] = ow[q - 1];
-          of[q] = of[q - 1];
-        }
-        oid[pos] = k;
-        ow[pos] = cand.weight;
-        of[pos] = static_cast<float>(cand.weight);
-        if (oid[prm.k_e - 1] != Selection::kNoVertex) bounds[cand.octant] = ow[prm.k_e - 1];
+        for (std::uint32_t k : near) selector.visit(k, 0.0, -1);
+      } else {
+        index.search(j, selector);  // exact: branch and bound on (9)
       }
+      n_cand += selector.candidates;
+      n_pass += selector.passed;
       for (std::size_t s = 0; s < slots; ++s) n_sel += ids[s] != Selection::kNoVertex;
     }
     candidates += n_cand;
     passed += n_pass;
     selected += n_sel;
+    if (vertices_done) vertices_done->fetch_add(e - b, std::memory_order_relaxed);
   });
   if (stats) {
     stats->candidates += candidates;
@@ -419,14 +666,12 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
 }
 
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params,
-                   int threads, PlannerStats* stats) {
+                   int threads, PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done) {
   if (v.size() >= Selection::kNoVertex) throw std::invalid_argument("too many vertices");
   if (params.k_e < 1 || params.k_e > 16) throw std::invalid_argument("k_E must be in 1..16");
-  // Tips only: a (tip, phi) index (TipIndex's phi_scale) gives the same edges but examined
-  // more candidates on the default scene (3,277 vs 1,897 per vertex at 10k vertices), since
-  // tips within eps_max mostly differ little in phi; what rejects them is alpha^B and h_cl.
-  TipIndex index(v);
-  const Selection sel = selectNeighbours(v, c, index, params, 0, v.size(), threads, stats);
+  const CandidateIndex index(v, params);
+  const Selection sel =
+      selectNeighbours(v, c, index, params, 0, v.size(), threads, stats, vertices_done);
   return mutualGraph(sel, v.size(), stats);
 }
 

@@ -241,7 +241,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   const Centrelines c = computeCentrelines(problem, v, o.threads);
   info.centreline_s = since(tc);
   auto te = Clock::now();
-  TipIndex index(v);
+  const CandidateIndex index(v, q.edges);
   const std::size_t n = v.size();
   const std::size_t lo = 0, hi = n / world;
   PlannerStats ps;
@@ -348,7 +348,7 @@ int worker(const BuildCliOptions& o, int rank, int world) {
   v.d_sta.assign(n, 0);
   v.stage.assign(n, 0);
   const Centrelines c = computeCentrelines(problem, v, o.threads);
-  TipIndex index(v);
+  const CandidateIndex index(v, ep);
   const std::size_t lo = n * rank / world, hi = n * (rank + 1) / world;
   PlannerStats ps;
   Selection sel = selectNeighbours(v, c, index, ep, lo, hi, o.threads, &ps);

@@ -111,7 +111,7 @@ TEST(Planner, EdgesMeetCriteriaCarryWeightsAndRespectOctants) {
 
 TEST(Planner, SelectionIsTheKCheapestPerOctantByBruteForce) {
   Fixture f(test::testSeed() + 1, 1500);
-  TipIndex index(f.v);
+  const CandidateIndex index(f.v, f.params);
   const Selection sel = selectNeighbours(f.v, f.c, index, f.params, 0, f.v.size(), 2);
   const int ke = f.params.k_e;
   for (std::size_t j = 0; j < f.v.size(); j += 7) {
@@ -154,15 +154,104 @@ TEST(Planner, CandidateCapKeepsTheNearestWithinRadius) {
   }
 }
 
-TEST(Planner, JointAwareIndexGivesTheSameGraphAsTheTipIndex) {
+/// The candidates by brute force: eps_min <= f_ee <= eps_max, every wrapped alpha^B within
+/// Delta_alpha (double precision, no slack).
+bool inBox(const VertexSet& v, std::size_t j, std::size_t k, const EdgeParams& p) {
+  const int nt = v.dims.num_tubes;
+  const Eigen::Map<const Eigen::Vector3d> pj(&v.tip[3 * j]), pk(&v.tip[3 * k]);
+  const double f_ee = (pj - pk).norm();
+  if (f_ee > p.eps_max || f_ee < p.eps_min) return false;
+  for (int t = 0; t < nt; ++t) {
+    const double d = std::remainder(v.alpha_base[j * nt + t] - v.alpha_base[k * nt + t], 2 * kPi);
+    if (std::abs(d) > p.delta_alpha) return false;
+  }
+  return true;
+}
+
+void expectBoxMatchesBruteForce(const VertexSet& v, const EdgeParams& p, std::size_t stride) {
+  const CandidateIndex index(v, p);
+  std::vector<std::uint32_t> got;
+  std::size_t checked = 0, wrapped = 0, found = 0;
+  const int nt = v.dims.num_tubes;
+  for (std::size_t j = 0; j < v.size(); j += stride) {
+    index.candidates(j, got);
+    const std::set<std::uint32_t> a(got.begin(), got.end());
+    ASSERT_EQ(a.size(), got.size()) << "duplicates for vertex " << j;
+    EXPECT_FALSE(a.count(static_cast<std::uint32_t>(j))) << "the vertex itself (f_ee = 0)";
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const bool want = inBox(v, j, k, p);
+      if (want) {
+        ++found;
+        EXPECT_TRUE(a.count(static_cast<std::uint32_t>(k))) << j << " misses " << k;
+        // Pairs whose raw alpha^B difference exceeds the window meet only through the wrap.
+        for (int t = 0; t < nt; ++t)
+          wrapped += std::abs(v.alpha_base[j * nt + t] - v.alpha_base[k * nt + t]) > p.delta_alpha;
+      } else if (a.count(static_cast<std::uint32_t>(k))) {
+        // A superset within the float slack only: never more than 1e-3 of a window outside.
+        EdgeParams loose = p;
+        loose.eps_max *= 1 + 1e-3;
+        loose.eps_min *= 1 - 1e-3;
+        loose.delta_alpha *= 1 + 1e-3;
+        EXPECT_TRUE(inBox(v, j, k, loose)) << j << " wrongly has " << k;
+      }
+      ++checked;
+    }
+  }
+  std::printf("box: %zu pairs checked, %zu in the box, %zu alpha^B coordinates across +-pi\n",
+              checked, found, wrapped);
+  EXPECT_GT(wrapped, 0u) << "the test never exercised the periodic windows";
+}
+
+TEST(Planner, CandidateBoxMatchesBruteForce) {
   Fixture f(test::testSeed() + 3, 2000);
-  const CsrGraph a = planEdges(f.v, f.c, f.params, 2);  // (tip, phi) index
-  TipIndex tips(f.v);                                  // tips only
-  const CsrGraph b = mutualGraph(selectNeighbours(f.v, f.c, tips, f.params, 0, f.v.size(), 2),
-                                 f.v.size());
-  EXPECT_EQ(a.offsets, b.offsets);
-  EXPECT_EQ(a.neighbours, b.neighbours);
-  EXPECT_EQ(a.weights, b.weights);
+  expectBoxMatchesBruteForce(f.v, f.params, 13);
+}
+
+TEST(Planner, CandidateBoxWrapsEveryRotationAtPlusMinusPi) {
+  // Hand-made vertices crowding +-pi in every tube (and a Delta_alpha of 100 deg, so that the
+  // windows of all four tubes cross at once: 16 queries per vertex), within 1 mm of one tip.
+  std::mt19937 rng(test::testSeed() + 4);
+  std::uniform_real_distribution<double> near_pi(kPi - 1.2, kPi + 1.2), small(-1e-3, 1e-3);
+  VertexSet v;
+  v.dims.num_sections = 3;
+  v.dims.num_tubes = 4;
+  const std::size_t n = 600;
+  std::uniform_real_distribution<double> tip(-1.5e-3, 1.5e-3);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int s = 0; s < 3; ++s) v.phi.push_back(0.02 + small(rng));
+    for (int t = 0; t < 4; ++t) {
+      v.alpha_tip.push_back(0);
+      v.alpha_base.push_back(std::remainder(near_pi(rng), 2 * kPi));
+    }
+    for (int d = 0; d < 3; ++d) v.tip.push_back(tip(rng));
+  }
+  v.d_col.assign(n, 0);
+  v.d_sta.assign(n, 0);
+  v.stage.assign(n, 0);
+  EdgeParams p;
+  p.delta_alpha = 100 * kPi / 180;
+  expectBoxMatchesBruteForce(v, p, 1);
+  // Delta_alpha >= pi: rotations are not indexed (every difference passes).
+  p.delta_alpha = kPi;
+  EXPECT_EQ(CandidateIndex(v, p).dimension(), 3);
+  expectBoxMatchesBruteForce(v, p, 7);
+}
+
+TEST(Planner, CandidateCapBoundsTheCandidatesExamined) {
+  Fixture f(test::testSeed() + 5, 2000);
+  EdgeParams capped = f.params;
+  capped.max_candidates = 8;
+  PlannerStats all_st, cap_st;
+  const CsrGraph all = planEdges(f.v, f.c, f.params, 2, &all_st);
+  const CsrGraph few = planEdges(f.v, f.c, capped, 2, &cap_st);
+  EXPECT_LE(cap_st.candidates, 8 * f.v.size());
+  EXPECT_LT(cap_st.candidates, all_st.candidates);
+  EXPECT_LE(few.numEdges(), all.numEdges());
+  std::printf("candidates %llu -> %llu, edges %llu -> %llu with the cap\n",
+              static_cast<unsigned long long>(all_st.candidates),
+              static_cast<unsigned long long>(cap_st.candidates),
+              static_cast<unsigned long long>(all.numEdges()),
+              static_cast<unsigned long long>(few.numEdges()));
 }
 
 TEST(Graph, ComponentLabels) {

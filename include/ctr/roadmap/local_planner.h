@@ -1,10 +1,11 @@
 #pragma once
-// The local planner of SPEC 3 / paper III-B: candidates within eps_max of a vertex's tip (k-d
-// tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant of (p_k - p_j), and
+// The local planner of SPEC 3 / paper III-B: candidates from a box query that bounds (8) in
+// (tip, phi, alpha^B) (k-d tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant of (p_k - p_j), and
 // an undirected CSR graph in which an edge {j, k} is kept iff each endpoint selected the other
 // ([decision] mutual selection: it keeps the graph undirected with at most 8 k_E edges per
 // vertex, the bound the paper states; the union of selections has no degree bound).
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -64,7 +65,7 @@ struct Selection {
 };
 
 struct PlannerStats {
-  std::uint64_t candidates = 0;     ///< pairs within eps_max (both directions)
+  std::uint64_t candidates = 0;     ///< pairs examined (both directions)
   std::uint64_t passed = 0;         ///< of those, meeting (8)
   std::uint64_t selected = 0;       ///< directed selections (the paper counts these, we think)
   std::uint64_t edges = 0;          ///< undirected edges kept (mutual)
@@ -79,12 +80,11 @@ struct CsrGraph {
   std::uint64_t numEdges() const { return neighbours.size() / 2; }
 };
 
-/// A k-d tree over the tips (opaque; build once, query from many threads). With phi_scale > 0
-/// it indexes (tip, phi * phi_scale) in 3 + sections dimensions and queries take such points.
+/// A k-d tree over the tips (opaque; build once, query from many threads): nearest vertices to
+/// a point in the robot base frame (the planner's "which vertex is nearest this target").
 class TipIndex {
  public:
-  explicit TipIndex(const VertexSet& vertices, double phi_scale = 0);
-  int dimension() const;
+  explicit TipIndex(const VertexSet& vertices);
   ~TipIndex();
   TipIndex(const TipIndex&) = delete;
   TipIndex& operator=(const TipIndex&) = delete;
@@ -98,16 +98,61 @@ class TipIndex {
   Impl* impl_;
 };
 
+/// The local planner's candidate index: a k-d tree (nanoflann) over every vertex's normalised
+/// tip and rotations (p_BTip / eps_max, alpha^B / Delta_alpha), queried with the unit box around
+/// a vertex, periodic in the alpha^B coordinates. The box bounds criteria (8) from outside -
+/// |dp| <= f_ee <= eps_max per coordinate, every |wrap(dalpha^B)| < Delta_alpha - so its hits
+/// are a superset of the pairs meeting (8) (phi and h_cl are tested exactly per candidate)
+/// and, unlike a tip-radius search, a small one: (8)'s rotation windows reject >99 % of the tips
+/// within eps_max (docs/benchmarks.md, local planning).
+class CandidateIndex {
+ public:
+  CandidateIndex(const VertexSet& vertices, const EdgeParams& params);
+  ~CandidateIndex();
+  CandidateIndex(const CandidateIndex&) = delete;
+  CandidateIndex& operator=(const CandidateIndex&) = delete;
+  /// Indexed coordinates: 3 (+ tubes when Delta_alpha < pi).
+  int dimension() const;
+  /// Every vertex in the box around vertex j whose tip is within eps_min..eps_max of j's (a
+  /// float test with 1e-4 slack: a superset), unsorted, no duplicates.
+  void candidates(std::size_t j, std::vector<std::uint32_t>& out) const;
+
+  /// Branch and bound over j's box (what selectNeighbours runs): visits the box's vertices
+  /// whose tips are within eps_min..eps_max (as candidates()) in the tree's depth-first order, skipping every subtree and vertex whose lower bound of the
+  /// weight (9) - w_alpha sum |wrap(dalpha^B)|, shrunk by 1e-4 against float rounding -
+  /// exceeds visitor.bound() at that moment (bound() may shrink as visits go on). Each visit
+  /// carries that lower bound and the octant of p_k - p_j (-1 where a tip difference is too
+  /// close to 0 for the index's float coordinates to tell).
+  class Visitor {
+   public:
+    virtual ~Visitor() = default;
+    virtual double bound() const = 0;  ///< weight above which nothing is of use
+    virtual void visit(std::uint32_t k, double lower_bound, int octant) = 0;
+  };
+  void search(std::size_t j, Visitor& visitor) const;
+  /// The vertices in the tree's leaf order: consecutive ones are close, so queries made in this
+  /// order reuse the cache.
+  const std::vector<std::uint32_t>& leafOrder() const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
 /// Selects the k_E cheapest per octant for vertices [first, last) (threads 0: all cores).
-Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const TipIndex& index,
+/// `vertices_done`, when given, counts the vertices selected so far (for a progress display
+/// on another thread).
+Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const CandidateIndex& index,
                            const EdgeParams& params, std::size_t first, std::size_t last,
-                           int threads, PlannerStats* stats = nullptr);
+                           int threads, PlannerStats* stats = nullptr,
+                           std::atomic<std::uint64_t>* vertices_done = nullptr);
 /// Mutual selections -> CSR (needs the selection of every vertex).
 CsrGraph mutualGraph(const Selection& selection, std::size_t num_vertices,
                      PlannerStats* stats = nullptr);
 /// Everything: index, selection, CSR.
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params,
-                   int threads, PlannerStats* stats = nullptr);
+                   int threads, PlannerStats* stats = nullptr,
+                   std::atomic<std::uint64_t>* vertices_done = nullptr);
 
 /// Connected components (labels 0..count-1) of a CSR graph given by raw arrays.
 std::vector<std::uint32_t> componentLabels(std::size_t n, const std::uint64_t* offsets,
