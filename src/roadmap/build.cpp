@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <csignal>
 #include <thread>
 
@@ -60,7 +62,38 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   t0 = Clock::now();
   log("local planning ...");
   PlannerStats ps;
-  const CsrGraph g = planEdges(vertices, c, request.edges, request.threads, &ps);
+  // Progress of the selection (the long part) every few seconds, from this thread.
+  std::atomic<std::uint64_t> done{0};
+  std::atomic<bool> planning{true};
+  std::thread reporter;
+  if (request.log) {
+    reporter = std::thread([&] {
+      const auto start = Clock::now();
+      auto next = start + std::chrono::seconds(5);
+      while (planning.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (Clock::now() < next) continue;
+        next += std::chrono::seconds(5);
+        const double el = since(start);
+        const double d = static_cast<double>(done.load());
+        const double n = static_cast<double>(vertices.size());
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "local planning: %.0f/%.0f vertices selected, %.1fk/s, ETA %.0f s",
+                      d, n, d / el / 1e3, d > 0 ? (n - d) * el / d : -1.0);
+        request.log(buf);
+      }
+    });
+  }
+  CsrGraph g;
+  try {
+    g = planEdges(vertices, c, request.edges, request.threads, &ps, &done);
+  } catch (...) {
+    planning = false;
+    if (reporter.joinable()) reporter.join();
+    throw;
+  }
+  planning = false;
+  if (reporter.joinable()) reporter.join();
   info.edges_s = since(t0);
   info.planner = ps;
   info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
