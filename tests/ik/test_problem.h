@@ -57,13 +57,15 @@ inline std::shared_ptr<IkProblem> makeSphereProblem(CostParams params = {}) {
   return p;
 }
 
-/// Wall-clock budgets of the one-shot solve tests are scaled by this: sanitizer builds run the
-/// solvers 5-10x slower, and a racing solve is judged by what it reached when its time ran out
-/// (CI once saw a 4 s ASan solve stop at 0.15 mm, one a release build reaches in 0.1-4 s).
+/// A racing solve is judged by what it reached when its wall-clock budget ran out, so its
+/// accuracy is asserted only where the solvers run at their real speed. Sanitizer builds run
+/// them 5-15x slower (CI saw a 4 s ASan solve stop at 0.15 mm and a 32 s TSan one miss on a
+/// busy machine; a release build reaches < 1 um in 0.1-4 s there): they run the same solves
+/// for the races and memory errors they may expose and assert only safety.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr double kSolveBudgetScale = 8.0;
+constexpr bool kJudgeSolveAccuracy = false;
 #else
-constexpr double kSolveBudgetScale = 1.0;
+constexpr bool kJudgeSolveAccuracy = true;
 #endif
 
 inline unsigned testSeed(unsigned fallback) {
