@@ -117,21 +117,17 @@ TEST(IkPool, SolvesSeededReachableTargets) {
       if (evaluate(*prob, p, q0, data).safe) break;
     }
     SolveOptions so;
-    so.time_s = 8.0;  // generous: solves end on convergence (most in 10-500 ms)
+    so.time_s = 8.0;  // generous (sanitizers, loaded CI): solves end on convergence, <= 25 ms here
     so.num_threads = 2;
     const SolveResult r = solveOnce(prob, p, q0, so);
     std::printf("target %d: %s error %.5f mm d_col %.2f mm d_sta %.2f deg in %.0f ms\n", t,
                 toString(r.status), r.eval.error * 1e3, r.eval.d_col * 1e3,
                 r.eval.d_sta / kDegToRad, r.elapsed_s * 1e3);
     EXPECT_TRUE(r.eval.safe) << "a safe solution exists (the target's own configuration)";
-    if (testing::kJudgeSolveAccuracy) {
-      EXPECT_LT(r.eval.error, 1e-4);
-    }
+    EXPECT_LT(r.eval.error, 1e-4);
     ok += r.status == SolveStatus::kConverged;
   }
-  if (testing::kJudgeSolveAccuracy) {
-    EXPECT_EQ(ok, n);
-  }
+  EXPECT_EQ(ok, n);
 }
 
 TEST(IkPool, NeverLeavesTheSafeSetForAnUnreachableTarget) {

@@ -28,7 +28,11 @@ Eigen::VectorXd sceneSafeQ(const IkProblem& prob, std::mt19937& rng, CostData& d
     const double base = (2 * u(rng) - 1) * kPi;
     for (int i = 0; i < m.numTubes(); ++i) q[m.numSections() + i] = base + (2 * u(rng) - 1) * 0.6;
     const Evaluation e = evaluateReference(prob, Eigen::Vector3d::Zero(), q, data);
-    if (e.d_col > 1.5e-3 && e.d_sta > 8 * kDegToRad) return q;
+    // Safe by the reference sweep and by the cost's own gate (S > 0): 1.5 % of configurations
+    // pass the pairwise sweep with S <= 0, which the pool rightly refuses; a target picked
+    // there is reachable only through some other configuration (seconds of search, not a test
+    // of the solver).
+    if (e.d_col > 1.5e-3 && e.d_sta > 8 * kDegToRad && e.S > 0) return q;
   }
   return Eigen::VectorXd();
 }
@@ -64,16 +68,14 @@ TEST(IkScene, SolvesReachableTargetsInTheDefaultScene) {
       if (evaluate(*prob, p, q0, data).safe) break;
     }
     SolveOptions so;
-    so.time_s = 8.0;  // generous: solves end on convergence (most in 10-500 ms)
+    so.time_s = 8.0;  // generous (sanitizers, loaded CI): solves end on convergence, <= 25 ms here
     so.num_threads = 2;
     const SolveResult r = solveOnce(prob, p, q0, so);
     std::printf("scene target %d: %s error %.5f mm d_col %.2f mm d_sta %.2f deg in %.0f ms\n", t,
                 toString(r.status), r.eval.error * 1e3, r.eval.d_col * 1e3,
                 r.eval.d_sta / kDegToRad, r.elapsed_s * 1e3);
     EXPECT_TRUE(r.eval.safe);
-    if (testing::kJudgeSolveAccuracy) {
-      EXPECT_LT(r.eval.error, 1e-4);
-    }
+    EXPECT_LT(r.eval.error, 1e-4);
   }
 #endif
 }

@@ -57,17 +57,6 @@ inline std::shared_ptr<IkProblem> makeSphereProblem(CostParams params = {}) {
   return p;
 }
 
-/// A racing solve is judged by what it reached when its wall-clock budget ran out, so its
-/// accuracy is asserted only where the solvers run at their real speed. Sanitizer builds run
-/// them 5-15x slower (CI saw a 4 s ASan solve stop at 0.15 mm and a 32 s TSan one miss on a
-/// busy machine; a release build reaches < 1 um in 0.1-4 s there): they run the same solves
-/// for the races and memory errors they may expose and assert only safety.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kJudgeSolveAccuracy = false;
-#else
-constexpr bool kJudgeSolveAccuracy = true;
-#endif
-
 inline unsigned testSeed(unsigned fallback) {
   unsigned seed = fallback;
   if (const char* s = std::getenv("CTR_TEST_SEED")) seed = static_cast<unsigned>(std::atoi(s));
@@ -91,7 +80,11 @@ inline Eigen::VectorXd randomSafeQ(const IkProblem& prob, std::mt19937& rng, Cos
   for (int t = 0; t < max_tries; ++t) {
     Eigen::VectorXd q = randomQ(*prob.robot, rng);
     const Evaluation e = evaluateReference(prob, Eigen::Vector3d::Zero(), q, data);
-    if (e.d_col > 1.5e-3 && e.d_sta > 8 * kDegToRad) return q;
+    // Safe by the reference sweep and by the cost's own gate (S > 0): 1.5 % of configurations
+    // pass the pairwise sweep with S <= 0, which the pool rightly refuses; a target picked
+    // there is reachable only through some other configuration (seconds of search, not a test
+    // of the solver).
+    if (e.d_col > 1.5e-3 && e.d_sta > 8 * kDegToRad && e.S > 0) return q;
   }
   return Eigen::VectorXd();
 }
