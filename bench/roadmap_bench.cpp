@@ -63,27 +63,23 @@ void BM_SceneCentreline(benchmark::State& state) {
 }
 BENCHMARK(BM_SceneCentreline);
 
-// Centre lines and local planning of the vertices of CTR_ROADMAP_FILE (a default-scene file).
-void BM_PlanFile(benchmark::State& state) {
+// The vertices of the default-scene roadmap file CTR_ROADMAP_FILE (false, and the benchmark
+// skipped, without one).
+bool fileVertices(benchmark::State& state, VertexSet& v) {
   const char* path = std::getenv("CTR_ROADMAP_FILE");
   if (!path) {
     state.SkipWithError("set CTR_ROADMAP_FILE");
-    return;
+    return false;
   }
-  const SamplingProblem& p = sceneProblemOnce();
-  auto r = Roadmap::open(path);
+  v = Roadmap::open(path)->vertexSet();
+  return true;
+}
+
+// Centre lines and local planning of the vertices of CTR_ROADMAP_FILE (a default-scene file).
+void BM_PlanFile(benchmark::State& state) {
   VertexSet v;
-  v.dims = r->dims();
-  for (std::size_t i = 0; i < r->numVertices(); ++i) {
-    VertexRecord rec;
-    for (int k = 0; k < v.dims.num_sections; ++k) rec.phi[k] = r->phi(i)[k];
-    for (int k = 0; k < v.dims.num_tubes; ++k) {
-      rec.alpha_tip[k] = r->alphaTip(i)[k];
-      rec.alpha_base[k] = r->alphaBase(i)[k];
-    }
-    for (int k = 0; k < 3; ++k) rec.tip[k] = r->tip(i)[k];
-    v.append(rec);
-  }
+  if (!fileVertices(state, v)) return;
+  const SamplingProblem& p = sceneProblemOnce();
   EdgeParams ep;
   ep.max_candidates = static_cast<int>(state.range(0));
   PlannerStats st;
@@ -108,25 +104,9 @@ BENCHMARK(BM_PlanFile)->Arg(256)->Arg(0)->Unit(benchmark::kMillisecond)->Iterati
 // of all of them: the per-vertex cost of the local planner at the file's density without
 // planning the whole file.
 void BM_SelectSample(benchmark::State& state) {
-  const char* path = std::getenv("CTR_ROADMAP_FILE");
-  if (!path) {
-    state.SkipWithError("set CTR_ROADMAP_FILE");
-    return;
-  }
-  const SamplingProblem& p = sceneProblemOnce();
-  auto r = Roadmap::open(path);
   VertexSet v;
-  v.dims = r->dims();
-  for (std::size_t i = 0; i < r->numVertices(); ++i) {
-    VertexRecord rec;
-    for (int k = 0; k < v.dims.num_sections; ++k) rec.phi[k] = r->phi(i)[k];
-    for (int k = 0; k < v.dims.num_tubes; ++k) {
-      rec.alpha_tip[k] = r->alphaTip(i)[k];
-      rec.alpha_base[k] = r->alphaBase(i)[k];
-    }
-    for (int k = 0; k < 3; ++k) rec.tip[k] = r->tip(i)[k];
-    v.append(rec);
-  }
+  if (!fileVertices(state, v)) return;
+  const SamplingProblem& p = sceneProblemOnce();
   const EdgeParams ep;
   const Centrelines c = computeCentrelines(p, v, 0);
   const auto t0 = std::chrono::steady_clock::now();

@@ -455,4 +455,20 @@ void Roadmap::verify() const {
   }
 }
 
+VertexSet Roadmap::vertexSet() const {
+  VertexSet v;
+  v.dims = dims_;
+  const std::size_t n = numVertices();
+  const auto ns = static_cast<std::size_t>(dims_.num_sections);
+  const auto nt = static_cast<std::size_t>(dims_.num_tubes);
+  v.phi.assign(phi_, phi_ + n * ns);
+  v.alpha_tip.assign(alpha_tip_, alpha_tip_ + n * nt);
+  v.alpha_base.assign(alpha_base_, alpha_base_ + n * nt);
+  v.tip.assign(tip_, tip_ + 3 * n);
+  v.d_col.assign(d_col_, d_col_ + n);
+  v.d_sta.assign(d_sta_, d_sta_ + n);
+  v.stage.assign(stage_, stage_ + n);
+  return v;
+}
+
 }  // namespace ctr::roadmap

@@ -79,6 +79,16 @@ TEST(RoadmapFile, RoundTrip) {
       EXPECT_EQ(nb.weights[q], b.g.weights[b.g.offsets[i] + q]);
     }
   }
+  // The copy out of the mapping is the vertex set that was written, every field.
+  const VertexSet back = r->vertexSet();
+  EXPECT_TRUE(back.dims == b.v.dims);
+  EXPECT_EQ(back.phi, b.v.phi);
+  EXPECT_EQ(back.alpha_tip, b.v.alpha_tip);
+  EXPECT_EQ(back.alpha_base, b.v.alpha_base);
+  EXPECT_EQ(back.tip, b.v.tip);
+  EXPECT_EQ(back.d_col, b.v.d_col);
+  EXPECT_EQ(back.d_sta, b.v.d_sta);
+  EXPECT_EQ(back.stage, b.v.stage);
   ASSERT_EQ(r->stages().size(), 2u);
   EXPECT_EQ(r->stages()[0].accepted, 400u);
   EXPECT_TRUE(r->seeded());

@@ -72,18 +72,7 @@ TEST(SceneRoadmap, AcceptedVerticesPassTheFullTestAndEdgesMeetTheCriteria) {
   EXPECT_GE(stable_ref, checked * 99 / 100);
 
   // Edges on real centre lines.
-  VertexSet v;
-  v.dims = r->dims();
-  for (std::size_t i = 0; i < r->numVertices(); ++i) {
-    VertexRecord rec;
-    for (int k = 0; k < v.dims.num_sections; ++k) rec.phi[k] = r->phi(i)[k];
-    for (int k = 0; k < v.dims.num_tubes; ++k) {
-      rec.alpha_tip[k] = r->alphaTip(i)[k];
-      rec.alpha_base[k] = r->alphaBase(i)[k];
-    }
-    for (int k = 0; k < 3; ++k) rec.tip[k] = r->tip(i)[k];
-    v.append(rec);
-  }
+  const VertexSet v = r->vertexSet();
   const Centrelines c = computeCentrelines(p, v, 2);
   for (std::size_t i = 0; i < r->numVertices(); ++i) {
     const auto nb = r->neighbours(i);

@@ -114,6 +114,8 @@ class Roadmap {
   float dCol(std::size_t i) const { return d_col_[i]; }          ///< [m]
   float dSta(std::size_t i) const { return d_sta_[i]; }          ///< [rad]
   std::uint8_t stage(std::size_t i) const { return stage_[i]; }  ///< schedule index
+  /// A copy of every vertex (the local planner's and the tests' input; the file stays mapped).
+  VertexSet vertexSet() const;
 
   /// Neighbours of vertex i with the weights (9) of the connecting edges.
   struct Neighbours {
