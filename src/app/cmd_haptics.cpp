@@ -210,7 +210,8 @@ const CommandRegistrar kRegisterDeviceSim("device-sim", [](CLI::App& root) {
                                          "a simulated disconnect)");
   sub->add_option("--fault", c->faults,
                   "faults: KIND[:RATE][@START_S][+DURATION_S],... KIND: drop dup reorder flip "
-                  "trunc stall disconnect version (e.g. drop:0.3@5+2,stall@10+0.1)");
+                  "trunc stall disconnect version (device to host), rx-drop rx-flip (host to "
+                  "device) (e.g. drop:0.3@5+2,stall@10+0.1)");
   sub->add_option("--seconds", c->seconds, "stop after this long (0: until Ctrl-C)");
   sub->add_option("--intent", c->intent, "hand intent: circle, line, hold, random")
       ->capture_default_str();

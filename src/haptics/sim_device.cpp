@@ -31,6 +31,8 @@ const char* toString(FaultKind k) {
     case FaultKind::kStall: return "stall";
     case FaultKind::kDisconnect: return "disconnect";
     case FaultKind::kVersion: return "version";
+    case FaultKind::kRxDrop: return "rx-drop";
+    case FaultKind::kRxBitFlip: return "rx-flip";
   }
   return "?";
 }
@@ -47,13 +49,14 @@ std::vector<FaultSpec> parseFaultSpecs(const std::string& text) {
     const auto bad = [&](const std::string& why) {
       return std::invalid_argument("fault '" + item + "': " + why +
                                    " (expected KIND[:RATE][@START_S][+DURATION_S], KIND one of "
-                                   "drop dup reorder flip trunc stall disconnect version)");
+                                   "drop dup reorder flip trunc stall disconnect version rx-drop "
+                                   "rx-flip)");
     };
     std::size_t k = item.find_first_of(":@+");
     const std::string kind = item.substr(0, k);
     FaultSpec f;
     bool found = false;
-    for (int i = 0; i <= static_cast<int>(FaultKind::kVersion); ++i) {
+    for (int i = 0; i < kNumFaultKinds; ++i) {
       if (kind == toString(static_cast<FaultKind>(i))) {
         f.kind = static_cast<FaultKind>(i);
         found = true;
@@ -118,6 +121,7 @@ struct SimulatedDevice::Impl {
   wire::SequenceTracker force_seqs;
   std::vector<ActiveFault> faults;
   std::vector<std::uint8_t> held;  // reorder: the frame held back
+  std::vector<std::uint8_t> rx_pending;  // receive-side faults: the frame being cut out
   bool disconnected = false;
 
   // Shared, under mu.
@@ -202,6 +206,7 @@ struct SimulatedDevice::Impl {
     commanded.setZero();
     applied.setZero();
     force_seqs.reset();
+    rx_pending.clear();
   }
 
   void writeRaw(const std::uint8_t* p, std::size_t n) {
@@ -342,6 +347,31 @@ struct SimulatedDevice::Impl {
     return Eigen::Vector3d(a * std::sin(w * t), a * (1 - std::cos(w * t)), 0);  // circle
   }
 
+  // Bytes from the host. Without a receive-side fault they go straight to the receiver; with
+  // one, frames are cut at their delimiters and each is dropped or has one bit flipped (never
+  // the delimiter) with the fault's rate, as a noisy or lossy USB link would.
+  void receive(const std::uint8_t* p, std::size_t n) {
+    const auto deliver = [this](const std::uint8_t* q, std::size_t m) {
+      rx.feed(q, m, [this](const wire::Frame& f) { onFrame(f); });
+    };
+    if (!active(FaultKind::kRxDrop) && !active(FaultKind::kRxBitFlip) && rx_pending.empty()) {
+      deliver(p, n);
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      rx_pending.push_back(p[i]);
+      if (p[i] != 0 && rx_pending.size() < wire::kMaxEncoded + 1) continue;
+      const bool lose = chance(FaultKind::kRxDrop);
+      if (!lose && rx_pending.size() > 1 && chance(FaultKind::kRxBitFlip)) {
+        std::uniform_int_distribution<std::size_t> at(0, rx_pending.size() - 2);
+        rx_pending[at(rng)] ^=
+            static_cast<std::uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
+      }
+      if (!lose) deliver(rx_pending.data(), rx_pending.size());
+      rx_pending.clear();
+    }
+  }
+
   void tickOnce() {
     // Faults requested from other threads.
     {
@@ -374,7 +404,7 @@ struct SimulatedDevice::Impl {
       for (;;) {
         const ssize_t n = ::read(master, buf, sizeof(buf));
         if (n <= 0) break;
-        rx.feed(buf, static_cast<std::size_t>(n), [this](const wire::Frame& f) { onFrame(f); });
+        receive(buf, static_cast<std::size_t>(n));
       }
     }
 
@@ -456,8 +486,8 @@ struct SimulatedDevice::Impl {
       row.commanded = static_cast<float>(commanded.norm());
       row.status = statusBits();
       row.since_force = last_force_tick < 0 ? -1 : k - last_force_tick;
-      for (int i = 0; i <= static_cast<int>(FaultKind::kVersion); ++i) {
-        if (active(static_cast<FaultKind>(i))) row.faults |= static_cast<std::uint8_t>(1u << i);
+      for (int i = 0; i < kNumFaultKinds; ++i) {
+        if (active(static_cast<FaultKind>(i))) row.faults |= static_cast<std::uint16_t>(1u << i);
       }
       trace.push_back(row);
     }

@@ -241,6 +241,33 @@ TEST_F(DeviceE2E, DisconnectAndComeBack) {
   EXPECT_GE(dev_->status().link.reconnects, 1u);
   EXPECT_GE(sim_->stats().reconnects, 1u);
 }
+// Host-to-device faults: the device's own watchdog must catch a host whose FORCE frames stop
+// arriving (lost, or rejected by CRC), switch its force off and say so; the host reports it.
+TEST_F(DeviceE2E, ForceFramesLostOnTheWayToTheDevice) {
+  faultCycle(FaultSpec{FaultKind::kRxDrop, 1.0, 0, -1}, DeviceFault::kDeviceWatchdog);
+  const std::int64_t t0 = firstFaultTick(FaultKind::kRxDrop);
+  ASSERT_GE(t0, 0);
+  const SimStats st = sim_->stats();
+  EXPECT_GE(st.watchdog_trips, 1u);
+  // Exact on the simulated clock: no FORCE arrives from t0 on (the last one may have been read
+  // in the same tick), so the force is zero by t0 + watchdog + ramp + 1.
+  bool zero = false;
+  for (const auto& r : sim_->trace()) {
+    if (static_cast<std::int64_t>(r.tick) == t0 + st.watchdog_ticks + st.ramp_ticks + 1) {
+      EXPECT_EQ(r.force, 0.0f);
+      EXPECT_TRUE(r.status & wire::kStWatchdogTripped);
+      zero = true;
+    }
+  }
+  EXPECT_TRUE(zero);
+}
+TEST_F(DeviceE2E, ForceFramesCorruptedOnTheWayToTheDevice) {
+  faultCycle(FaultSpec{FaultKind::kRxBitFlip, 1.0, 0, -1}, DeviceFault::kDeviceWatchdog);
+  const SimStats st = sim_->stats();
+  EXPECT_GT(st.bad_frames, 3u) << "the device must reject what fails its CRC";
+  EXPECT_GE(st.watchdog_trips, 1u);
+}
+
 TEST_F(DeviceE2E, VersionChangesMidSession) {
   faultCycle(FaultSpec{FaultKind::kVersion, 1.0, 0, -1}, DeviceFault::kVersionMismatch);
 }
@@ -267,6 +294,7 @@ TEST_F(DeviceE2E, DeviceRejectsAWatchdogBelowItsMinimum) {
 }
 
 TEST(DeviceSim, ParsesFaultSpecs) {
+  EXPECT_EQ(parseFaultSpecs("rx-drop:0.2,rx-flip@1")[1].kind, FaultKind::kRxBitFlip);
   auto f = parseFaultSpecs("drop:0.5@2+1,stall@3+0.1,disconnect@4");
   ASSERT_EQ(f.size(), 3u);
   EXPECT_EQ(f[0].kind, FaultKind::kDrop);

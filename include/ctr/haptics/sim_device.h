@@ -5,7 +5,8 @@
 // intent held with a spring-damper grip) responds to the forces it receives. Fault injection on
 // the device side: drop, duplicate, reorder, bit flips, truncation (device-to-host frames),
 // stall (no I/O either way past the watchdog), disconnect (the port vanishes, optionally comes
-// back), version (frames claim protocol 2.0).
+// back), version (frames claim protocol 2.0), and drops and bit flips of the frames it receives
+// (host to device: FORCE, ARM, ...), which its own watchdog must catch.
 //
 // Time: the device counts ticks; its clock, its watchdog and its trace are in ticks (simulated
 // time, 1 / rate_hz each), so tests assert on them without depending on this machine's jitter.
@@ -33,8 +34,11 @@ struct HandModel {
 };
 
 enum class FaultKind : std::uint8_t {
-  kDrop, kDuplicate, kReorder, kBitFlip, kTruncate, kStall, kDisconnect, kVersion
+  kDrop, kDuplicate, kReorder, kBitFlip, kTruncate, kStall, kDisconnect, kVersion,
+  kRxDrop,     ///< frames received from the host are lost ("rx-drop")
+  kRxBitFlip,  ///< frames received from the host get one bit flipped ("rx-flip")
 };
+constexpr int kNumFaultKinds = static_cast<int>(FaultKind::kRxBitFlip) + 1;
 const char* toString(FaultKind k);
 
 /// One fault: `KIND[:RATE][@START_S][+DURATION_S]`, e.g. `drop:0.5@2+1`, `stall@3+0.1`,
@@ -69,7 +73,7 @@ struct SimTraceRow {
   float force = 0;      ///< |applied force| [N]
   float commanded = 0;  ///< |last commanded force| [N]
   std::uint16_t status = 0;
-  std::uint8_t faults = 0;  ///< bit i: fault kind i active
+  std::uint16_t faults = 0;  ///< bit i: fault kind i active
   std::int64_t since_force = -1;  ///< ticks since the last valid FORCE or ARM (-1: none yet)
 };
 
