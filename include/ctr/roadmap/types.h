@@ -73,9 +73,9 @@ struct EdgeParams {
   double w_alpha = 0.0056;                 ///< [1/deg]
   double w_cl = 20.0;                      ///< [1/m]
   int k_e = 2;                             ///< cheapest edges kept per octant
-  /// Candidates examined per vertex: of those in the candidate box (local_planner.h), the this
-  /// many with the nearest tips (0, the default: all). An approximation that bounds the cost
-  /// but may lose edges (docs/benchmarks.md, local planning).
+  /// Candidates examined per vertex: of those in the candidate box (local_planner.h), only the
+  /// max_candidates with the nearest tips (0, the default: all). An approximation that bounds
+  /// the cost but may lose edges (docs/benchmarks.md, local planning).
   int max_candidates = 0;
 };
 
