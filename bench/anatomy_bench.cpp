@@ -1,6 +1,6 @@
-// Anatomy benchmarks (docs/benchmarks.md, anatomy section): Gamma + 3-d tree build for the enlarged SPL
-// ventricles at eps_Lat 0.5 mm (skipped without ../shared), the full anatomy build, and d_col (1)
-// of default-robot configurations in the default scene at eps_Arc 1 mm, per call with median
+// Anatomy benchmarks (docs/benchmarks.md, anatomy section): Gamma + 3-d tree build for the enlarged
+// SPL ventricles at eps_Lat 0.5 mm (skipped without ../shared), the full anatomy build, and d_col
+// (1) of default-robot configurations in the default scene at eps_Arc 1 mm, per call with median
 // and p99 as counters (each call timed on its own).
 
 #include <benchmark/benchmark.h>
@@ -47,7 +47,9 @@ struct Percentiles {
   void report(benchmark::State& state) {
     if (wall.empty()) return;
     for (auto* v : {&wall, &cpu}) std::sort(v->begin(), v->end());
-    auto at = [](const std::vector<double>& v, int pct) { return v[std::min(v.size() - 1, v.size() * pct / 100)] * 1e-3; };
+    auto at = [](const std::vector<double>& v, int pct) {
+      return v[std::min(v.size() - 1, v.size() * pct / 100)] * 1e-3;
+    };
     state.counters["median_us"] = at(wall, 50);
     state.counters["p99_us"] = at(wall, 99);
     state.counters["cpu_median_us"] = at(cpu, 50);
@@ -58,7 +60,9 @@ struct Percentiles {
 std::string splEnlarged() {
   const char* env = std::getenv("CTR_SOURCE_DIR");
   const std::string src = env != nullptr ? env : CTR_SOURCE_DIR;
-  return src + "/../shared/assets/anatomy/spl-brain-atlas/derived/spl_lateral_ventricles_LR_enlarged5mm_synthetic.stl";
+  return src +
+         "/../shared/assets/anatomy/spl-brain-atlas/derived/"
+         "spl_lateral_ventricles_LR_enlarged5mm_synthetic.stl";
 }
 
 bool exists(const std::string& p) {
@@ -96,7 +100,8 @@ BENCHMARK(BM_TreeBuildSplEnlarged_Lat0_5mm)->Unit(benchmark::kMillisecond)->Iter
 BENCHMARK(BM_AnatomyBuildSplEnlarged_Lat0_5mm)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_GenerateHydrocephalus(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(anatomy::generateVentricles({}).mesh.triangles.size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(anatomy::generateVentricles({}).mesh.triangles.size());
 }
 BENCHMARK(BM_GenerateHydrocephalus)->Unit(benchmark::kMillisecond)->Iterations(3);
 
@@ -143,7 +148,8 @@ void dcol(benchmark::State& state, bool clear, bool early_exit) {
     const auto& r = s.radii[i % s.points.size()];
     const double c0 = cpuNow();
     const auto t0 = std::chrono::steady_clock::now();
-    const double d = s.scene.anatomy->collisionDistance(s.scene.X_WB, p.data(), r.data(), static_cast<int>(p.size()), o);
+    const double d = s.scene.anatomy->collisionDistance(s.scene.X_WB, p.data(), r.data(),
+                                                        static_cast<int>(p.size()), o);
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = cpuNow();
     benchmark::DoNotOptimize(d);
@@ -174,7 +180,8 @@ void one(benchmark::State& state, bool longest_clear, bool early_exit) {
   std::vector<double> r;
   if (longest_clear) {
     std::size_t best = 0;
-    for (std::size_t i = 0; i < s.points.size(); ++i) if (s.points[i].size() > s.points[best].size()) best = i;
+    for (std::size_t i = 0; i < s.points.size(); ++i)
+      if (s.points[i].size() > s.points[best].size()) best = i;
     p = s.points[best];
     r = s.radii[best];
   } else {
@@ -183,7 +190,8 @@ void one(benchmark::State& state, bool longest_clear, bool early_exit) {
     kinematics::PassOptions pass;
     Eigen::VectorXd phi(model.numSections());
     for (int k = 0; k < model.numSections(); ++k) phi[k] = model.section(k).phi_max;
-    kinematics::solveTipToBase(model, model.tubeEndsFromPhi(phi), Eigen::VectorXd::Zero(model.numTubes()), pass, data);
+    kinematics::solveTipToBase(model, model.tubeEndsFromPhi(phi),
+                               Eigen::VectorXd::Zero(model.numTubes()), pass, data);
     p.assign(data.p_BC.begin(), data.p_BC.begin() + data.num_points);
     r.assign(data.radius.begin(), data.radius.begin() + data.num_points);
   }
@@ -193,7 +201,8 @@ void one(benchmark::State& state, bool longest_clear, bool early_exit) {
   for (auto _ : state) {
     const double c0 = cpuNow();
     const auto t0 = std::chrono::steady_clock::now();
-    d = s.scene.anatomy->collisionDistance(s.scene.X_WB, p.data(), r.data(), static_cast<int>(p.size()), o);
+    d = s.scene.anatomy->collisionDistance(s.scene.X_WB, p.data(), r.data(),
+                                           static_cast<int>(p.size()), o);
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = cpuNow();
     benchmark::DoNotOptimize(d);

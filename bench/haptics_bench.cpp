@@ -58,8 +58,8 @@ const Workload& workload() {
       f.path = stl;
       auto a = ctr::anatomy::Anatomy::fromFiles({f});
       x.surface = makeAnatomySurface(a);
-      x.surface_name = "SPL enlarged ventricles, " + std::to_string(a->numLatticePoints()) +
-                       " Gamma vertices";
+      x.surface_name =
+          "SPL enlarged ventricles, " + std::to_string(a->numLatticePoints()) + " Gamma vertices";
       for (int i = 0; i < 4000; ++i) {
         const int m = static_cast<int>(rng() % a->numMeshes());
         anchors.push_back(a->latticePoint(m, static_cast<int>(rng() % a->numLatticePoints(m))));
@@ -69,7 +69,8 @@ const Workload& workload() {
     if (!x.surface) {
       x.surface = std::make_shared<SphereCavity>(Vector3d::Zero(), 0.02);
       x.surface_name = "sphere fallback (no anatomy module or no ../shared)";
-      for (int i = 0; i < 4000; ++i) anchors.push_back(0.02 * Vector3d(n(rng), n(rng), n(rng)).normalized());
+      for (int i = 0; i < 4000; ++i)
+        anchors.push_back(0.02 * Vector3d(n(rng), n(rng), n(rng)).normalized());
     }
     for (const auto& p : anchors) x.hand.push_back(p + 0.002 * Vector3d(n(rng), n(rng), n(rng)));
     // A 1000-segment path wandering through the anchors' region.
@@ -140,7 +141,8 @@ BENCHMARK(BM_Tick)->Unit(benchmark::kMicrosecond)->Iterations(20000)->Repetition
 void BM_ClosestPointOnPath1000(benchmark::State& state) {
   const Workload& w = workload();
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(closestPointOnPath(*w.path, w.hand[i++ % w.hand.size()]));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(closestPointOnPath(*w.path, w.hand[i++ % w.hand.size()]));
 }
 BENCHMARK(BM_ClosestPointOnPath1000)->Unit(benchmark::kMicrosecond);
 
@@ -166,8 +168,8 @@ void BM_Friction(benchmark::State& state) {
   double t = 0;
   for (auto _ : state) {
     t += 1e-3;
-    benchmark::DoNotOptimize(
-        f.constrain(Vector3d(1e-4 * std::sin(t), 1e-4 * std::cos(3 * t), 0), 1e-3, Vector3d::UnitX(), 1.0));
+    benchmark::DoNotOptimize(f.constrain(Vector3d(1e-4 * std::sin(t), 1e-4 * std::cos(3 * t), 0),
+                                         1e-3, Vector3d::UnitX(), 1.0));
   }
 }
 BENCHMARK(BM_Friction)->Unit(benchmark::kNanosecond);

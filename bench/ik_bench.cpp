@@ -59,10 +59,10 @@ std::shared_ptr<const kinematics::RobotModel> table2Robot() {
     t.inner_radius = id_mm * 0.5e-3;
     return t;
   };
-  std::vector<TubeParams> tubes = {
-      tube("zc", 275.82, 0, 0, 0.05, 0.8, 0.5), tube("fc", 253.17, 66.70, 0.05263, 1, 1.4, 1.0),
-      tube("vc_inner", 176.47, 66.47, 0.0522, 5, 2.0, 1.6),
-      tube("vc_outer", 166.47, 66.47, 0.0522, 5, 2.5, 2.1)};
+  std::vector<TubeParams> tubes = {tube("zc", 275.82, 0, 0, 0.05, 0.8, 0.5),
+                                   tube("fc", 253.17, 66.70, 0.05263, 1, 1.4, 1.0),
+                                   tube("vc_inner", 176.47, 66.47, 0.0522, 5, 2.0, 1.6),
+                                   tube("vc_outer", 166.47, 66.47, 0.0522, 5, 2.5, 2.1)};
   std::vector<SectionParams> sections(3);
   sections[0] = {SectionKind::kZeroCurvature, 0, 1, 12.65e-3};
   sections[1] = {SectionKind::kFixedCurvature, 1, 1, 66.70e-3};
@@ -83,7 +83,8 @@ BenchProblem makeProblem(const std::string& scene_path) {
   b.problem = ik::makeSceneProblem(sc);
   b.description = "scene '" + sc.name + "' (" + sc.source + ")";
 #else
-  if (!scene_path.empty()) std::fprintf(stderr, "warning: built without ctr_scene; --scene ignored\n");
+  if (!scene_path.empty())
+    std::fprintf(stderr, "warning: built without ctr_scene; --scene ignored\n");
   auto p = std::make_shared<ik::IkProblem>();
   p->robot = table2Robot();
   p->collision = std::make_shared<ik::SphereCavity>(Eigen::Vector3d(0, 0, 0.045), 0.055);
@@ -112,7 +113,8 @@ Eigen::VectorXd safeStart(const ik::IkProblem& prob, std::mt19937& rng, ik::Cost
   if (clear(ik::evaluate(prob, Eigen::Vector3d::Zero(), q, data))) return q;
   std::uniform_real_distribution<double> u(0, 1);
   for (int t = 0; t < 100000; ++t) {
-    for (int k = 0; k < prob.robot->numSections(); ++k) q[k] = u(rng) * prob.robot->section(k).phi_max;
+    for (int k = 0; k < prob.robot->numSections(); ++k)
+      q[k] = u(rng) * prob.robot->section(k).phi_max;
     for (int i = 0; i < prob.robot->numTubes(); ++i)
       q[prob.robot->numSections() + i] = (2 * u(rng) - 1) * 0.3;  // nearly aligned tubes
     if (clear(ik::evaluate(prob, Eigen::Vector3d::Zero(), q, data))) return q;
@@ -164,10 +166,13 @@ void BM_CostEvaluation(benchmark::State& state) {
   for (auto _ : state) {
     const auto t0 = BenchClock::now();
     benchmark::DoNotOptimize(ik::evaluate(*prob, p, qs[i++ % qs.size()], d));
-    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(BenchClock::now() - t0).count());
+    if (us.size() < us.capacity())
+      us.push_back(std::chrono::duration<double, std::micro>(BenchClock::now() - t0).count());
   }
   percentileCounters(state, us);
-  state.SetLabel(state.range(0) == 0 ? "reference d_sta" : state.range(0) == 1 ? "stabilityFast" : "gated (default)");
+  state.SetLabel(state.range(0) == 0   ? "reference d_sta"
+                 : state.range(0) == 1 ? "stabilityFast"
+                                       : "gated (default)");
 }
 BENCHMARK(BM_CostEvaluation)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
@@ -199,7 +204,8 @@ void buildPath(const ik::IkProblem& prob, const Eigen::VectorXd& q0, double leng
     for (int k = 0; k < n; ++k) vn[k] = 0.95 * v[k] + 0.3 * g(rng) * (k < ns ? 1.5e-4 : 5e-3);
     Eigen::VectorXd qn = q + vn;
     bool inside = true;
-    for (int k = 0; k < ns; ++k) inside = inside && qn[k] >= 0 && qn[k] <= prob.robot->section(k).phi_max;
+    for (int k = 0; k < ns; ++k)
+      inside = inside && qn[k] >= 0 && qn[k] <= prob.robot->section(k).phi_max;
     const ik::Evaluation e = ik::evaluate(prob, Eigen::Vector3d::Zero(), qn, d);
     if (!inside || !clear(e)) {
       v = -0.5 * v;
@@ -230,7 +236,8 @@ void BM_JdampStep(benchmark::State& state) {
   std::uniform_real_distribution<double> u(-1, 1);
   for (int t = 0; t < 3000; ++t) {
     for (int k = 0; k < prob.robot->numSections(); ++k)
-      q0[k] = std::clamp(frac + (t ? 0.15 * u(rng) : 0.0), 0.0, 1.0) * prob.robot->section(k).phi_max;
+      q0[k] =
+          std::clamp(frac + (t ? 0.15 * u(rng) : 0.0), 0.0, 1.0) * prob.robot->section(k).phi_max;
     const double base = t ? kPi * u(rng) : 0.0;
     for (int i = 0; i < prob.robot->numTubes(); ++i)
       q0[prob.robot->numSections() + i] = base + (t ? 0.2 * u(rng) : 0.0);
@@ -244,7 +251,8 @@ void BM_JdampStep(benchmark::State& state) {
   for (std::size_t i = 1; i < tips.size(); ++i) {
     const double len = (tips[i] - tips[i - 1]).norm();
     const int m = std::max(1, static_cast<int>(len / 5e-6));
-    for (int j = 0; j < m; ++j) sp.push_back(tips[i - 1] + (tips[i] - tips[i - 1]) * (double(j) / m));
+    for (int j = 0; j < m; ++j)
+      sp.push_back(tips[i - 1] + (tips[i] - tips[i - 1]) * (double(j) / m));
   }
   if (sp.size() < 200) {
     // The safe walk found (almost) no step from here: track a 1 mm circle about the start tip
@@ -253,8 +261,8 @@ void BM_JdampStep(benchmark::State& state) {
     const int m = static_cast<int>(2 * kPi * 1e-3 / 5e-6);
     for (int j = 0; j < m; ++j) {
       const double a = 2 * kPi * j / m;
-      sp.push_back(tips.front() + prob.X_WB.linear() *
-                                      Eigen::Vector3d(1e-3 * (std::cos(a) - 1), 1e-3 * std::sin(a), 0));
+      sp.push_back(tips.front() + prob.X_WB.linear() * Eigen::Vector3d(1e-3 * (std::cos(a) - 1),
+                                                                       1e-3 * std::sin(a), 0));
     }
   }
   Eigen::VectorXd q = q0;
@@ -270,12 +278,15 @@ void BM_JdampStep(benchmark::State& state) {
     const Eigen::Vector3d& p = sp[static_cast<std::size_t>(j < n ? j : 2 * n - 1 - j)];
     const auto t0 = BenchClock::now();
     err += ik::jdampStep(prob, c, p, q, jd);
-    if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(BenchClock::now() - t0).count());
+    if (us.size() < us.capacity())
+      us.push_back(std::chrono::duration<double, std::micro>(BenchClock::now() - t0).count());
     ++k;
   }
   percentileCounters(state, us);
   state.counters["passes/step"] = static_cast<double>(jd.passes) / static_cast<double>(k);
-  state.counters["mean_err_um"] = benchmark::Counter(err / static_cast<double>(k) * 1e6, benchmark::Counter::kDefaults, benchmark::Counter::kIs1000);
+  state.counters["mean_err_um"] =
+      benchmark::Counter(err / static_cast<double>(k) * 1e6, benchmark::Counter::kDefaults,
+                         benchmark::Counter::kIs1000);
   state.counters["path_mm"] = static_cast<double>(sp.size()) * 5e-3;
 }
 BENCHMARK(BM_JdampStep)->Arg(35)->Arg(60)->Arg(85)->Unit(benchmark::kMicrosecond);
@@ -310,7 +321,8 @@ int runTrajectory(const Args& a) {
   std::vector<Eigen::Vector3d> tips;
   buildPath(prob, q0, length, rng, qs, tips);
   std::vector<double> cum(tips.size(), 0.0);
-  for (std::size_t i = 1; i < tips.size(); ++i) cum[i] = cum[i - 1] + (tips[i] - tips[i - 1]).norm();
+  for (std::size_t i = 1; i < tips.size(); ++i)
+    cum[i] = cum[i - 1] + (tips[i] - tips[i - 1]).norm();
   std::printf("problem: %s\npath: %zu safe vertices, %.1f mm of tip path (wanted %.1f)\n",
               bp.description.c_str(), tips.size(), cum.back() * 1e3, length * 1e3);
 
@@ -321,8 +333,8 @@ int runTrajectory(const Args& a) {
               pool.numThreads(), po.configs.size());
   auto setpointAt = [&](double t) {
     const double s = std::min(cum.back(), a.speed_mm_s * 1e-3 * t);
-    const std::size_t i =
-        std::min<std::size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin(), cum.size() - 1);
+    const std::size_t i = std::min<std::size_t>(
+        std::upper_bound(cum.begin(), cum.end(), s) - cum.begin(), cum.size() - 1);
     if (i == 0) return tips[0];
     const double seg = cum[i] - cum[i - 1];
     const double w = seg > 0 ? (s - cum[i - 1]) / seg : 0;
@@ -373,10 +385,12 @@ int runTrajectory(const Args& a) {
   std::printf("ticks with an unsafe q_opt: %ld\n", unsafe);
   std::printf("haptic tick lateness: median %.0f us, p99 %.0f us, max %.0f us\n",
               quantile(late_us, 0.5), quantile(late_us, 0.99), quantile(late_us, 1.0));
-  std::printf("cost improvements: %ld of %ld reports; metric vi (mean time between "
-              "improvements): %.2f ms\n",
-              st.improvements, st.reports, st.meanTimeBetweenImprovements() * 1e3);
-  std::printf("\n| optimiser | runs | evals/run | longest run [ms] | reports | wins | share of wins |\n");
+  std::printf(
+      "cost improvements: %ld of %ld reports; metric vi (mean time between "
+      "improvements): %.2f ms\n",
+      st.improvements, st.reports, st.meanTimeBetweenImprovements() * 1e3);
+  std::printf(
+      "\n| optimiser | runs | evals/run | longest run [ms] | reports | wins | share of wins |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const ik::OptimizerStats& s : st.optimizers) {
     std::printf("| %s | %ld | %.0f | %.1f | %ld | %ld | %.1f%% |\n", s.name.c_str(), s.runs,
@@ -386,7 +400,8 @@ int runTrajectory(const Args& a) {
   if (!a.csv.empty()) {
     std::ofstream f(a.csv);
     f << "t_s,error_mm,safe\n";
-    for (long k = 0; k < ticks; ++k) f << k * 1e-3 << ',' << err[k] * 1e3 << ',' << int(safe[k]) << '\n';
+    for (long k = 0; k < ticks; ++k)
+      f << k * 1e-3 << ',' << err[k] * 1e3 << ',' << int(safe[k]) << '\n';
   }
   return 0;
 }
@@ -405,13 +420,20 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (s == "--trajectory") trajectory = true;
-    else if (s == "--duration-s") a.duration_s = std::stod(next());
-    else if (s == "--speed-mm-s") a.speed_mm_s = std::stod(next());
-    else if (s == "--threads") a.threads = std::stoi(next());
-    else if (s == "--seed") a.seed = static_cast<unsigned>(std::stoul(next()));
-    else if (s == "--scene") a.scene = next();
-    else if (s == "--csv") a.csv = next();
+    if (s == "--trajectory")
+      trajectory = true;
+    else if (s == "--duration-s")
+      a.duration_s = std::stod(next());
+    else if (s == "--speed-mm-s")
+      a.speed_mm_s = std::stod(next());
+    else if (s == "--threads")
+      a.threads = std::stoi(next());
+    else if (s == "--seed")
+      a.seed = static_cast<unsigned>(std::stoul(next()));
+    else if (s == "--scene")
+      a.scene = next();
+    else if (s == "--csv")
+      a.csv = next();
   }
   if (trajectory) return runTrajectory(a);
   benchmark::Initialize(&argc, argv);

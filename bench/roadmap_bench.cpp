@@ -1,6 +1,6 @@
-// Roadmap benchmarks (docs/benchmarks.md (roadmap section)): samples per core-second with the full test (7)
-// per gamma_phi on the default scene, local planning, file open and verification.
-// Run: build/<dir>/bench/bench_roadmap --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// Roadmap benchmarks (docs/benchmarks.md (roadmap section)): samples per core-second with the full
+// test (7) per gamma_phi on the default scene, local planning, file open and verification. Run:
+// build/<dir>/bench/bench_roadmap --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -45,7 +45,13 @@ void BM_SceneSamples(benchmark::State& state) {
   state.counters["acceptance_pct"] = 100.0 * static_cast<double>(accepted) /
                                      static_cast<double>(std::max<std::uint64_t>(evaluated, 1));
 }
-BENCHMARK(BM_SceneSamples)->Arg(12)->Arg(25)->Arg(35)->Arg(70)->Arg(90)->Arg(100)
+BENCHMARK(BM_SceneSamples)
+    ->Arg(12)
+    ->Arg(25)
+    ->Arg(35)
+    ->Arg(70)
+    ->Arg(90)
+    ->Arg(100)
     ->Unit(benchmark::kMillisecond);
 
 void BM_SceneCentreline(benchmark::State& state) {
@@ -93,7 +99,8 @@ void BM_PlanFile(benchmark::State& state) {
   }
   state.counters["centrelines_s"] = cl_s;
   state.counters["select_s"] = st.select_s;
-  state.counters["candidates_per_vertex"] = static_cast<double>(st.candidates) / static_cast<double>(v.size());
+  state.counters["candidates_per_vertex"] =
+      static_cast<double>(st.candidates) / static_cast<double>(v.size());
   state.counters["edges"] = static_cast<double>(st.edges);
   state.counters["selected"] = static_cast<double>(st.selected);
 }
@@ -111,17 +118,22 @@ void BM_SelectSample(benchmark::State& state) {
   const Centrelines c = computeCentrelines(p, v, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const CandidateIndex index(v, ep);
-  const double index_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::size_t first = std::min<std::size_t>(v.size(), static_cast<std::size_t>(state.range(1)) * 1000);
-  const std::size_t n = std::min<std::size_t>(v.size() - first, static_cast<std::size_t>(state.range(0)));
+  const double index_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::size_t first =
+      std::min<std::size_t>(v.size(), static_cast<std::size_t>(state.range(1)) * 1000);
+  const std::size_t n =
+      std::min<std::size_t>(v.size() - first, static_cast<std::size_t>(state.range(0)));
   PlannerStats st;
   for (auto _ : state) {
     st = PlannerStats{};
-    benchmark::DoNotOptimize(selectNeighbours(v, c, index, ep, first, first + n, 1, &st).ids.data());
+    benchmark::DoNotOptimize(
+        selectNeighbours(v, c, index, ep, first, first + n, 1, &st).ids.data());
   }
   state.counters["index_s"] = index_s;
   state.counters["us_per_vertex"] = st.select_s / static_cast<double>(n) * 1e6;
-  state.counters["candidates_per_vertex"] = static_cast<double>(st.candidates) / static_cast<double>(n);
+  state.counters["candidates_per_vertex"] =
+      static_cast<double>(st.candidates) / static_cast<double>(n);
   state.counters["passed_per_vertex"] = static_cast<double>(st.passed) / static_cast<double>(n);
   state.counters["selected_per_vertex"] = static_cast<double>(st.selected) / static_cast<double>(n);
 }
@@ -142,9 +154,9 @@ void BM_PlanEdgesSynthetic(benchmark::State& state) {
   r.seeded = true;
   r.seed = 2;
   SamplingOptions o;
-  const auto out = sampleVertices(p, makeSchedule({0.12, 0.25, 0.35, 0.7, 0.9},
-                                                  static_cast<std::uint64_t>(state.range(0)), {}),
-                                  r, o);
+  const auto out = sampleVertices(
+      p, makeSchedule({0.12, 0.25, 0.35, 0.7, 0.9}, static_cast<std::uint64_t>(state.range(0)), {}),
+      r, o);
   const Centrelines c = computeCentrelines(p, out.vertices, 0);
   std::uint64_t edges = 0;
   for (auto _ : state) edges = planEdges(out.vertices, c, EdgeParams{}, 0).numEdges();
@@ -157,8 +169,8 @@ BENCHMARK(BM_PlanEdgesSynthetic)->Arg(20000)->Unit(benchmark::kMillisecond)->Ite
 struct FileFixture {
   std::string path;
   explicit FileFixture(std::int64_t n) {
-    path = "/tmp/ctr_bench_roadmap_" + std::to_string(::getpid()) + "_" + std::to_string(n) +
-           ".rmap";
+    path =
+        "/tmp/ctr_bench_roadmap_" + std::to_string(::getpid()) + "_" + std::to_string(n) + ".rmap";
     const SamplingProblem p = syntheticProblem();
     BuildRequest q;
     q.out_path = path;

@@ -10,13 +10,12 @@
 
 #include <nanoflann.hpp>
 
-
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <atomic>
 #include <stdexcept>
 #include <thread>
 #include <unordered_map>
@@ -34,7 +33,9 @@ const double kInvSqrt3 = 1.0 / std::sqrt(3.0);
 struct PointCloud {
   std::vector<Eigen::Vector3d> pts;
   std::size_t kdtree_get_point_count() const { return pts.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][static_cast<int>(dim)]; }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return pts[i][static_cast<int>(dim)];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
@@ -169,8 +170,8 @@ struct MeshData {
   MeshSpec spec;
   MeshReport report;
   Eigen::AlignedBox3d box;
-  PointCloud cloud;                     // Gamma
-  std::vector<int> origin;              // input triangle containing each Gamma vertex
+  PointCloud cloud;         // Gamma
+  std::vector<int> origin;  // input triangle containing each Gamma vertex
   std::vector<Eigen::Vector3d> gamma_normal;
   std::unique_ptr<Tree> tree;
   std::vector<Eigen::Vector3d> face_normal;    // unit
@@ -194,9 +195,9 @@ struct Anatomy::Impl {
   Eigen::Vector3d g0 = Eigen::Vector3d::Zero();
   double h = 1e-3, inv_h = 1e3;
   int nx = 0, ny = 0, nz = 0;
-  std::vector<float> dist;          // exact nearest-Gamma distance at nodes, rounded down
+  std::vector<float> dist;  // exact nearest-Gamma distance at nodes, rounded down
   std::vector<std::uint8_t> free_label;
-  double cover = 0;                 // eps_Lat / sqrt(3)
+  double cover = 0;  // eps_Lat / sqrt(3)
 
   // --- helpers ---
   bool node(const Eigen::Vector3d& p, std::size_t* index, double* dn) const {
@@ -206,7 +207,8 @@ struct Anatomy::Impl {
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
     *index = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
     *dn = std::sqrt((u.x() - fx) * (u.x() - fx) + (u.y() - fy) * (u.y() - fy) +
-                    (u.z() - fz) * (u.z() - fz)) * h;
+                    (u.z() - fz) * (u.z() - fz)) *
+          h;
     return true;
   }
   // Bounds on the nearest-Gamma distance at p from its nearest grid node g (1-Lipschitz):
@@ -250,7 +252,8 @@ struct Anatomy::Impl {
 
   // Exact closest point of mesh m's triangles to p given its nearest-Gamma distance d_nn;
   // returns the distance and sets *inside from the pseudo-normal of the closest feature.
-  double exactClosest(const MeshData& m, const Eigen::Vector3d& p, double d_nn, bool* inside) const {
+  double exactClosest(const MeshData& m, const Eigen::Vector3d& p, double d_nn,
+                      bool* inside) const {
     const double r = d_nn + options.lattice_step * (1 + 1e-9) + 1e-12;
     FixedRadiusSet rs(r * r);
     m.tree->findNeighbors(rs, p.data(), nanoflann::SearchParams(32, 0, false));
@@ -262,19 +265,34 @@ struct Anatomy::Impl {
     auto consider = [&](int f) {
       const Eigen::Vector3i& t = tris[static_cast<std::size_t>(f)];
       Region region;
-      const Eigen::Vector3d q = closestOnTriangle(p, verts[t[0]], verts[t[1]], verts[t[2]], &region);
+      const Eigen::Vector3d q =
+          closestOnTriangle(p, verts[t[0]], verts[t[1]], verts[t[2]], &region);
       const double dq = (p - q).squaredNorm();
       if (dq < best) {
         best = dq;
         best_q = q;
         switch (region) {
-          case kFace: best_n = m.face_normal[f]; break;
-          case kVertA: best_n = m.vertex_normal[t[0]]; break;
-          case kVertB: best_n = m.vertex_normal[t[1]]; break;
-          case kVertC: best_n = m.vertex_normal[t[2]]; break;
-          case kEdgeAB: best_n = m.edge_normal[3 * f + 0]; break;
-          case kEdgeBC: best_n = m.edge_normal[3 * f + 1]; break;
-          case kEdgeCA: best_n = m.edge_normal[3 * f + 2]; break;
+          case kFace:
+            best_n = m.face_normal[f];
+            break;
+          case kVertA:
+            best_n = m.vertex_normal[t[0]];
+            break;
+          case kVertB:
+            best_n = m.vertex_normal[t[1]];
+            break;
+          case kVertC:
+            best_n = m.vertex_normal[t[2]];
+            break;
+          case kEdgeAB:
+            best_n = m.edge_normal[3 * f + 0];
+            break;
+          case kEdgeBC:
+            best_n = m.edge_normal[3 * f + 1];
+            break;
+          case kEdgeCA:
+            best_n = m.edge_normal[3 * f + 2];
+            break;
         }
       }
     };
@@ -369,7 +387,8 @@ void Anatomy::Impl::buildMesh(MeshData& m) {
   std::unordered_map<std::uint64_t, Eigen::Vector3d> edge_sum;
   edge_sum.reserve(static_cast<std::size_t>(3 * nt / 2 + 1));
   auto key = [](int u, int v) {
-    return (static_cast<std::uint64_t>(std::min(u, v)) << 32) | static_cast<std::uint32_t>(std::max(u, v));
+    return (static_cast<std::uint64_t>(std::min(u, v)) << 32) |
+           static_cast<std::uint32_t>(std::max(u, v));
   };
   for (int f = 0; f < nt; ++f) {
     const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
@@ -393,25 +412,30 @@ void Anatomy::Impl::buildMesh(MeshData& m) {
   }
   for (int f = 0; f < nt; ++f) {
     const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
-    for (int c = 0; c < 3; ++c) m.edge_normal[static_cast<std::size_t>(3 * f + c)] = edge_sum[key(t[c], t[(c + 1) % 3])];
+    for (int c = 0; c < 3; ++c)
+      m.edge_normal[static_cast<std::size_t>(3 * f + c)] = edge_sum[key(t[c], t[(c + 1) % 3])];
   }
   // one-rings
   m.ring_start.assign(static_cast<std::size_t>(nv + 1), 0);
   for (const Eigen::Vector3i& t : mesh.triangles) {
     for (int c = 0; c < 3; ++c) ++m.ring_start[static_cast<std::size_t>(t[c] + 1)];
   }
-  for (int v = 0; v < nv; ++v) m.ring_start[static_cast<std::size_t>(v + 1)] += m.ring_start[static_cast<std::size_t>(v)];
+  for (int v = 0; v < nv; ++v)
+    m.ring_start[static_cast<std::size_t>(v + 1)] += m.ring_start[static_cast<std::size_t>(v)];
   m.ring.assign(static_cast<std::size_t>(3 * nt), 0);
   std::vector<int> fill(m.ring_start.begin(), m.ring_start.end() - 1);
   for (int f = 0; f < nt; ++f) {
-    for (int c = 0; c < 3; ++c) m.ring[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.triangles[static_cast<std::size_t>(f)][c])]++)] = f;
+    for (int c = 0; c < 3; ++c)
+      m.ring[static_cast<std::size_t>(
+          fill[static_cast<std::size_t>(mesh.triangles[static_cast<std::size_t>(f)][c])]++)] = f;
   }
   // Gamma
   TriangleMesh fine = subdivide(mesh, options.lattice_step, &m.origin);
   m.cloud.pts = std::move(fine.vertices);
   m.gamma_normal.assign(m.cloud.pts.size(), Eigen::Vector3d::Zero());
   for (const Eigen::Vector3i& t : fine.triangles) {
-    const Eigen::Vector3d n = (m.cloud.pts[t[1]] - m.cloud.pts[t[0]]).cross(m.cloud.pts[t[2]] - m.cloud.pts[t[0]]);
+    const Eigen::Vector3d n =
+        (m.cloud.pts[t[1]] - m.cloud.pts[t[0]]).cross(m.cloud.pts[t[2]] - m.cloud.pts[t[0]]);
     for (int c = 0; c < 3; ++c) m.gamma_normal[static_cast<std::size_t>(t[c])] += n;
   }
   for (Eigen::Vector3d& n : m.gamma_normal) {
@@ -480,7 +504,8 @@ void Anatomy::Impl::buildGrid() {
     while (i < hits.size()) {
       std::size_t j = i;
       while (j < hits.size() && hits[j].first == hits[i].first) ++j;
-      const int iy = static_cast<int>(hits[i].first / nx), ix = static_cast<int>(hits[i].first % nx);
+      const int iy = static_cast<int>(hits[i].first / nx),
+                ix = static_cast<int>(hits[i].first % nx);
       std::size_t k = i;
       for (int iz = 0; iz < nz; ++iz) {
         const double z = g0.z() + iz * h;
@@ -495,8 +520,10 @@ void Anatomy::Impl::buildGrid() {
     bool in_cavity = !has_cavity, in_forbidden = false;
     for (const MeshData& m : meshes) {
       if (m.label[k] == 0) continue;
-      if (m.spec.role == MeshRole::kCavityWall) in_cavity = true;
-      else in_forbidden = true;
+      if (m.spec.role == MeshRole::kCavityWall)
+        in_cavity = true;
+      else
+        in_forbidden = true;
     }
     free_label[k] = in_cavity && !in_forbidden ? 1 : 0;
   }
@@ -539,7 +566,8 @@ void Anatomy::Impl::buildGrid() {
       }
     }
   };
-  const int workers = static_cast<int>(std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
+  const int workers =
+      static_cast<int>(std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(work);
   work();
@@ -564,8 +592,10 @@ Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)
     im.buildMesh(m);
     if (m.spec.role == MeshRole::kCavityWall) im.has_cavity = true;
     im.total_gamma += static_cast<int>(m.cloud.pts.size());
-    if (j == 0) im.bounds = m.box;
-    else im.bounds.extend(m.box);
+    if (j == 0)
+      im.bounds = m.box;
+    else
+      im.bounds.extend(m.box);
     hs.i64(static_cast<int>(m.spec.role));
     hs.i64(static_cast<std::int64_t>(m.spec.mesh.vertices.size()));
     for (const Eigen::Vector3d& p : m.spec.mesh.vertices) hs.bytes(p.data(), 24);
@@ -592,16 +622,25 @@ std::shared_ptr<const Anatomy> Anatomy::fromFiles(const std::vector<MeshFile>& f
 
 double Anatomy::latticeStep() const { return impl_->options.lattice_step; }
 int Anatomy::numMeshes() const { return static_cast<int>(impl_->meshes.size()); }
-const std::string& Anatomy::meshName(int mesh) const { return impl_->meshes.at(static_cast<std::size_t>(mesh)).spec.name; }
-MeshRole Anatomy::meshRole(int mesh) const { return impl_->meshes.at(static_cast<std::size_t>(mesh)).spec.role; }
-const TriangleMesh& Anatomy::mesh(int mesh) const { return impl_->meshes.at(static_cast<std::size_t>(mesh)).spec.mesh; }
-const MeshReport& Anatomy::meshReport(int mesh) const { return impl_->meshes.at(static_cast<std::size_t>(mesh)).report; }
+const std::string& Anatomy::meshName(int mesh) const {
+  return impl_->meshes.at(static_cast<std::size_t>(mesh)).spec.name;
+}
+MeshRole Anatomy::meshRole(int mesh) const {
+  return impl_->meshes.at(static_cast<std::size_t>(mesh)).spec.role;
+}
+const TriangleMesh& Anatomy::mesh(int mesh) const {
+  return impl_->meshes.at(static_cast<std::size_t>(mesh)).spec.mesh;
+}
+const MeshReport& Anatomy::meshReport(int mesh) const {
+  return impl_->meshes.at(static_cast<std::size_t>(mesh)).report;
+}
 int Anatomy::numLatticePoints() const { return impl_->total_gamma; }
 int Anatomy::numLatticePoints(int mesh) const {
   return static_cast<int>(impl_->meshes.at(static_cast<std::size_t>(mesh)).cloud.pts.size());
 }
 const Eigen::Vector3d& Anatomy::latticePoint(int mesh, int index) const {
-  return impl_->meshes.at(static_cast<std::size_t>(mesh)).cloud.pts.at(static_cast<std::size_t>(index));
+  return impl_->meshes.at(static_cast<std::size_t>(mesh))
+      .cloud.pts.at(static_cast<std::size_t>(index));
 }
 std::uint64_t Anatomy::hash() const { return impl_->hash; }
 Eigen::AlignedBox3d Anatomy::bounds() const { return impl_->bounds; }
@@ -630,12 +669,14 @@ std::vector<NearestResult> Anatomy::kNearest(const Eigen::Vector3d& p_W, int k) 
   std::vector<double> d2(static_cast<std::size_t>(k));
   for (int j = 0; j < numMeshes(); ++j) {
     const MeshData& m = impl_->meshes[static_cast<std::size_t>(j)];
-    const std::size_t n = m.tree->knnSearch(p_W.data(), static_cast<std::size_t>(k), idx.data(), d2.data());
+    const std::size_t n =
+        m.tree->knnSearch(p_W.data(), static_cast<std::size_t>(k), idx.data(), d2.data());
     for (std::size_t i = 0; i < n; ++i) {
       all.push_back({std::sqrt(d2[i]), m.cloud.pts[idx[i]], m.gamma_normal[idx[i]], j});
     }
   }
-  std::sort(all.begin(), all.end(), [](const NearestResult& a, const NearestResult& b) { return a.distance < b.distance; });
+  std::sort(all.begin(), all.end(),
+            [](const NearestResult& a, const NearestResult& b) { return a.distance < b.distance; });
   if (static_cast<int>(all.size()) > k) all.resize(static_cast<std::size_t>(k));
   return all;
 }
@@ -646,9 +687,11 @@ std::vector<NearestResult> Anatomy::withinRadius(const Eigen::Vector3d& p_W, dou
   for (int j = 0; j < numMeshes(); ++j) {
     const MeshData& m = impl_->meshes[static_cast<std::size_t>(j)];
     m.tree->radiusSearch(p_W.data(), radius * radius, found, nanoflann::SearchParams(32, 0, false));
-    for (const auto& [i, d2] : found) all.push_back({std::sqrt(d2), m.cloud.pts[i], m.gamma_normal[i], j});
+    for (const auto& [i, d2] : found)
+      all.push_back({std::sqrt(d2), m.cloud.pts[i], m.gamma_normal[i], j});
   }
-  std::sort(all.begin(), all.end(), [](const NearestResult& a, const NearestResult& b) { return a.distance < b.distance; });
+  std::sort(all.begin(), all.end(),
+            [](const NearestResult& a, const NearestResult& b) { return a.distance < b.distance; });
   return all;
 }
 
@@ -684,7 +727,8 @@ double collisionMargin(MarginRule rule, double arc_step, double lattice_step) {
 // The result equals (1) exactly (min over points of +-d_NN - margin - r), or on early exit
 // some value below the threshold.
 double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d* p_B,
-                                  const double* radius, int n, const CollisionOptions& options) const {
+                                  const double* radius, int n,
+                                  const CollisionOptions& options) const {
   const Impl& im = *impl_;
   const double margin = collisionMargin(options.margin, options.arc_step, im.options.lattice_step);
   const double thr = options.early_exit_below;
@@ -731,7 +775,7 @@ double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Ve
       }
       if (!(d < kInf)) {
         if (in_grid && b.certain && b.free) return kInf;  // nothing within cut + mr
-        d = im.nearestAll(p);                              // (rounding at hi)
+        d = im.nearestAll(p);                             // (rounding at hi)
       }
     } else {
       d = im.nearestAll(p);

@@ -22,7 +22,7 @@ struct Ctrl {
 };
 
 struct Sample {
-  Eigen::Vector3d c;      // mm
+  Eigen::Vector3d c;        // mm
   Eigen::Vector3d t, w, u;  // tangent, width axis, height axis
   double a, b;
 };
@@ -85,11 +85,14 @@ struct Shape {
 // temporal horn curving down and forward ~45 mm).
 Shape shapeFor(VentriclePreset preset) {
   Shape s;
-  s.main = {{7, 40, 3, 2.5, 3.5},   {9, 32, 9, 4.0, 5.5},    {11, 20, 13, 4.5, 5.0},
-            {13, 6, 16, 5.0, 3.5},  {16, -8, 16, 5.5, 3.5},  {20, -20, 12, 6.5, 5.0},
-            {23, -30, 6, 7.0, 6.5}, {22, -43, 4, 4.0, 4.0},  {18, -57, 4, 2.0, 2.0}};
-  s.temporal = {{23, -30, 6, 7.0, 6.5}, {28, -25, -5, 4.5, 4.5}, {30, -14, -14, 3.5, 3.5},
-                {28, -2, -19, 3.0, 2.5}, {26, 7, -21, 2.0, 2.0}};
+  s.main = {{7, 40, 3, 2.5, 3.5},   {9, 32, 9, 4.0, 5.5},   {11, 20, 13, 4.5, 5.0},
+            {13, 6, 16, 5.0, 3.5},  {16, -8, 16, 5.5, 3.5}, {20, -20, 12, 6.5, 5.0},
+            {23, -30, 6, 7.0, 6.5}, {22, -43, 4, 4.0, 4.0}, {18, -57, 4, 2.0, 2.0}};
+  s.temporal = {{23, -30, 6, 7.0, 6.5},
+                {28, -25, -5, 4.5, 4.5},
+                {30, -14, -14, 3.5, 3.5},
+                {28, -2, -19, 3.0, 2.5},
+                {26, 7, -21, 2.0, 2.0}};
   if (preset == VentriclePreset::kHydrocephalus) {
     // Enlarged: every cross-section grows (height more than width in the body), the
     // centre lines move apart and up; the septum plane flattens the medial walls.
@@ -152,8 +155,10 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
   for (const Sample& s : samples) {
     const double c_t = std::max(s.a, s.b);  // along the tangent: smooth overlap
     const double r = c_t + 2 * vs;
-    const Eigen::Vector3i b0 = ((s.c - Eigen::Vector3d::Constant(r)) / vs).array().floor().cast<int>() - i0.array();
-    const Eigen::Vector3i b1 = ((s.c + Eigen::Vector3d::Constant(r)) / vs).array().ceil().cast<int>() - i0.array();
+    const Eigen::Vector3i b0 =
+        ((s.c - Eigen::Vector3d::Constant(r)) / vs).array().floor().cast<int>() - i0.array();
+    const Eigen::Vector3i b1 =
+        ((s.c + Eigen::Vector3d::Constant(r)) / vs).array().ceil().cast<int>() - i0.array();
     const double scale = std::min(s.a, s.b);
     for (int z = std::max(0, b0.z()); z <= std::min(dim.z() - 1, b1.z()); ++z) {
       for (int y = std::max(0, b0.y()); y <= std::min(dim.y() - 1, b1.y()); ++y) {
@@ -194,8 +199,10 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
             if (f >= band) continue;
             const int gx = side == 0 ? x + i0.x() : -(x + i0.x());
             const openvdb::Coord ijk(gx, y + i0.y(), z + i0.z());
-            if (f > -band) acc.setValueOn(ijk, f);
-            else acc.setValueOff(ijk, static_cast<float>(-band));
+            if (f > -band)
+              acc.setValueOn(ijk, f);
+            else
+              acc.setValueOff(ijk, static_cast<float>(-band));
           }
         }
       }
@@ -208,7 +215,8 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
 
   GeneratedVentricles out;
   out.mesh.vertices.reserve(points.size());
-  for (const openvdb::Vec3s& p : points) out.mesh.vertices.emplace_back(1e-3 * p.x(), 1e-3 * p.y(), 1e-3 * p.z());
+  for (const openvdb::Vec3s& p : points)
+    out.mesh.vertices.emplace_back(1e-3 * p.x(), 1e-3 * p.y(), 1e-3 * p.z());
   for (const openvdb::Vec3I& t : tris) out.mesh.triangles.emplace_back(t.x(), t.y(), t.z());
   const auto& V = out.mesh.vertices;
   for (const openvdb::Vec4I& q : quads) {

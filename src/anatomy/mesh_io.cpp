@@ -1,10 +1,11 @@
 // Mesh files: assimp for reading (STL ASCII/binary, OBJ, PLY, ...), a small binary STL writer.
 // assimp stays in this file (STYLE: heavy third-party headers only in .cpp files).
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
+#include <sys/stat.h>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,7 +13,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <sys/stat.h>
 
 #include "ctr/anatomy/anatomy.h"
 
@@ -49,7 +49,8 @@ void checkBinaryStl(const std::string& path) {
     }
     return;  // ASCII: assimp parses and reports
   }
-  if (got < 84) fail(path, "truncated binary STL: " + std::to_string(got) + " bytes, header needs 84");
+  if (got < 84)
+    fail(path, "truncated binary STL: " + std::to_string(got) + " bytes, header needs 84");
   std::uint32_t n = 0;
   std::memcpy(&n, head + 80, 4);
   in.seekg(0, std::ios::end);

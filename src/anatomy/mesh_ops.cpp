@@ -79,7 +79,7 @@ MeshReport analyseMesh(const TriangleMesh& mesh, int input_vertices) {
   }
   // Directed edges, keyed (min, max) with a direction count.
   struct EdgeUse {
-    int forward = 0;   // a < b as stored
+    int forward = 0;  // a < b as stored
     int backward = 0;
   };
   std::unordered_map<std::uint64_t, EdgeUse> edges;
@@ -104,8 +104,8 @@ MeshReport analyseMesh(const TriangleMesh& mesh, int input_vertices) {
       const int u = t[k];
       const int v = t[(k + 1) % 3];
       if (u == v) continue;
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(std::min(u, v)) << 32) | static_cast<std::uint32_t>(std::max(u, v));
+      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) |
+                                static_cast<std::uint32_t>(std::max(u, v));
       EdgeUse& e = edges[key];
       (u < v ? e.forward : e.backward) += 1;
       auto [it, inserted] = first_face.emplace(key, static_cast<int>(f));

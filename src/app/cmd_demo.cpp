@@ -97,7 +97,8 @@ void runDemo(const DemoOptions& o) {
   for (std::size_t c = 0; c < demoConfigs().size(); ++c) {
     const DemoConfig& cfg = demoConfigs()[c];
     Eigen::VectorXd phi(model->numSections());
-    for (int k = 0; k < model->numSections(); ++k) phi[k] = cfg.extension * model->section(k).phi_max;
+    for (int k = 0; k < model->numSections(); ++k)
+      phi[k] = cfg.extension * model->section(k).phi_max;
     req.s_end = model->tubeEndsFromPhi(phi);
     req.alpha = Eigen::VectorXd::Zero(model->numTubes());
     for (int i = 0; i < model->numTubes() && i < static_cast<int>(cfg.alpha_deg.size()); ++i) {
@@ -113,7 +114,8 @@ void runDemo(const DemoOptions& o) {
       verdict = "no equilibrium found";
     } else {
       verdict = r.stability.stable ? "stable" : "UNSTABLE";
-      verdict += r.bvp.unique ? ", unique root" : ", " + std::to_string(r.bvp.roots_found) + " roots";
+      verdict +=
+          r.bvp.unique ? ", unique root" : ", " + std::to_string(r.bvp.roots_found) + " roots";
       if (r.bvp.start_index > 0) verdict += " (restart " + std::to_string(r.bvp.start_index) + ")";
     }
     std::snprintf(buf, sizeof buf, "%8.3f, %8.3f, %8.3f", data.p_BTip.x() * 1e3,
@@ -149,8 +151,9 @@ void runDemo(const DemoOptions& o) {
 
   std::printf("wrote %s and %s\n", (dir / "demo_shapes.csv").string().c_str(),
               (dir / "demo_summary.json").string().c_str());
-  std::printf("S = det(d alpha_base / d alpha_tip) > 0: locally stable; d_sta >= 0: stable by the "
-              "paper's measure (SPEC 1.4)\n");
+  std::printf(
+      "S = det(d alpha_base / d alpha_tip) > 0: locally stable; d_sta >= 0: stable by the "
+      "paper's measure (SPEC 1.4)\n");
   if (failures > 0) {
     std::fprintf(stderr, "error: %d configuration(s) found no equilibrium\n", failures);
     exitCode() = 1;

@@ -22,9 +22,9 @@ struct FkRequest {
 
 /// The outcome. data (passed to solveFk) holds angles, S, tip and the centre line.
 struct FkResult {
-  Eigen::VectorXd phi;                   ///< section extensions (numSections) [m]
-  kinematics::BvpResult bvp;             ///< base-angle solves; tip angles: converged, 0 iterations
-  kinematics::StabilityResult stability; ///< SPEC 1.4 reference sweep (only when converged)
+  Eigen::VectorXd phi;        ///< section extensions (numSections) [m]
+  kinematics::BvpResult bvp;  ///< base-angle solves; tip angles: converged, 0 iterations
+  kinematics::StabilityResult stability;  ///< SPEC 1.4 reference sweep (only when converged)
 };
 
 /// Throws UsageError with RobotModel's reason if s_end is not a valid placement or its phi lies

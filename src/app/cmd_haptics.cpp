@@ -183,12 +183,13 @@ void runHaptics(const RunCli& c) {
     t += 1.0;
     const haptics::LoopStats s = loop.stats();
     const haptics::DeviceStatus ds = dev->status();
-    std::printf("t=%3.0f s ticks=%llu period p50 %.0f p99 %.0f p99.9 %.0f max %.0f us, "
-                "overruns %llu | %s%s%s\n",
-                t, static_cast<unsigned long long>(s.ticks), s.period_p50_us, s.period_p99_us,
-                s.period_p999_us, s.period_max_us, static_cast<unsigned long long>(s.overruns),
-                ds.armed ? "armed" : "DISARMED", ds.fault == haptics::DeviceFault::kNone ? "" : ": ",
-                ds.fault == haptics::DeviceFault::kNone ? "" : haptics::toString(ds.fault));
+    std::printf(
+        "t=%3.0f s ticks=%llu period p50 %.0f p99 %.0f p99.9 %.0f max %.0f us, "
+        "overruns %llu | %s%s%s\n",
+        t, static_cast<unsigned long long>(s.ticks), s.period_p50_us, s.period_p99_us,
+        s.period_p999_us, s.period_max_us, static_cast<unsigned long long>(s.overruns),
+        ds.armed ? "armed" : "DISARMED", ds.fault == haptics::DeviceFault::kNone ? "" : ": ",
+        ds.fault == haptics::DeviceFault::kNone ? "" : haptics::toString(ds.fault));
     std::fflush(stdout);
   }
   loop.stop();
@@ -206,8 +207,9 @@ const CommandRegistrar kRegisterDeviceSim("device-sim", [](CLI::App& root) {
       "Simulated haptic device on a pseudo-terminal, speaking the wire protocol of "
       "docs/HAPTICS.md; prints 'port: NAME' (point the driver at it as at /dev/ttyACM0) and runs "
       "until Ctrl-C. A hand model (mass, damping, scripted intent) feels the forces.");
-  sub->add_option("--pty-link", c->link, "also keep a symlink to the port here (stable across "
-                                         "a simulated disconnect)");
+  sub->add_option("--pty-link", c->link,
+                  "also keep a symlink to the port here (stable across "
+                  "a simulated disconnect)");
   sub->add_option("--fault", c->faults,
                   "faults: KIND[:RATE][@START_S][+DURATION_S],... KIND: drop dup reorder flip "
                   "trunc stall disconnect version (device to host), rx-drop rx-flip (host to "
@@ -215,12 +217,15 @@ const CommandRegistrar kRegisterDeviceSim("device-sim", [](CLI::App& root) {
   sub->add_option("--seconds", c->seconds, "stop after this long (0: until Ctrl-C)");
   sub->add_option("--intent", c->intent, "hand intent: circle, line, hold, random")
       ->capture_default_str();
-  sub->add_option("--amplitude-mm", c->amplitude_mm, "intent amplitude [mm]")->capture_default_str();
-  sub->add_option("--frequency-hz", c->frequency_hz, "intent frequency [Hz]")->capture_default_str();
+  sub->add_option("--amplitude-mm", c->amplitude_mm, "intent amplitude [mm]")
+      ->capture_default_str();
+  sub->add_option("--frequency-hz", c->frequency_hz, "intent frequency [Hz]")
+      ->capture_default_str();
   sub->add_option("--rate-hz", c->rate_hz, "STATE rate [Hz]")->capture_default_str();
   sub->add_option("--protocol", c->protocol, "protocol version it speaks, MAJOR.MINOR")
       ->capture_default_str();
-  sub->add_option("--force-limit-N", c->force_limit_N, "device saturation [N]")->capture_default_str();
+  sub->add_option("--force-limit-N", c->force_limit_N, "device saturation [N]")
+      ->capture_default_str();
   sub->add_option("--min-watchdog-ms", c->min_watchdog_ms, "smallest watchdog it accepts [ms]")
       ->capture_default_str();
   sub->add_option("--seed", c->seed, "random seed of the faults and intent")->capture_default_str();
@@ -253,8 +258,9 @@ const CommandRegistrar kRegisterLog("log", [](CLI::App& root) {
   CLI::App* log = root.add_subcommand("log", "Haptic session logs (.ctrlog)");
   log->require_subcommand(1);
   auto info_file = std::make_shared<std::string>();
-  CLI::App* info = log->add_subcommand("info", "Version, header, records, duration, summary, "
-                                               "and whether the log ends cleanly");
+  CLI::App* info = log->add_subcommand("info",
+                                       "Version, header, records, duration, summary, "
+                                       "and whether the log ends cleanly");
   info->add_option("FILE", *info_file, "session log")->required();
   info->callback([info_file] {
     haptics::SessionLogReader r(*info_file);

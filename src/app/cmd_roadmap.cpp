@@ -46,16 +46,17 @@ void runBuild(const BuildCliOptions& o) {
     ctr::app::exitCode() = 130;
     return;
   }
-  std::printf("vertices %llu, edges %llu; sampling %.1f s, centre lines %.1f s, local planning "
-              "%.1f s; this run %.1f s%s\nwrote %s\n",
-              static_cast<unsigned long long>(rep.vertices),
-              static_cast<unsigned long long>(rep.edges), rep.info.sampling_s,
-              rep.info.centreline_s, rep.info.edges_s, wall,
-              rep.blocks_resumed ? " (resumed)" : "", o.out.c_str());
+  std::printf(
+      "vertices %llu, edges %llu; sampling %.1f s, centre lines %.1f s, local planning "
+      "%.1f s; this run %.1f s%s\nwrote %s\n",
+      static_cast<unsigned long long>(rep.vertices), static_cast<unsigned long long>(rep.edges),
+      rep.info.sampling_s, rep.info.centreline_s, rep.info.edges_s, wall,
+      rep.blocks_resumed ? " (resumed)" : "", o.out.c_str());
 }
 
 const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
-  CLI::App* rm = root.add_subcommand("roadmap", "Build or inspect a roadmap of safe configurations");
+  CLI::App* rm =
+      root.add_subcommand("roadmap", "Build or inspect a roadmap of safe configurations");
   rm->require_subcommand(1);
 
   auto o = std::make_shared<BuildCliOptions>();
@@ -76,11 +77,11 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
   build->add_option("--k-e", o->k_e, "Edges kept per octant")->capture_default_str();
   build->add_option("--eps-cl-mm", o->eps_cl_mm, "h_cl threshold of (8) [mm]")
       ->capture_default_str();
-  build->add_option("--max-candidates", o->max_candidates,
-                    "Nearest tips examined per vertex by the local planner (0: all within eps_max)")
+  build
+      ->add_option("--max-candidates", o->max_candidates,
+                   "Nearest tips examined per vertex by the local planner (0: all within eps_max)")
       ->capture_default_str();
-  build->add_option("--block-size", o->block_size, "Samples per work block")
-      ->capture_default_str();
+  build->add_option("--block-size", o->block_size, "Samples per work block")->capture_default_str();
   build->add_flag("--force", o->force, "Rebuild even if --out already holds this roadmap");
   build->add_flag("--quiet", o->quiet, "No progress output");
   build->callback([o, gamma_text]() {

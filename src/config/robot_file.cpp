@@ -44,15 +44,19 @@ int lineOf(const YAML::Node& node) { return node.IsDefined() ? node.Mark().line 
 std::string describe(const YAML::Node& node) {
   if (!node.IsDefined()) return "nothing";
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "an empty value";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Null:
+      return "an empty value";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
     case YAML::NodeType::Scalar: {
       std::string s = node.Scalar();
       if (s.size() > 40) s = s.substr(0, 37) + "...";
       return "'" + s + "'";
     }
-    default: return "an undefined value";
+    default:
+      return "an undefined value";
   }
 }
 
@@ -84,7 +88,8 @@ class Reader {
     std::set<std::string> seen;
     for (const auto& kv : map) {
       const std::string where = path.empty() ? "" : path + ".";
-      if (!kv.first.IsScalar()) fail(kv.first, path, "expected plain keys, got " + describe(kv.first));
+      if (!kv.first.IsScalar())
+        fail(kv.first, path, "expected plain keys, got " + describe(kv.first));
       const std::string& k = kv.first.Scalar();
       bool known = false;
       std::string list;
@@ -115,7 +120,8 @@ class Reader {
         ec == std::errc::result_out_of_range) {
       fail(node, key, "expected a finite number, got " + describe(node));
     }
-    if (ec != std::errc() || end != last) fail(node, key, "expected a number, got " + describe(node));
+    if (ec != std::errc() || end != last)
+      fail(node, key, "expected a number, got " + describe(node));
     return v;
   }
 
@@ -150,7 +156,8 @@ class Reader {
   /// Poisson's ratio, in (-1, 0.5).
   double poissonRatio(const YAML::Node& node, const std::string& key) const {
     const double nu = number(node, key);
-    if (!(nu > -1 && nu < 0.5)) fail(node, key, "expected a number in (-1, 0.5), got " + describe(node));
+    if (!(nu > -1 && nu < 0.5))
+      fail(node, key, "expected a number in (-1, 0.5), got " + describe(node));
     return nu;
   }
 
@@ -167,10 +174,10 @@ class Reader {
 struct TubeEntry {
   TubeParams params;
   YAML::Node node;
-  std::string path;            // "tubes[i]."
-  std::string outer_key;       // outer_diameter_mm or outer_radius_mm
+  std::string path;       // "tubes[i]."
+  std::string outer_key;  // outer_diameter_mm or outer_radius_mm
   bool has_phi_max = false;
-  double phi_max = 0;          // [m], plain tubes only
+  double phi_max = 0;  // [m], plain tubes only
   bool curved() const { return params.kappa > 0 && params.curved_length > 0; }
 };
 
@@ -180,29 +187,34 @@ TubeEntry readTube(const Reader& r, const YAML::Node& node, int index, double de
   t.node = node;
   t.path = "tubes[" + std::to_string(index) + "].";
   const std::string& p = t.path;
-  if (!node.IsMap()) r.fail(node, "tubes[" + std::to_string(index) + "]", "expected a map, got " + describe(node));
-  r.checkKeys(node, p.substr(0, p.size() - 1),
-              {"name", "length_mm", "curved_length_mm", "curvature_per_mm",
-               "relative_bending_stiffness", "youngs_modulus_gpa", "poisson_ratio",
-               "outer_diameter_mm", "outer_radius_mm", "inner_diameter_mm", "inner_radius_mm",
-               "phi_max_mm"});
+  if (!node.IsMap())
+    r.fail(node, "tubes[" + std::to_string(index) + "]", "expected a map, got " + describe(node));
+  r.checkKeys(
+      node, p.substr(0, p.size() - 1),
+      {"name", "length_mm", "curved_length_mm", "curvature_per_mm", "relative_bending_stiffness",
+       "youngs_modulus_gpa", "poisson_ratio", "outer_diameter_mm", "outer_radius_mm",
+       "inner_diameter_mm", "inner_radius_mm", "phi_max_mm"});
   TubeParams& tp = t.params;
   const YAML::Node name = node["name"];
   tp.name = name.IsDefined() ? r.string(name, p + "name") : "tube" + std::to_string(index + 1);
 
-  const double length_mm = r.required(node, p, "length_mm", "the total length (clamp to distal end) in mm");
+  const double length_mm =
+      r.required(node, p, "length_mm", "the total length (clamp to distal end) in mm");
   r.checkPositive(node["length_mm"], p + "length_mm", length_mm);
-  const double curved_mm = r.required(node, p, "curved_length_mm", "the precurved distal length in mm (0 if straight)");
+  const double curved_mm =
+      r.required(node, p, "curved_length_mm", "the precurved distal length in mm (0 if straight)");
   r.checkNonNegative(node["curved_length_mm"], p + "curved_length_mm", curved_mm);
   if (curved_mm > length_mm) {
     r.fail(node["curved_length_mm"], p + "curved_length_mm",
            "expected at most length_mm (" + formatMm(length_mm) + "), got " + formatMm(curved_mm));
   }
-  const double kappa = r.required(node, p, "curvature_per_mm", "the precurvature in 1/mm (0 if straight)");
+  const double kappa =
+      r.required(node, p, "curvature_per_mm", "the precurvature in 1/mm (0 if straight)");
   r.checkNonNegative(node["curvature_per_mm"], p + "curvature_per_mm", kappa);
   if (kappa > 0 && curved_mm == 0) {
-    r.fail(node["curvature_per_mm"], p + "curvature_per_mm",
-           "expected 0 for a tube with curved_length_mm 0, got " + describe(node["curvature_per_mm"]));
+    r.fail(
+        node["curvature_per_mm"], p + "curvature_per_mm",
+        "expected 0 for a tube with curved_length_mm 0, got " + describe(node["curvature_per_mm"]));
   }
   tp.length = length_mm * kMm;
   tp.curved_length = curved_mm * kMm;
@@ -229,14 +241,14 @@ TubeEntry readTube(const Reader& r, const YAML::Node& node, int index, double de
                "), got " + describe(node[inner.key]));
   }
 
-  const Choice stiff =
-      r.oneOf(node, p, "youngs_modulus_gpa", "relative_bending_stiffness");
+  const Choice stiff = r.oneOf(node, p, "youngs_modulus_gpa", "relative_bending_stiffness");
   r.checkPositive(node[stiff.key], p + stiff.key, stiff.value);
   if (stiffness_form.empty()) stiffness_form = stiff.key;
   if (stiff.key != stiffness_form) {
     r.fail(node[stiff.key], p + stiff.key,
-           "expected " + stiffness_form + " as in tubes[0] (only stiffness ratios matter, so "
-           "all tubes must give stiffness the same way)");
+           "expected " + stiffness_form +
+               " as in tubes[0] (only stiffness ratios matter, so "
+               "all tubes must give stiffness the same way)");
   }
   if (stiff.key == "youngs_modulus_gpa") {
     tp.bending_stiffness =
@@ -272,7 +284,8 @@ void checkNesting(const Reader& r, const std::vector<TubeEntry>& tubes) {
              std::string("expected at most the inner") + (diameter ? " diameter" : " radius") +
                  " of the next outer tube '" + b.params.name + "' (" +
                  formatMm(b.params.inner_radius * f) + "), got " +
-                 formatMm(a.params.outer_radius * f) + ": an inner tube wider than the tube around it");
+                 formatMm(a.params.outer_radius * f) +
+                 ": an inner tube wider than the tube around it");
     }
   }
 }
@@ -306,7 +319,8 @@ std::vector<SectionParams> readSections(const Reader& r, const YAML::Node& list,
     }
     const YAML::Node names = node["tubes"];
     if (!names.IsDefined()) r.fail(node, path + ".tubes", "missing; expected a list of tube names");
-    if (!names.IsSequence()) r.fail(names, path + ".tubes", "expected a list of tube names, got " + describe(names));
+    if (!names.IsSequence())
+      r.fail(names, path + ".tubes", "expected a list of tube names, got " + describe(names));
     if (static_cast<int>(names.size()) != want_tubes) {
       r.fail(names, path + ".tubes",
              std::string("expected exactly ") + (want_tubes == 2 ? "two tubes" : "one tube") +
@@ -318,21 +332,26 @@ std::vector<SectionParams> readSections(const Reader& r, const YAML::Node& list,
       const std::string key = path + ".tubes[" + std::to_string(j) + "]";
       const std::string name = r.string(names[j], key);
       if (next_tube >= static_cast<int>(tubes.size())) {
-        r.fail(names[j], key, "expected no more tubes (all " + std::to_string(tubes.size()) +
-                                  " are in earlier sections), got '" + name + "'");
+        r.fail(names[j], key,
+               "expected no more tubes (all " + std::to_string(tubes.size()) +
+                   " are in earlier sections), got '" + name + "'");
       }
       const TubeEntry& t = tubes[next_tube];
       if (name != t.params.name) {
         r.fail(names[j], key,
-               "expected '" + t.params.name + "' (sections list the tubes in order, innermost "
-               "first), got '" + name + "'");
+               "expected '" + t.params.name +
+                   "' (sections list the tubes in order, innermost "
+                   "first), got '" +
+                   name + "'");
       }
       if (sp.kind == SectionKind::kZeroCurvature && t.curved()) {
-        r.fail(kind, path + ".kind", "expected FC for the curved tube '" + name + "' (ZC is straight)");
+        r.fail(kind, path + ".kind",
+               "expected FC for the curved tube '" + name + "' (ZC is straight)");
       }
       if (sp.kind != SectionKind::kZeroCurvature && !t.curved()) {
         r.fail(kind, path + ".kind",
-               "expected ZC for the straight tube '" + name + "' (" + kind_text + " needs curved tubes)");
+               "expected ZC for the straight tube '" + name + "' (" + kind_text +
+                   " needs curved tubes)");
       }
       if (t.has_phi_max) {
         r.fail(t.node["phi_max_mm"], t.path + "phi_max_mm",
@@ -354,8 +373,8 @@ std::vector<SectionParams> readSections(const Reader& r, const YAML::Node& list,
     out.push_back(sp);
   }
   if (next_tube != static_cast<int>(tubes.size())) {
-    r.fail(list, "sections", "expected every tube in a section; '" +
-                                 tubes[next_tube].params.name + "' is in none");
+    r.fail(list, "sections",
+           "expected every tube in a section; '" + tubes[next_tube].params.name + "' is in none");
   }
   return out;
 }
@@ -390,8 +409,9 @@ std::shared_ptr<const kinematics::RobotModel> parse(const std::string& text,
                       "expected valid YAML: " + e.msg);
   }
   if (!root.IsMap()) {
-    r.fail(root, "", "expected a map with keys name, tubes, sections, got " +
-                         (root.IsNull() ? std::string("an empty document") : describe(root)));
+    r.fail(root, "",
+           "expected a map with keys name, tubes, sections, got " +
+               (root.IsNull() ? std::string("an empty document") : describe(root)));
   }
   r.checkKeys(root, "", {"name", "description", "poisson_ratio", "tubes", "sections"});
 
@@ -402,7 +422,8 @@ std::shared_ptr<const kinematics::RobotModel> parse(const std::string& text,
   const double nu = nu_node.IsDefined() ? r.poissonRatio(nu_node, "poisson_ratio") : 0.0;
 
   const YAML::Node tube_list = root["tubes"];
-  if (!tube_list.IsDefined()) r.fail(root, "tubes", "missing; expected a list of tubes, innermost first");
+  if (!tube_list.IsDefined())
+    r.fail(root, "tubes", "missing; expected a list of tubes, innermost first");
   if (!tube_list.IsSequence() || tube_list.size() == 0) {
     r.fail(tube_list, "tubes", "expected a non-empty list of tubes, got " + describe(tube_list));
   }
@@ -410,8 +431,8 @@ std::shared_ptr<const kinematics::RobotModel> parse(const std::string& text,
   std::string stiffness_form;
   std::set<std::string> names;
   for (std::size_t i = 0; i < tube_list.size(); ++i) {
-    tubes.push_back(readTube(r, tube_list[i], static_cast<int>(i), nu, nu_node.IsDefined(),
-                             stiffness_form));
+    tubes.push_back(
+        readTube(r, tube_list[i], static_cast<int>(i), nu, nu_node.IsDefined(), stiffness_form));
     if (!names.insert(tubes.back().params.name).second) {
       r.fail(tube_list[i]["name"], tubes.back().path + "name",
              "expected a unique tube name, got '" + tubes.back().params.name + "' twice");
@@ -420,9 +441,8 @@ std::shared_ptr<const kinematics::RobotModel> parse(const std::string& text,
   checkNesting(r, tubes);
 
   const YAML::Node section_list = root["sections"];
-  std::vector<SectionParams> sections = section_list.IsDefined()
-                                            ? readSections(r, section_list, tubes)
-                                            : plainSections(r, tubes);
+  std::vector<SectionParams> sections =
+      section_list.IsDefined() ? readSections(r, section_list, tubes) : plainSections(r, tubes);
   std::vector<TubeParams> params;
   for (const TubeEntry& t : tubes) params.push_back(t.params);
   try {
@@ -461,7 +481,8 @@ std::shared_ptr<const kinematics::RobotModel> loadRobotFile(const std::string& p
     throw ConfigError(path, "", 0, "expected a readable robot YAML file: no such file");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in.is_open()) throw ConfigError(path, "", 0, "expected a readable robot YAML file: cannot open it");
+  if (!in.is_open())
+    throw ConfigError(path, "", 0, "expected a readable robot YAML file: cannot open it");
   std::ostringstream text;
   text << in.rdbuf();
   return loadRobotText(text.str(), path);

@@ -24,8 +24,7 @@ struct Ctx {
     }
     if (!std::isfinite(x) || x < lo || x > hi) {
       throw std::runtime_error(file + ": " + section + "." + key + ": " + std::to_string(x) +
-                               " outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                               "]");
+                               " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
     return x * scale;
   }
@@ -87,21 +86,20 @@ HapticsConfig loadHapticsConfig(const std::string& path) {
   if (const auto d = root["device"]) {
     t.force_limit = c.get(d, "device", "host_force_limit_N", t.force_limit, 1.0, 0.0, 30.0);
     t.arm_ramp_s = c.get(d, "device", "arm_ramp_ms", t.arm_ramp_s * 1e3, 1e-3, 0.0, 10000.0);
-    h.arm.force_limit = c.get(d, "device", "device_force_limit_N", h.arm.force_limit, 1.0, 0.0,
-                              30.0);
-    h.arm.watchdog_s = c.get(d, "device", "watchdog_ms", h.arm.watchdog_s * 1e3, 1e-3, 1.0,
-                             1000.0);
-    h.state_timeout_s = c.get(d, "device", "state_timeout_ms", h.state_timeout_s * 1e3, 1e-3, 1.0,
-                              1000.0);
+    h.arm.force_limit =
+        c.get(d, "device", "device_force_limit_N", h.arm.force_limit, 1.0, 0.0, 30.0);
+    h.arm.watchdog_s = c.get(d, "device", "watchdog_ms", h.arm.watchdog_s * 1e3, 1e-3, 1.0, 1000.0);
+    h.state_timeout_s =
+        c.get(d, "device", "state_timeout_ms", h.state_timeout_s * 1e3, 1e-3, 1.0, 1000.0);
   }
   if (const auto l = root["loop"]) {
     h.loop.rate_hz = c.get(l, "loop", "rate_hz", h.loop.rate_hz, 1.0, 10.0, 10000.0);
     if (l["sched_fifo"]) h.loop.realtime.fifo = l["sched_fifo"].as<bool>();
-    h.loop.realtime.priority = static_cast<int>(
-        c.get(l, "loop", "priority", h.loop.realtime.priority, 1.0, 1.0, 99.0));
+    h.loop.realtime.priority =
+        static_cast<int>(c.get(l, "loop", "priority", h.loop.realtime.priority, 1.0, 1.0, 99.0));
     if (l["lock_memory"]) h.loop.realtime.lock_memory = l["lock_memory"].as<bool>();
-    h.loop.realtime.cpu = static_cast<int>(c.get(l, "loop", "cpu", h.loop.realtime.cpu, 1.0, -1.0,
-                                                 1023.0));
+    h.loop.realtime.cpu =
+        static_cast<int>(c.get(l, "loop", "cpu", h.loop.realtime.cpu, 1.0, -1.0, 1023.0));
   }
   return h;
 }

@@ -54,8 +54,8 @@ Eigen::Vector3d ElastoPlasticFriction::step(const Eigen::Vector3d& dx, double dt
   const Eigen::Vector3d zdot = (z_ - z_old) / dt;
   // Bristle damping is dissipative as long as it opposes the motion; drop it otherwise (only a
   // clamp above can turn it), so the element stays passive.
-  const Eigen::Vector3d damping = zdot.dot(dx) > 0.0 ? Eigen::Vector3d(p_.sigma1 * zdot)
-                                                     : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d damping =
+      zdot.dot(dx) > 0.0 ? Eigen::Vector3d(p_.sigma1 * zdot) : Eigen::Vector3d::Zero();
   return p_.sigma0 * z_ + damping + p_.sigma2 * v;
 }
 

@@ -39,7 +39,8 @@ class KeyboardDevice final : public HapticDevice {
       raw.c_cc[VTIME] = 0;
       restore_ = tcsetattr(opt_.input_fd, TCSANOW, &raw) == 0;
     }
-    if (!opt_.mouse_path.empty()) mouse_fd_ = ::open(opt_.mouse_path.c_str(), O_RDONLY | O_NONBLOCK);
+    if (!opt_.mouse_path.empty())
+      mouse_fd_ = ::open(opt_.mouse_path.c_str(), O_RDONLY | O_NONBLOCK);
     running_.store(true);
     thread_ = std::thread([this] { run(); });
     return true;
@@ -85,16 +86,35 @@ class KeyboardDevice final : public HapticDevice {
   void key(char c) {
     const double s = opt_.step;
     switch (c) {
-      case 'a': target_[0] -= s; break;
-      case 'd': target_[0] += s; break;
-      case 's': target_[1] -= s; break;
-      case 'w': target_[1] += s; break;
-      case 'f': target_[2] -= s; break;
-      case 'r': target_[2] += s; break;
-      case ' ': buttons_ ^= 1u; break;
-      case 'c': buttons_ ^= 2u; break;
-      case '0': target_[0] = target_[1] = target_[2] = 0; break;
-      default: break;
+      case 'a':
+        target_[0] -= s;
+        break;
+      case 'd':
+        target_[0] += s;
+        break;
+      case 's':
+        target_[1] -= s;
+        break;
+      case 'w':
+        target_[1] += s;
+        break;
+      case 'f':
+        target_[2] -= s;
+        break;
+      case 'r':
+        target_[2] += s;
+        break;
+      case ' ':
+        buttons_ ^= 1u;
+        break;
+      case 'c':
+        buttons_ ^= 2u;
+        break;
+      case '0':
+        target_[0] = target_[1] = target_[2] = 0;
+        break;
+      default:
+        break;
     }
   }
   void run() {

@@ -286,8 +286,10 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
 }
 
 void HapticLoop::run() {
-  if (cfg_.use_realtime) grant_ = applyRealtime(cfg_.realtime);
-  else grant_.detail = "realtime: not requested\n";
+  if (cfg_.use_realtime)
+    grant_ = applyRealtime(cfg_.realtime);
+  else
+    grant_.detail = "realtime: not requested\n";
   grant_ready_.store(true);
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   const std::int64_t start = nowNs();

@@ -61,15 +61,24 @@ bool check(const Frame& f, MsgType t, std::size_t len) { return f.type == t && f
 
 const char* toString(MsgType t) {
   switch (t) {
-    case MsgType::kHello: return "HELLO";
-    case MsgType::kHelloAck: return "HELLO_ACK";
-    case MsgType::kArm: return "ARM";
-    case MsgType::kForce: return "FORCE";
-    case MsgType::kState: return "STATE";
-    case MsgType::kHeartbeat: return "HEARTBEAT";
-    case MsgType::kDisarm: return "DISARM";
-    case MsgType::kEstop: return "ESTOP";
-    case MsgType::kError: return "ERROR";
+    case MsgType::kHello:
+      return "HELLO";
+    case MsgType::kHelloAck:
+      return "HELLO_ACK";
+    case MsgType::kArm:
+      return "ARM";
+    case MsgType::kForce:
+      return "FORCE";
+    case MsgType::kState:
+      return "STATE";
+    case MsgType::kHeartbeat:
+      return "HEARTBEAT";
+    case MsgType::kDisarm:
+      return "DISARM";
+    case MsgType::kEstop:
+      return "ESTOP";
+    case MsgType::kError:
+      return "ERROR";
   }
   return "UNKNOWN";
 }
@@ -236,11 +245,19 @@ DecodeStatus decodeFrame(const std::uint8_t* encoded, std::size_t n, Frame& out)
 
 bool FrameReceiver::finish() {
   switch (decodeFrame(buf_, fill_, frame_)) {
-    case DecodeStatus::kOk: ++stats_.frames; return true;
-    case DecodeStatus::kCobsError: ++stats_.cobs_errors; return false;
-    case DecodeStatus::kBadCrc: ++stats_.crc_errors; return false;
+    case DecodeStatus::kOk:
+      ++stats_.frames;
+      return true;
+    case DecodeStatus::kCobsError:
+      ++stats_.cobs_errors;
+      return false;
+    case DecodeStatus::kBadCrc:
+      ++stats_.crc_errors;
+      return false;
     case DecodeStatus::kTooShort:
-    case DecodeStatus::kBadLength: ++stats_.length_errors; return false;
+    case DecodeStatus::kBadLength:
+      ++stats_.length_errors;
+      return false;
   }
   return false;
 }

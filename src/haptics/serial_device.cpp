@@ -31,17 +31,28 @@ namespace ctr::haptics {
 
 const char* toString(DeviceFault f) {
   switch (f) {
-    case DeviceFault::kNone: return "none";
-    case DeviceFault::kOpenFailed: return "open failed";
-    case DeviceFault::kHelloTimeout: return "hello timeout";
-    case DeviceFault::kVersionMismatch: return "version mismatch";
-    case DeviceFault::kStateTimeout: return "state timeout";
-    case DeviceFault::kLinkLoss: return "link loss";
-    case DeviceFault::kDisconnected: return "disconnected";
-    case DeviceFault::kDeviceWatchdog: return "device watchdog";
-    case DeviceFault::kDeviceError: return "device error";
-    case DeviceFault::kEstop: return "emergency stop";
-    case DeviceFault::kArmRejected: return "arm rejected";
+    case DeviceFault::kNone:
+      return "none";
+    case DeviceFault::kOpenFailed:
+      return "open failed";
+    case DeviceFault::kHelloTimeout:
+      return "hello timeout";
+    case DeviceFault::kVersionMismatch:
+      return "version mismatch";
+    case DeviceFault::kStateTimeout:
+      return "state timeout";
+    case DeviceFault::kLinkLoss:
+      return "link loss";
+    case DeviceFault::kDisconnected:
+      return "disconnected";
+    case DeviceFault::kDeviceWatchdog:
+      return "device watchdog";
+    case DeviceFault::kDeviceError:
+      return "device error";
+    case DeviceFault::kEstop:
+      return "emergency stop";
+    case DeviceFault::kArmRejected:
+      return "arm rejected";
   }
   return "unknown";
 }
@@ -106,8 +117,8 @@ class SerialDevice final : public HapticDevice {
   bool arm(const ArmRequest& req, double timeout_s) override {
     if (!ready_.load()) return false;
     wire::Arm a;
-    a.watchdog_ms = static_cast<std::uint16_t>(std::lround(
-        std::max(req.watchdog_s, st_info_min_watchdog_.load()) * 1e3));
+    a.watchdog_ms = static_cast<std::uint16_t>(
+        std::lround(std::max(req.watchdog_s, st_info_min_watchdog_.load()) * 1e3));
     const double limit = std::min(req.force_limit, info_force_limit_.load());
     a.force_limit_mN = static_cast<std::uint16_t>(std::clamp(limit, 0.0, 32.0) * 1e3);
     {
@@ -158,8 +169,10 @@ class SerialDevice final : public HapticDevice {
     if (fd >= 0 && armed_.load()) {
       Eigen::Vector3d f = f_D;
       const double n = f.norm(), cap = force_limit_.load();
-      if (!std::isfinite(n)) f.setZero();
-      else if (n > cap) f *= cap / n;
+      if (!std::isfinite(n))
+        f.setZero();
+      else if (n > cap)
+        f *= cap / n;
       wire::Force m;
       for (int i = 0; i < 3; ++i) m.force_mN[i] = wire::forceToMilliNewton(f[i]);
       m.last_state_seq = last_state_seq_.load(std::memory_order_relaxed);
@@ -172,8 +185,10 @@ class SerialDevice final : public HapticDevice {
       std::uint8_t buf[wire::kMaxEncoded];
       const std::size_t k = wire::encodeFrame(fr, buf, sizeof(buf));
       const ssize_t w = ::write(fd, buf, k);
-      if (w == static_cast<ssize_t>(k)) tx_frames_.fetch_add(1, std::memory_order_relaxed);
-      else tx_dropped_.fetch_add(1, std::memory_order_relaxed);
+      if (w == static_cast<ssize_t>(k))
+        tx_frames_.fetch_add(1, std::memory_order_relaxed);
+      else
+        tx_dropped_.fetch_add(1, std::memory_order_relaxed);
     }
     in_send_.store(false);
   }
@@ -319,39 +334,39 @@ class SerialDevice final : public HapticDevice {
   }
 
   void startRead() {
-    port_->async_read_some(asio::buffer(rx_buf_), [this](const boost::system::error_code& ec,
-                                                          std::size_t n) {
-      if (ec) {
-        if (ec == asio::error::operation_aborted || !port_) return;
-        onDisconnect(ec.message());
-        return;
-      }
-      if (n == 0) {
-        onDisconnect("end of file");
-        return;
-      }
-      {
-        std::lock_guard<std::mutex> lk(mu_);
-        rx_.feed(rx_buf_, n, [this](const wire::Frame& f) { onFrameLocked(f); });
-        const auto& r = rx_.stats();
-        st_.link.rx_frames = r.frames;
-        st_.link.rx_bytes = r.bytes;
-        st_.link.cobs_errors = r.cobs_errors;
-        st_.link.crc_errors = r.crc_errors;
-        st_.link.length_errors = r.length_errors;
-        st_.link.overflows = r.overflows;
-        st_.link.states = seqs_.accepted_count;
-        st_.link.lost = seqs_.lost;
-        st_.link.duplicates = seqs_.duplicates;
-        st_.link.old = seqs_.old;
-      }
-      if (pending_fault_ != DeviceFault::kNone) {
-        const DeviceFault f = pending_fault_;
-        pending_fault_ = DeviceFault::kNone;
-        fault(f, pending_detail_);
-      }
-      if (port_) startRead();
-    });
+    port_->async_read_some(
+        asio::buffer(rx_buf_), [this](const boost::system::error_code& ec, std::size_t n) {
+          if (ec) {
+            if (ec == asio::error::operation_aborted || !port_) return;
+            onDisconnect(ec.message());
+            return;
+          }
+          if (n == 0) {
+            onDisconnect("end of file");
+            return;
+          }
+          {
+            std::lock_guard<std::mutex> lk(mu_);
+            rx_.feed(rx_buf_, n, [this](const wire::Frame& f) { onFrameLocked(f); });
+            const auto& r = rx_.stats();
+            st_.link.rx_frames = r.frames;
+            st_.link.rx_bytes = r.bytes;
+            st_.link.cobs_errors = r.cobs_errors;
+            st_.link.crc_errors = r.crc_errors;
+            st_.link.length_errors = r.length_errors;
+            st_.link.overflows = r.overflows;
+            st_.link.states = seqs_.accepted_count;
+            st_.link.lost = seqs_.lost;
+            st_.link.duplicates = seqs_.duplicates;
+            st_.link.old = seqs_.old;
+          }
+          if (pending_fault_ != DeviceFault::kNone) {
+            const DeviceFault f = pending_fault_;
+            pending_fault_ = DeviceFault::kNone;
+            fault(f, pending_detail_);
+          }
+          if (port_) startRead();
+        });
   }
 
   void onDisconnect(const std::string& why) {
@@ -397,8 +412,9 @@ class SerialDevice final : public HapticDevice {
       return;
     }
     if (!version_ok) {
-      if (armed_.load() || arming_) deferFault(DeviceFault::kVersionMismatch, "frame of version " +
-                                                            std::to_string(f.version >> 4));
+      if (armed_.load() || arming_)
+        deferFault(DeviceFault::kVersionMismatch,
+                   "frame of version " + std::to_string(f.version >> 4));
       ready_.store(false);
       return;
     }
@@ -423,9 +439,9 @@ class SerialDevice final : public HapticDevice {
     const bool accepted = wire::SequenceTracker::accepted(verdict);
     const auto gap = static_cast<std::uint32_t>(seqs_.lost - lost_before);
     if (loss_.add(accepted ? 1 + gap : 1, accepted ? gap : 1) && armed_.load()) {
-      deferFault(DeviceFault::kLinkLoss,
-                 "STATE loss " + std::to_string(loss_.lastRatio() * 100.0) + "% over " +
-                     std::to_string(opt_.loss_window) + " frames");
+      deferFault(DeviceFault::kLinkLoss, "STATE loss " + std::to_string(loss_.lastRatio() * 100.0) +
+                                             "% over " + std::to_string(opt_.loss_window) +
+                                             " frames");
     }
     st_.link.loss_ratio = loss_.lastRatio();
     if (!accepted) return;
@@ -461,7 +477,8 @@ class SerialDevice final : public HapticDevice {
       return;
     }
     if (armed_.load()) {
-      if (s.status & wire::kStEstop) deferFault(DeviceFault::kEstop, "device e-stop");
+      if (s.status & wire::kStEstop)
+        deferFault(DeviceFault::kEstop, "device e-stop");
       else if (s.status & wire::kStWatchdogTripped)
         deferFault(DeviceFault::kDeviceWatchdog, "device watchdog tripped");
       else if (s.status & (wire::kStOverCurrent | wire::kStOverTemperature))
@@ -497,11 +514,11 @@ class SerialDevice final : public HapticDevice {
     if (fd >= 0 && ::ioctl(fd, FIONREAD, &pending) != 0) pending = 0;
     if ((armed_.load() || arming_) && pending == 0 &&
         now - std::max(last_state_time_, arm_time_) > opt_.state_timeout_s) {
-      fault(DeviceFault::kStateTimeout, "no STATE for " +
-                                            std::to_string(static_cast<int>(
-                                                (now - std::max(last_state_time_, arm_time_)) *
-                                                1e3)) +
-                                            " ms");
+      fault(DeviceFault::kStateTimeout,
+            "no STATE for " +
+                std::to_string(
+                    static_cast<int>((now - std::max(last_state_time_, arm_time_)) * 1e3)) +
+                " ms");
     }
     if (open_.load() && !armed_.load() && now - last_heartbeat_ > 0.1) {
       last_heartbeat_ = now;

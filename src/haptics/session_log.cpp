@@ -180,7 +180,8 @@ void SessionLogWriter::close() {
 
 SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
   f_ = std::fopen(path.c_str(), "rb");
-  if (!f_) throw std::runtime_error("session log " + path + ": cannot open: " + std::strerror(errno));
+  if (!f_)
+    throw std::runtime_error("session log " + path + ": cannot open: " + std::strerror(errno));
   std::uint8_t fixed[28];
   if (std::fread(fixed, 1, sizeof(fixed), f_) != sizeof(fixed) || std::memcmp(fixed, kMagic, 8)) {
     throw std::runtime_error("session log " + path + ": not a CTRGuide haptic session log");

@@ -23,16 +23,26 @@ namespace ctr::haptics {
 
 const char* toString(FaultKind k) {
   switch (k) {
-    case FaultKind::kDrop: return "drop";
-    case FaultKind::kDuplicate: return "dup";
-    case FaultKind::kReorder: return "reorder";
-    case FaultKind::kBitFlip: return "flip";
-    case FaultKind::kTruncate: return "trunc";
-    case FaultKind::kStall: return "stall";
-    case FaultKind::kDisconnect: return "disconnect";
-    case FaultKind::kVersion: return "version";
-    case FaultKind::kRxDrop: return "rx-drop";
-    case FaultKind::kRxBitFlip: return "rx-flip";
+    case FaultKind::kDrop:
+      return "drop";
+    case FaultKind::kDuplicate:
+      return "dup";
+    case FaultKind::kReorder:
+      return "reorder";
+    case FaultKind::kBitFlip:
+      return "flip";
+    case FaultKind::kTruncate:
+      return "trunc";
+    case FaultKind::kStall:
+      return "stall";
+    case FaultKind::kDisconnect:
+      return "disconnect";
+    case FaultKind::kVersion:
+      return "version";
+    case FaultKind::kRxDrop:
+      return "rx-drop";
+    case FaultKind::kRxBitFlip:
+      return "rx-flip";
   }
   return "?";
 }
@@ -66,8 +76,8 @@ std::vector<FaultSpec> parseFaultSpecs(const std::string& text) {
     while (k != std::string::npos && k < item.size()) {
       const char tag = item[k];
       const std::size_t next = item.find_first_of(":@+", k + 1);
-      const std::string num = item.substr(k + 1, next == std::string::npos ? std::string::npos
-                                                                           : next - k - 1);
+      const std::string num =
+          item.substr(k + 1, next == std::string::npos ? std::string::npos : next - k - 1);
       char* end = nullptr;
       const double v = std::strtod(num.c_str(), &end);
       if (num.empty() || end != num.c_str() + num.size() || !std::isfinite(v) || v < 0) {
@@ -120,7 +130,7 @@ struct SimulatedDevice::Impl {
   wire::FrameReceiver rx;
   wire::SequenceTracker force_seqs;
   std::vector<ActiveFault> faults;
-  std::vector<std::uint8_t> held;  // reorder: the frame held back
+  std::vector<std::uint8_t> held;        // reorder: the frame held back
   std::vector<std::uint8_t> rx_pending;  // receive-side faults: the frame being cut out
   bool disconnected = false;
 
@@ -229,7 +239,8 @@ struct SimulatedDevice::Impl {
     if (chance(FaultKind::kDrop)) return;
     if (chance(FaultKind::kBitFlip)) {
       std::uniform_int_distribution<std::size_t> at(0, n - 2);
-      buf[at(rng)] ^= static_cast<std::uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
+      buf[at(rng)] ^=
+          static_cast<std::uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
     }
     if (chance(FaultKind::kTruncate)) n = std::uniform_int_distribution<std::size_t>(1, n - 2)(rng);
     if (held.empty() && chance(FaultKind::kReorder)) {
@@ -330,7 +341,8 @@ struct SimulatedDevice::Impl {
         estop = true;
         armed = false;
         return;
-      default: return;
+      default:
+        return;
     }
   }
 
@@ -340,9 +352,10 @@ struct SimulatedDevice::Impl {
     if (h.intent == "hold") return Eigen::Vector3d::Zero();
     if (h.intent == "line") return Eigen::Vector3d(a * std::sin(w * t), 0, 0);
     if (h.intent == "random") {
-      return a / 3 * Eigen::Vector3d(std::sin(w * t + phase[0]) + std::sin(2.3 * w * t + phase[1]),
-                                     std::sin(1.3 * w * t + phase[1]) + std::sin(3.1 * w * t),
-                                     0.5 * std::sin(0.7 * w * t + phase[2]));
+      return a / 3 *
+             Eigen::Vector3d(std::sin(w * t + phase[0]) + std::sin(2.3 * w * t + phase[1]),
+                             std::sin(1.3 * w * t + phase[1]) + std::sin(3.1 * w * t),
+                             0.5 * std::sin(0.7 * w * t + phase[2]));
     }
     return Eigen::Vector3d(a * std::sin(w * t), a * (1 - std::cos(w * t)), 0);  // circle
   }

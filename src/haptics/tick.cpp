@@ -36,8 +36,8 @@ void HapticTick::step(const TickInput& in, TickOutput& out) {
   clutched_ = clutch;
   out.p_W = clutch ? p_W_hold_ : Eigen::Vector3d(offset_W_ + m.scale * (m.R_WD * in.p_D));
 
-  const Eigen::Vector3d dx_D = have_prev_ ? Eigen::Vector3d(in.p_D - p_D_prev_)
-                                          : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d dx_D =
+      have_prev_ ? Eigen::Vector3d(in.p_D - p_D_prev_) : Eigen::Vector3d::Zero();
   p_D_prev_ = in.p_D;
   have_prev_ = true;
   const double dt = in.dt > 0.0 ? in.dt : 1e-3;

@@ -34,8 +34,8 @@ double SphereCavity::distance(const kin::KinematicsData& shape) const {
 CostData::CostData(const IkProblem& problem)
     : kin(*problem.robot,
           std::min({problem.params.arc_step_fk, problem.params.arc_step_sta, 1e-3})),
-      sta(*problem.robot, std::min({problem.params.arc_step_fk, problem.params.arc_step_sta,
-                                    1e-3})),
+      sta(*problem.robot,
+          std::min({problem.params.arc_step_fk, problem.params.arc_step_sta, 1e-3})),
       s_end(problem.robot->numTubes()),
       phi(problem.robot->numSections()),
       alpha_tip(problem.robot->numTubes()) {}

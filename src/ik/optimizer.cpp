@@ -16,13 +16,20 @@ using Clock = std::chrono::steady_clock;
 
 nlopt_algorithm nloptAlgorithm(Algorithm a) {
   switch (a) {
-    case Algorithm::kBobyqa: return NLOPT_LN_BOBYQA;
-    case Algorithm::kNewuoa: return NLOPT_LN_NEWUOA;  // never NLOPT_LN_NEWUOA_BOUND (nlopt#117)
-    case Algorithm::kNelderMead: return NLOPT_LN_NELDERMEAD;
-    case Algorithm::kPraxis: return NLOPT_LN_PRAXIS;
-    case Algorithm::kMlsl: return NLOPT_G_MLSL_LDS;
-    case Algorithm::kCrs2: return NLOPT_GN_CRS2_LM;
-    case Algorithm::kJdamp: break;
+    case Algorithm::kBobyqa:
+      return NLOPT_LN_BOBYQA;
+    case Algorithm::kNewuoa:
+      return NLOPT_LN_NEWUOA;  // never NLOPT_LN_NEWUOA_BOUND (nlopt#117)
+    case Algorithm::kNelderMead:
+      return NLOPT_LN_NELDERMEAD;
+    case Algorithm::kPraxis:
+      return NLOPT_LN_PRAXIS;
+    case Algorithm::kMlsl:
+      return NLOPT_G_MLSL_LDS;
+    case Algorithm::kCrs2:
+      return NLOPT_GN_CRS2_LM;
+    case Algorithm::kJdamp:
+      break;
   }
   return NLOPT_LN_BOBYQA;
 }
@@ -78,13 +85,20 @@ nlopt_opt makeLocal(Algorithm a, int n) { return nlopt_create(nloptAlgorithm(a),
 
 const char* algorithmName(Algorithm a) {
   switch (a) {
-    case Algorithm::kBobyqa: return "bobyqa";
-    case Algorithm::kNewuoa: return "newuoa";
-    case Algorithm::kNelderMead: return "neldermead";
-    case Algorithm::kPraxis: return "praxis";
-    case Algorithm::kMlsl: return "mlsl";
-    case Algorithm::kCrs2: return "crs2";
-    case Algorithm::kJdamp: return "jdamp";
+    case Algorithm::kBobyqa:
+      return "bobyqa";
+    case Algorithm::kNewuoa:
+      return "newuoa";
+    case Algorithm::kNelderMead:
+      return "neldermead";
+    case Algorithm::kPraxis:
+      return "praxis";
+    case Algorithm::kMlsl:
+      return "mlsl";
+    case Algorithm::kCrs2:
+      return "crs2";
+    case Algorithm::kJdamp:
+      return "jdamp";
   }
   return "?";
 }

@@ -27,9 +27,12 @@ double PoolStatistics::meanTimeBetweenImprovements() const {
 
 const char* toString(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kApproximate: return "approximate";
-    case SolveStatus::kUnsafe: return "unsafe";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kApproximate:
+      return "approximate";
+    case SolveStatus::kUnsafe:
+      return "unsafe";
   }
   return "?";
 }
@@ -136,8 +139,7 @@ void IkPool::publish(const Evaluation& e, int winner, std::uint64_t version) {
   output_.store(out);
 }
 
-bool IkPool::report(int config_index, const Eigen::Ref<const Eigen::VectorXd>& q,
-                    CostData& data) {
+bool IkPool::report(int config_index, const Eigen::Ref<const Eigen::VectorXd>& q, CostData& data) {
   const kinematics::RobotModel& model = *problem_->robot;
   const int nt = model.numTubes();
   std::uint64_t v = 0;
@@ -227,8 +229,7 @@ void IkPool::runConfig(int k, CostData& data, JdampData& jd, Eigen::VectorXd& q_
     long steps = 0;
     for (;;) {
       const Clock::time_point t = Clock::now();
-      if (t >= deadline || stop_.load(std::memory_order_relaxed) ||
-          steps >= config.max_evaluations)
+      if (t >= deadline || stop_.load(std::memory_order_relaxed) || steps >= config.max_evaluations)
         break;
       const SetpointSnapshot sp = setpoint_.load();  // J_damp tracks the moving set-point
       jdampStep(*problem_, config, toVec(sp.p_WD), q_best, jd);

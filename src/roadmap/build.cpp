@@ -4,8 +4,8 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <csignal>
+#include <cstdio>
 #include <thread>
 
 namespace ctr::roadmap {
@@ -78,8 +78,9 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
         const double d = static_cast<double>(done.load());
         const double n = static_cast<double>(vertices.size());
         char buf[160];
-        std::snprintf(buf, sizeof buf, "local planning: %.0f/%.0f vertices selected, %.1fk/s, ETA %.0f s",
-                      d, n, d / el / 1e3, d > 0 ? (n - d) * el / d : -1.0);
+        std::snprintf(buf, sizeof buf,
+                      "local planning: %.0f/%.0f vertices selected, %.1fk/s, ETA %.0f s", d, n,
+                      d / el / 1e3, d > 0 ? (n - d) * el / d : -1.0);
         request.log(buf);
       }
     });

@@ -339,9 +339,8 @@ Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) :
     std::memcpy(&hsize, data.data() + 12, 4);
     std::memcpy(&hsum, data.data() + 16, 8);
     if (version != kJournalVersion) {
-      throw std::runtime_error(path + ": journal version " + std::to_string(version) +
-                               " is not " + std::to_string(kJournalVersion) +
-                               "; delete it to start afresh");
+      throw std::runtime_error(path + ": journal version " + std::to_string(version) + " is not " +
+                               std::to_string(kJournalVersion) + "; delete it to start afresh");
     }
     if (24 + static_cast<std::size_t>(hsize) <= data.size() &&
         XXH3_64bits(data.data() + 24, hsize) == hsum) {
@@ -352,8 +351,10 @@ Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) :
       if (!header.random.seeded) header.random.entropy = old.random.entropy;
       const std::string diff = describeMismatch(header, old);
       if (!diff.empty()) {
-        throw std::runtime_error(path + ": an unfinished build with different parameters is "
-                                 "saved here (" + diff.substr(1) +
+        throw std::runtime_error(path +
+                                 ": an unfinished build with different parameters is "
+                                 "saved here (" +
+                                 diff.substr(1) +
                                  " ); re-run it with the same options or delete the journal");
       }
       have_header = true;
@@ -480,9 +481,8 @@ bool decodeBlock(const unsigned char* data, std::size_t size, const Dims& dims, 
 }
 
 // ---------------------------------------------------------------------------------------------
-SamplingOutcome sampleVertices(const SamplingProblem& problem,
-                               const std::vector<StageSpec>& stages, RandomParams& random,
-                               const SamplingOptions& options) {
+SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector<StageSpec>& stages,
+                               RandomParams& random, const SamplingOptions& options) {
   SamplingOutcome out;
   BlockLedger ledger(stages, random.block_size);
   std::unique_ptr<Journal> journal;
@@ -492,8 +492,9 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem,
     random = h.random;
     out.blocks_resumed = journal->blocksReplayed();
   }
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads = options.threads > 0
+                    ? options.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::mutex mu;
   std::atomic<bool> failed{false};
   std::string error;
@@ -548,8 +549,8 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem,
         last_sync = Clock::now();
       }
     }
-    const std::uint32_t s = ledger.done() ? static_cast<std::uint32_t>(stages.size()) - 1
-                                          : ledger.currentStage();
+    const std::uint32_t s =
+        ledger.done() ? static_cast<std::uint32_t>(stages.size()) - 1 : ledger.currentStage();
     std::uint64_t eval = 0;
     for (std::uint32_t k = 0; k < stages.size(); ++k) eval += ledger.evaluatedSoFar(k);
     const double inst = dt > 0 ? static_cast<double>(eval - last_eval) / dt : 0;
@@ -574,7 +575,8 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem,
                                      : 0;
       if (acc > 0 && rate > 0) {
         double left = static_cast<double>(p.target - p.accepted);
-        for (std::size_t k = s + 1; k < stages.size(); ++k) left += static_cast<double>(stages[k].count);
+        for (std::size_t k = s + 1; k < stages.size(); ++k)
+          left += static_cast<double>(stages[k].count);
         p.eta_s = ledger.done() ? 0 : left / acc / rate;
       }
       options.progress(p);
@@ -618,21 +620,20 @@ std::string duration(double s) {
 }  // namespace
 
 std::string formatProgress(const Progress& p) {
-  const double frac = p.target ? static_cast<double>(p.accepted) / static_cast<double>(p.target) : 1;
+  const double frac =
+      p.target ? static_cast<double>(p.accepted) / static_cast<double>(p.target) : 1;
   const int width = 20;
   const int fill = static_cast<int>(frac * width);
   std::string bar(static_cast<std::size_t>(fill), '#');
   bar.resize(width, '.');
   char buf[256];
-  const double acc = p.evaluated ? 100.0 * static_cast<double>(p.accepted) /
-                                       static_cast<double>(p.evaluated)
-                                 : 0;
-  std::snprintf(buf, sizeof buf,
-                "gamma %.2f (%u/%u) [%s] %llu/%llu  %.1fk samples/s  accept %.3f%%  ETA %s",
-                p.gamma, p.stage + 1, p.num_stages, bar.c_str(),
-                static_cast<unsigned long long>(p.accepted),
-                static_cast<unsigned long long>(p.target), p.samples_per_s / 1e3, acc,
-                duration(p.eta_s).c_str());
+  const double acc =
+      p.evaluated ? 100.0 * static_cast<double>(p.accepted) / static_cast<double>(p.evaluated) : 0;
+  std::snprintf(
+      buf, sizeof buf, "gamma %.2f (%u/%u) [%s] %llu/%llu  %.1fk samples/s  accept %.3f%%  ETA %s",
+      p.gamma, p.stage + 1, p.num_stages, bar.c_str(), static_cast<unsigned long long>(p.accepted),
+      static_cast<unsigned long long>(p.target), p.samples_per_s / 1e3, acc,
+      duration(p.eta_s).c_str());
   return buf;
 }
 

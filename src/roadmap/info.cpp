@@ -55,8 +55,9 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
                   static_cast<unsigned long long>(digest));
     os << buf;
     os << "  \"vertices\": " << n << ",\n  \"edges\": " << r.numEdges()
-       << ",\n  \"directed_selections\": " << b.planner.selected << ",\n  \"seeded\": "
-       << (r.seeded() ? "true" : "false") << ",\n  \"seed\": " << r.seed() << ",\n";
+       << ",\n  \"directed_selections\": " << b.planner.selected
+       << ",\n  \"seeded\": " << (r.seeded() ? "true" : "false") << ",\n  \"seed\": " << r.seed()
+       << ",\n";
     os << "  \"stages\": [";
     for (std::size_t s = 0; s < r.stages().size(); ++s) {
       const auto& st = r.stages()[s];
@@ -86,8 +87,8 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
   os << "  robot '" << r.robotName() << "', scene '" << r.sceneName() << "', "
      << (r.seeded() ? "seed " + std::to_string(r.seed()) : std::string("unseeded"))
      << ", vertex digest " << std::hex << digest << std::dec << "\n";
-  os << "  vertices " << n << ", edges " << r.numEdges() << " (undirected; "
-     << b.planner.selected << " directed octant selections)\n";
+  os << "  vertices " << n << ", edges " << r.numEdges() << " (undirected; " << b.planner.selected
+     << " directed octant selections)\n";
   os << "  local planner: " << b.planner.candidates << " candidates (nearest "
      << r.edgeParams().max_candidates << " within eps_max), " << b.planner.passed
      << " met (8) unpruned\n";
@@ -96,8 +97,8 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
     const auto& st = r.stages()[s];
     std::snprintf(buf, sizeof buf, "  %9.2f %9llu %12llu %10.3f%% %9.2f %8.2f\n", st.gamma,
                   static_cast<unsigned long long>(per_stage[s]),
-                  static_cast<unsigned long long>(st.evaluated), 100 * st.acceptance(),
-                  st.wall_s, st.cpu_s);
+                  static_cast<unsigned long long>(st.evaluated), 100 * st.acceptance(), st.wall_s,
+                  st.cpu_s);
     os << buf;
   }
   os << "  degree histogram (degree: vertices):";

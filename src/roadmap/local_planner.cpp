@@ -23,7 +23,8 @@ double since(Clock::time_point t0) {
 }
 
 int threadCount(int threads) {
-  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 /// Runs f(begin, end) over [first, last) in dynamically handed-out chunks on `threads` threads.
@@ -48,9 +49,7 @@ void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_
 }
 
 /// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used).
-inline double wrapPi(double a) {
-  return a - 2.0 * kPi * std::rint(a * (0.5 / kPi));
-}
+inline double wrapPi(double a) { return a - 2.0 * kPi * std::rint(a * (0.5 / kPi)); }
 
 }  // namespace
 
@@ -294,8 +293,8 @@ void TipIndex::nearest(const double* p, double r, int k, std::vector<std::uint32
 // (splitting on the widest normalised coordinate) by the library.
 namespace {
 // Point storage strides: dim coordinates padded with zeros (which add nothing to the metric).
-constexpr std::size_t kNarrow = 8;                          // up to 5 tubes (default: 7 coords)
-constexpr std::size_t kWide = 12;                           // up to kMaxTubes = 8 tubes
+constexpr std::size_t kNarrow = 8;  // up to 5 tubes (default: 7 coords)
+constexpr std::size_t kWide = 12;   // up to kMaxTubes = 8 tubes
 static_assert(3 + kMaxTubes <= kWide, "kWide must hold the tip and every alpha^B");
 struct BoxCloud {
   std::vector<float> xyz;  // stride per vertex, normalised so that the query box is [-1, 1]^dim
@@ -394,8 +393,8 @@ struct BoxVisitor final : CandidateIndex::Visitor {
 
 struct CandidateIndex::Impl {
   BoxCloud cloud;
-  int num_periodic = 0;   // alpha^B coordinates (after the tip), period `period`
-  float period = 0;       // 2 pi / Delta_alpha
+  int num_periodic = 0;  // alpha^B coordinates (after the tip), period `period`
+  float period = 0;      // 2 pi / Delta_alpha
   std::unique_ptr<BoxTree> tree;
   std::vector<std::uint32_t> vertex_of;  // slot (leaf order) -> vertex
   std::vector<std::uint32_t> slot_of;    // vertex -> slot
@@ -511,7 +510,8 @@ class OctantSelector final : public CandidateIndex::Visitor {
     if (k == j_) return;
     if (octant >= 0 && lower_bound > bounds_[octant]) return;
     ++candidates;
-    const Candidate cand = evaluatePair(v_, c_, j_, k, prm_, tipDistance(v_, j_, k), nullptr, bounds_);
+    const Candidate cand =
+        evaluatePair(v_, c_, j_, k, prm_, tipDistance(v_, j_, k), nullptr, bounds_);
     if (!cand.ok) return;
     ++passed;
     const int ke = prm_.k_e;
@@ -553,9 +553,8 @@ class OctantSelector final : public CandidateIndex::Visitor {
 }  // namespace
 
 Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const CandidateIndex& index,
-                           const EdgeParams& prm, std::size_t first, std::size_t last,
-                           int threads, PlannerStats* stats,
-                           std::atomic<std::uint64_t>* vertices_done) {
+                           const EdgeParams& prm, std::size_t first, std::size_t last, int threads,
+                           PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done) {
   const auto t0 = Clock::now();
   Selection sel;
   sel.k_e = prm.k_e;
@@ -665,8 +664,8 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
   return g;
 }
 
-CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params,
-                   int threads, PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done) {
+CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
+                   PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done) {
   if (v.size() >= Selection::kNoVertex) throw std::invalid_argument("too many vertices");
   if (params.k_e < 1 || params.k_e > 16) throw std::invalid_argument("k_E must be in 1..16");
   const CandidateIndex index(v, params);
@@ -676,8 +675,7 @@ CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& p
 }
 
 std::vector<std::uint32_t> componentLabels(std::size_t n, const std::uint64_t* offsets,
-                                           const std::uint32_t* neighbours,
-                                           std::uint32_t* count) {
+                                           const std::uint32_t* neighbours, std::uint32_t* count) {
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](std::uint32_t x) {

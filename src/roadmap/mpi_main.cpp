@@ -30,11 +30,11 @@ using namespace ctr::roadmap;
 using Clock = std::chrono::steady_clock;
 
 enum Tag : int {
-  kTagConfig = 1,   // coordinator -> all (broadcast)
-  kTagReady = 2,    // worker -> coordinator: give me work (empty)
-  kTagResult = 3,   // worker -> coordinator: an encoded BlockResult, and give me work
-  kTagAssign = 4,   // coordinator -> worker: AssignMsg
-  kTagStop = 5,     // coordinator -> worker: sampling over
+  kTagConfig = 1,  // coordinator -> all (broadcast)
+  kTagReady = 2,   // worker -> coordinator: give me work (empty)
+  kTagResult = 3,  // worker -> coordinator: an encoded BlockResult, and give me work
+  kTagAssign = 4,  // coordinator -> worker: AssignMsg
+  kTagStop = 5,    // coordinator -> worker: sampling over
 };
 
 struct AssignMsg {
@@ -62,8 +62,9 @@ void bcastBytes(std::vector<unsigned char>& buf, int root) {
 template <class T>
 void bcastVector(std::vector<T>& v, int root) {
   std::vector<unsigned char> b;
-  if (!v.empty()) b.assign(reinterpret_cast<unsigned char*>(v.data()),
-                           reinterpret_cast<unsigned char*>(v.data()) + v.size() * sizeof(T));
+  if (!v.empty())
+    b.assign(reinterpret_cast<unsigned char*>(v.data()),
+             reinterpret_cast<unsigned char*>(v.data()) + v.size() * sizeof(T));
   bcastBytes(b, root);
   v.resize(b.size() / sizeof(T));
   if (!b.empty()) std::memcpy(v.data(), b.data(), b.size());
@@ -155,7 +156,8 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
         }
       }
       if (!ledger.done() && control.poll(live[ledger.currentStage()])) {
-        std::fprintf(stderr, "\ncoordinator: stage %u now gamma %.3f, d_col %.2f mm, d_sta %.2f deg\n",
+        std::fprintf(stderr,
+                     "\ncoordinator: stage %u now gamma %.3f, d_col %.2f mm, d_sta %.2f deg\n",
                      ledger.currentStage(), live[ledger.currentStage()].gamma,
                      live[ledger.currentStage()].thresholds.d_col * 1e3,
                      live[ledger.currentStage()].thresholds.d_sta * 180 / kPi);
@@ -181,8 +183,8 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
         journal.sync();
         last_sync = Clock::now();
       }
-      const std::uint32_t s = ledger.done() ? static_cast<std::uint32_t>(q.stages.size() - 1)
-                                            : ledger.currentStage();
+      const std::uint32_t s =
+          ledger.done() ? static_cast<std::uint32_t>(q.stages.size() - 1) : ledger.currentStage();
       tick_stage = s;
       if (progress && since(last_progress) >= 0.5) {
         last_progress = Clock::now();
@@ -220,7 +222,8 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   VertexSet v = ledger.assemble(problem.dims);
   BuildInfo info;
   info.ranks = static_cast<std::uint32_t>(world);
-  info.threads = static_cast<std::uint32_t>(o.threads > 0 ? o.threads : std::thread::hardware_concurrency());
+  info.threads =
+      static_cast<std::uint32_t>(o.threads > 0 ? o.threads : std::thread::hardware_concurrency());
   for (const auto& s : stats) info.sampling_s += s.wall_s;
   // Local planning across ranks when large, else on this rank's threads.
   int distributed = (world > 1 && v.size() >= distributed_min) ? 1 : 0;
@@ -311,7 +314,8 @@ int worker(const BuildCliOptions& o, int rank, int world) {
   const SamplingProblem problem = problemForScene(scene, nullptr);
   if (problem.robot_hash != h.robot_hash || problem.scene_hash != h.scene_hash ||
       !(problem.dims == h.dims)) {
-    std::fprintf(stderr, "rank %d: scene '%s' loads differently here than on the coordinator "
+    std::fprintf(stderr,
+                 "rank %d: scene '%s' loads differently here than on the coordinator "
                  "(robot or anatomy hash differs); same files on every node?\n",
                  rank, scene.c_str());
     MPI_Abort(MPI_COMM_WORLD, 3);
@@ -326,8 +330,7 @@ int worker(const BuildCliOptions& o, int rank, int world) {
     StageSpec spec{m.gamma, 0, {m.d_col, m.d_sta}};
     const BlockResult r = evaluateBlock(problem, *evaluator, h.random, spec, m.stage, m.block);
     const auto bytes = encodeBlock(r, problem.dims);
-    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagResult,
-             MPI_COMM_WORLD);
+    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD);
   }
   int phase = 0;
   MPI_Bcast(&phase, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -403,8 +406,10 @@ int main(int argc, char** argv) {
       while (std::getline(ss, item, ',')) o.gammas.push_back(std::stod(item));
     }
     if (world < 2) {
-      if (rank == 0) std::fprintf(stderr, "ctrguide-mpi needs at least 2 ranks (a coordinator "
-                                          "and a worker); use `ctrguide roadmap build` on one machine\n");
+      if (rank == 0)
+        std::fprintf(stderr,
+                     "ctrguide-mpi needs at least 2 ranks (a coordinator "
+                     "and a worker); use `ctrguide roadmap build` on one machine\n");
       MPI_Finalize();
       return 2;
     }

@@ -115,15 +115,15 @@ std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages
                          const RandomParams& random, const EdgeParams& e, double step) {
   std::ostringstream os;
   os.precision(17);
-  os << "dims " << dims.num_sections << ' ' << dims.num_tubes << " seeded " << random.seeded
-     << ' ' << (random.seeded ? random.seed : 0) << " block " << random.block_size;
+  os << "dims " << dims.num_sections << ' ' << dims.num_tubes << " seeded " << random.seeded << ' '
+     << (random.seeded ? random.seed : 0) << " block " << random.block_size;
   for (const auto& s : stages) {
     os << " stage " << s.gamma << ' ' << s.target << ' ' << s.thresholds.d_col << ' '
        << s.thresholds.d_sta;
   }
-  os << " edges " << e.max_candidates << ' ' << e.eps_min << ' ' << e.eps_max << ' ' << e.delta_phi << ' ' << e.delta_alpha
-     << ' ' << e.eps_cl << ' ' << e.w_phi << ' ' << e.w_alpha << ' ' << e.w_cl << ' ' << e.k_e
-     << " step " << step;
+  os << " edges " << e.max_candidates << ' ' << e.eps_min << ' ' << e.eps_max << ' ' << e.delta_phi
+     << ' ' << e.delta_alpha << ' ' << e.eps_cl << ' ' << e.w_phi << ' ' << e.w_alpha << ' '
+     << e.w_cl << ' ' << e.k_e << " step " << step;
   const std::string s = os.str();
   return XXH3_64bits(s.data(), s.size());
 }
@@ -297,7 +297,8 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   {
     FileHeader z = h;
     z.header_checksum = 0;
-    if (XXH3_64bits(&z, sizeof z) != h.header_checksum) fail(p, "header checksum mismatch (corrupted)");
+    if (XXH3_64bits(&z, sizeof z) != h.header_checksum)
+      fail(p, "header checksum mismatch (corrupted)");
   }
   if (h.file_size != size_) {
     fail(p, "truncated or extended: header says " + std::to_string(h.file_size) +
@@ -345,7 +346,8 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   dims_ = {static_cast<int>(meta.num_sections_dof), static_cast<int>(meta.num_tubes)};
   const SectionEntry& st_e = find(kStages, "stages");
   check(st_e, "stages");
-  if (st_e.size != meta.num_stages * sizeof(StageBlock)) fail(p, "stages section has the wrong size");
+  if (st_e.size != meta.num_stages * sizeof(StageBlock))
+    fail(p, "stages section has the wrong size");
   for (std::uint32_t i = 0; i < meta.num_stages; ++i) {
     StageBlock b;
     std::memcpy(&b, base + st_e.offset + i * sizeof b, sizeof b);
@@ -367,8 +369,15 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
     robot_name_ = names.substr(0, z);
     scene_name_ = z == std::string::npos ? "" : names.substr(z + 1);
   }
-  edge_params_ = {meta.eps_min, meta.eps_max, meta.delta_phi, meta.delta_alpha, meta.eps_cl,
-                  meta.w_phi,   meta.w_alpha, meta.w_cl,      static_cast<int>(meta.k_e),
+  edge_params_ = {meta.eps_min,
+                  meta.eps_max,
+                  meta.delta_phi,
+                  meta.delta_alpha,
+                  meta.eps_cl,
+                  meta.w_phi,
+                  meta.w_alpha,
+                  meta.w_cl,
+                  static_cast<int>(meta.k_e),
                   static_cast<int>(meta.max_candidates)};
   info_.sampling_s = meta.sampling_s;
   info_.centreline_s = meta.centreline_s;
@@ -376,7 +385,8 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   info_.total_s = meta.total_s;
   info_.threads = meta.threads;
   info_.ranks = meta.ranks;
-  info_.planner = {meta.candidates, meta.passed, meta.selected, meta.edges, meta.select_s, meta.csr_s};
+  info_.planner = {meta.candidates, meta.passed,   meta.selected,
+                   meta.edges,      meta.select_s, meta.csr_s};
   seeded_ = meta.seeded != 0;
   seed_ = meta.seed;
   centreline_step_ = meta.centreline_step;
@@ -391,8 +401,9 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
                 "): rebuild the roadmap for this anatomy");
   }
   if (expected.scene_hash && expected.scene_hash != scene_hash_) {
-    fail(p, "built for another scene (base pose or thresholds; '" + scene_name_ + "', hash " + hex(scene_hash_) +
-                "; expected " + hex(expected.scene_hash) + "): rebuild the roadmap for this scene");
+    fail(p, "built for another scene (base pose or thresholds; '" + scene_name_ + "', hash " +
+                hex(scene_hash_) + "; expected " + hex(expected.scene_hash) +
+                "): rebuild the roadmap for this scene");
   }
 
   auto array = [&](std::uint32_t id, const char* name, std::uint64_t count,

@@ -29,8 +29,9 @@ class SyntheticEvaluator final : public SampleEvaluator {
                 VertexRecord& out) override {
     if (o_.eval_cost_us > 0) {
       const auto t0 = std::chrono::steady_clock::now();
-      while (std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
-                 .count() < o_.eval_cost_us) {
+      while (
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() <
+          o_.eval_cost_us) {
       }
     }
     double L, kappa, plane;

@@ -43,8 +43,7 @@ void VertexSet::reserve(std::size_t n) {
 void VertexSet::append(const VertexRecord& v) {
   phi.insert(phi.end(), v.phi.begin(), v.phi.begin() + dims.num_sections);
   alpha_tip.insert(alpha_tip.end(), v.alpha_tip.begin(), v.alpha_tip.begin() + dims.num_tubes);
-  alpha_base.insert(alpha_base.end(), v.alpha_base.begin(),
-                    v.alpha_base.begin() + dims.num_tubes);
+  alpha_base.insert(alpha_base.end(), v.alpha_base.begin(), v.alpha_base.begin() + dims.num_tubes);
   tip.insert(tip.end(), v.tip.begin(), v.tip.end());
   d_col.push_back(v.d_col);
   d_sta.push_back(v.d_sta);

@@ -31,15 +31,18 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 class Reader {
  public:
-  Reader(std::string file, std::string base_dir) : file_(std::move(file)), dir_(std::move(base_dir)) {}
+  Reader(std::string file, std::string base_dir)
+      : file_(std::move(file)), dir_(std::move(base_dir)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
+                         const std::string& why) const {
     std::string where = file_;
     if (at.IsDefined() && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
     throw std::runtime_error(where + ": " + (key.empty() ? "" : key + ": ") + why);
   }
 
-  void checkKeys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) const {
+  void checkKeys(const YAML::Node& map, const std::string& path,
+                 std::initializer_list<const char*> allowed) const {
     if (!map.IsMap()) fail(map, path, "expected a map");
     for (const auto& kv : map) {
       const std::string k = kv.first.as<std::string>();
@@ -49,7 +52,9 @@ class Reader {
         ok = ok || k == a;
         list += (list.empty() ? "" : ", ") + std::string(a);
       }
-      if (!ok) fail(kv.first, path.empty() ? k : path + "." + k, "unknown key (expected one of " + list + ")");
+      if (!ok)
+        fail(kv.first, path.empty() ? k : path + "." + k,
+             "unknown key (expected one of " + list + ")");
     }
   }
 
@@ -66,7 +71,8 @@ class Reader {
     return v;
   }
 
-  double positive(const YAML::Node& map, const char* name, const std::string& path, double fallback) const {
+  double positive(const YAML::Node& map, const char* name, const std::string& path,
+                  double fallback) const {
     const YAML::Node n = map[name];
     if (!n.IsDefined()) return fallback;
     const double v = number(n, path + name);
@@ -77,7 +83,8 @@ class Reader {
   Eigen::Vector3d vec3(const YAML::Node& n, const std::string& key) const {
     if (!n.IsDefined()) fail(n, key, "missing");
     if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a list of 3 numbers");
-    return Eigen::Vector3d(number(n[0], key + "[0]"), number(n[1], key + "[1]"), number(n[2], key + "[2]"));
+    return Eigen::Vector3d(number(n[0], key + "[0]"), number(n[1], key + "[1]"),
+                           number(n[2], key + "[2]"));
   }
 
   std::string text(const YAML::Node& n, const std::string& key) const {
@@ -105,7 +112,8 @@ struct GeneratedEntry {
   anatomy::VentricleLandmarks landmarks;
 };
 
-GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel, const anatomy::AnatomyOptions& o) {
+GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel,
+                         const anatomy::AnatomyOptions& o) {
   static std::mutex mutex;
   static std::map<std::tuple<int, double, double, double>, GeneratedEntry> cache;
   const auto key = std::make_tuple(static_cast<int>(preset), voxel, o.lattice_step, o.grid_step);
@@ -163,23 +171,28 @@ std::uint64_t sceneHash(const Scene& s) {
   h.u64(s.robot ? s.robot->hash() : 0);
   h.u64(s.anatomy ? s.anatomy->hash() : 0);
   h.bytes(s.X_WB.matrix().data(), sizeof(double) * 16);
-  for (double v : {s.thresholds.d_col, s.thresholds.d_sta, s.thresholds.arc_step_fk,
-                   s.thresholds.arc_step_sta, s.thresholds.angle_step_sta, s.thresholds.lattice_step}) {
+  for (double v :
+       {s.thresholds.d_col, s.thresholds.d_sta, s.thresholds.arc_step_fk, s.thresholds.arc_step_sta,
+        s.thresholds.angle_step_sta, s.thresholds.lattice_step}) {
     h.f64(v);
   }
   return h.digest();
 }
 
-Scene loadSceneText(const std::string& text, const std::string& name_for_errors, const std::string& base_dir) {
+Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
+                    const std::string& base_dir) {
   const Reader rd(name_for_errors, base_dir);
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(name_for_errors + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+    throw std::runtime_error(name_for_errors + ":" + std::to_string(e.mark.line + 1) +
+                             ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) rd.fail(root, "", "expected a map of scene keys");
-  rd.checkKeys(root, "", {"name", "description", "robot", "anatomy", "base", "targets", "targets_mm", "thresholds"});
+  rd.checkKeys(
+      root, "",
+      {"name", "description", "robot", "anatomy", "base", "targets", "targets_mm", "thresholds"});
   Scene s;
   s.source = name_for_errors;
   s.name = root["name"].IsDefined() ? rd.text(root["name"], "name") : name_for_errors;
@@ -188,13 +201,17 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   Thresholds& t = s.thresholds;
   if (root["thresholds"].IsDefined()) {
     const YAML::Node th = root["thresholds"];
-    rd.checkKeys(th, "thresholds", {"d_col_mm", "d_sta_deg", "arc_step_fk_mm", "arc_step_sta_mm",
-                                    "angle_step_sta_deg", "lattice_step_mm", "grid_step_mm"});
-    if (th["d_col_mm"].IsDefined()) t.d_col = rd.number(th["d_col_mm"], "thresholds.d_col_mm") * 1e-3;
-    if (th["d_sta_deg"].IsDefined()) t.d_sta = rd.number(th["d_sta_deg"], "thresholds.d_sta_deg") * kDeg;
+    rd.checkKeys(th, "thresholds",
+                 {"d_col_mm", "d_sta_deg", "arc_step_fk_mm", "arc_step_sta_mm",
+                  "angle_step_sta_deg", "lattice_step_mm", "grid_step_mm"});
+    if (th["d_col_mm"].IsDefined())
+      t.d_col = rd.number(th["d_col_mm"], "thresholds.d_col_mm") * 1e-3;
+    if (th["d_sta_deg"].IsDefined())
+      t.d_sta = rd.number(th["d_sta_deg"], "thresholds.d_sta_deg") * kDeg;
     t.arc_step_fk = rd.positive(th, "arc_step_fk_mm", "thresholds.", t.arc_step_fk * 1e3) * 1e-3;
     t.arc_step_sta = rd.positive(th, "arc_step_sta_mm", "thresholds.", t.arc_step_sta * 1e3) * 1e-3;
-    t.angle_step_sta = rd.positive(th, "angle_step_sta_deg", "thresholds.", t.angle_step_sta / kDeg) * kDeg;
+    t.angle_step_sta =
+        rd.positive(th, "angle_step_sta_deg", "thresholds.", t.angle_step_sta / kDeg) * kDeg;
     t.lattice_step = rd.positive(th, "lattice_step_mm", "thresholds.", t.lattice_step * 1e3) * 1e-3;
   }
   anatomy::AnatomyOptions ao;
@@ -217,7 +234,8 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   // anatomy
   const YAML::Node an = root["anatomy"];
   if (!an.IsDefined()) rd.fail(root, "anatomy", "missing (a list of meshes)");
-  if (!an.IsSequence() || an.size() == 0) rd.fail(an, "anatomy", "expected a non-empty list of meshes");
+  if (!an.IsSequence() || an.size() == 0)
+    rd.fail(an, "anatomy", "expected a non-empty list of meshes");
   bool have_landmarks = false;
   anatomy::VentricleLandmarks landmarks;
   std::vector<anatomy::MeshFile> files;
@@ -229,13 +247,20 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
     rd.checkKeys(m, key, {"file", "units", "role", "generate", "voxel_mm"});
     anatomy::MeshRole role = anatomy::MeshRole::kCavityWall;
     const std::string rs = rd.text(m["role"], key + ".role");
-    if (rs == "cavity_wall") role = anatomy::MeshRole::kCavityWall;
-    else if (rs == "forbidden_structure") role = anatomy::MeshRole::kForbiddenStructure;
-    else rd.fail(m["role"], key + ".role", "expected cavity_wall or forbidden_structure, got '" + rs + "'");
-    if (m["generate"].IsDefined() == m["file"].IsDefined()) rd.fail(m, key, "expected exactly one of file or generate");
+    if (rs == "cavity_wall")
+      role = anatomy::MeshRole::kCavityWall;
+    else if (rs == "forbidden_structure")
+      role = anatomy::MeshRole::kForbiddenStructure;
+    else
+      rd.fail(m["role"], key + ".role",
+              "expected cavity_wall or forbidden_structure, got '" + rs + "'");
+    if (m["generate"].IsDefined() == m["file"].IsDefined())
+      rd.fail(m, key, "expected exactly one of file or generate");
     if (m["generate"].IsDefined()) {
-      if (an.size() != 1) rd.fail(m, key, "a generated anatomy cannot be combined with other meshes");
-      if (role != anatomy::MeshRole::kCavityWall) rd.fail(m["role"], key + ".role", "generated ventricles are a cavity_wall");
+      if (an.size() != 1)
+        rd.fail(m, key, "a generated anatomy cannot be combined with other meshes");
+      if (role != anatomy::MeshRole::kCavityWall)
+        rd.fail(m["role"], key + ".role", "generated ventricles are a cavity_wall");
       anatomy::VentriclePreset preset;
       try {
         preset = anatomy::parseVentriclePreset(rd.text(m["generate"], key + ".generate"));
@@ -243,7 +268,8 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
         rd.fail(m["generate"], key + ".generate", e.what());
       }
       const double voxel = rd.positive(m, "voxel_mm", key + ".", 1.0) * 1e-3;
-      if (voxel < 0.25e-3 || voxel > 5e-3) rd.fail(m["voxel_mm"], key + ".voxel_mm", "expected 0.25..5");
+      if (voxel < 0.25e-3 || voxel > 5e-3)
+        rd.fail(m["voxel_mm"], key + ".voxel_mm", "expected 0.25..5");
       const GeneratedEntry e = generated(preset, voxel, ao);
       gen_anatomy = e.anatomy;
       landmarks = e.landmarks;
@@ -275,15 +301,18 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   const YAML::Node bn = root["base"];
   if (!bn.IsDefined()) rd.fail(root, "base", "missing");
   if (bn.IsScalar()) {
-    if (bn.Scalar() != "generator") rd.fail(bn, "base", "expected 'generator' or a map with position_mm, direction");
+    if (bn.Scalar() != "generator")
+      rd.fail(bn, "base", "expected 'generator' or a map with position_mm, direction");
     if (!have_landmarks) rd.fail(bn, "base", "'generator' needs a generated anatomy");
     s.X_WB = basePose(landmarks.entry_W, landmarks.entry_dir_W, 0.0);
   } else {
     rd.checkKeys(bn, "base", {"position_mm", "direction", "roll_deg"});
     const Eigen::Vector3d p = rd.vec3(bn["position_mm"], "base.position_mm") * 1e-3;
     const Eigen::Vector3d d = rd.vec3(bn["direction"], "base.direction");
-    if (!(d.norm() > 1e-9)) rd.fail(bn["direction"], "base.direction", "expected a non-zero vector");
-    const double roll = bn["roll_deg"].IsDefined() ? rd.number(bn["roll_deg"], "base.roll_deg") * kDeg : 0.0;
+    if (!(d.norm() > 1e-9))
+      rd.fail(bn["direction"], "base.direction", "expected a non-zero vector");
+    const double roll =
+        bn["roll_deg"].IsDefined() ? rd.number(bn["roll_deg"], "base.roll_deg") * kDeg : 0.0;
     s.X_WB = basePose(p, d, roll);
   }
 
@@ -293,7 +322,8 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   }
   if (root["targets"].IsDefined()) {
     const YAML::Node tn = root["targets"];
-    if (!tn.IsScalar() || tn.Scalar() != "generator") rd.fail(tn, "targets", "expected 'generator' (or use targets_mm)");
+    if (!tn.IsScalar() || tn.Scalar() != "generator")
+      rd.fail(tn, "targets", "expected 'generator' (or use targets_mm)");
     if (!have_landmarks) rd.fail(tn, "targets", "'generator' needs a generated anatomy");
     s.targets_W = landmarks.floor_targets_W;
   } else if (root["targets_mm"].IsDefined()) {
@@ -310,22 +340,27 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
     double outer = 0;
     for (const auto& tube : s.robot->tubes()) outer = std::max(outer, tube.outer_radius);
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-    const double d = s.anatomy->collisionDistance(s.X_WB, &zero, &outer, 1, collisionOptions(t, false));
+    const double d =
+        s.anatomy->collisionDistance(s.X_WB, &zero, &outer, 1, collisionOptions(t, false));
     const Eigen::Vector3d p = s.X_WB.translation() * 1e3;
     const std::string at = "[" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + "] mm";
-    if (!s.anatomy->inside(s.X_WB.translation())) rd.fail(bn, "base", "the base " + at + " lies outside the cavity");
+    if (!s.anatomy->inside(s.X_WB.translation()))
+      rd.fail(bn, "base", "the base " + at + " lies outside the cavity");
     if (d < t.d_col) {
-      rd.fail(bn, "base", "the base " + at + " is too close to the wall: d_col of the bare base " + fmt(d * 1e3) +
-                              " mm < d_col threshold " + fmt(t.d_col * 1e3) + " mm (outer radius " +
-                              fmt(outer * 1e3) + " mm, nearest wall " +
-                              fmt(s.anatomy->nearest(s.X_WB.translation()).distance * 1e3) + " mm)");
+      rd.fail(bn, "base",
+              "the base " + at + " is too close to the wall: d_col of the bare base " +
+                  fmt(d * 1e3) + " mm < d_col threshold " + fmt(t.d_col * 1e3) +
+                  " mm (outer radius " + fmt(outer * 1e3) + " mm, nearest wall " +
+                  fmt(s.anatomy->nearest(s.X_WB.translation()).distance * 1e3) + " mm)");
     }
     for (std::size_t i = 0; i < s.targets_W.size(); ++i) {
       if (!s.anatomy->inside(s.targets_W[i])) {
         const Eigen::Vector3d q = s.targets_W[i] * 1e3;
-        const YAML::Node tn = root["targets_mm"].IsDefined() ? root["targets_mm"][i] : root["targets"];
+        const YAML::Node tn =
+            root["targets_mm"].IsDefined() ? root["targets_mm"][i] : root["targets"];
         rd.fail(tn, "targets[" + std::to_string(i) + "]",
-                "[" + fmt(q.x()) + ", " + fmt(q.y()) + ", " + fmt(q.z()) + "] mm lies outside the cavity");
+                "[" + fmt(q.x()) + ", " + fmt(q.y()) + ", " + fmt(q.z()) +
+                    "] mm lies outside the cavity");
       }
     }
   }
@@ -344,7 +379,8 @@ Scene loadScene(const std::string& path) {
 }
 
 Scene defaultScene() {
-  Scene s = loadSceneText(std::string(defaultSceneText()), "<embedded default>/config/scenes/default.yaml", "");
+  Scene s = loadSceneText(std::string(defaultSceneText()),
+                          "<embedded default>/config/scenes/default.yaml", "");
   s.source = "<embedded default>";
   return s;
 }

@@ -98,7 +98,8 @@ class CollisionTest : public ::testing::Test {
     m.push_back({"ventricles", gen_->mesh, MeshRole::kCavityWall});
     anatomy_ = new Anatomy(std::move(m));
     model_ = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    std::vector<fcl::Vector3d> v(anatomy_->mesh(0).vertices.begin(), anatomy_->mesh(0).vertices.end());
+    std::vector<fcl::Vector3d> v(anatomy_->mesh(0).vertices.begin(),
+                                 anatomy_->mesh(0).vertices.end());
     std::vector<fcl::Triangle> t;
     for (const auto& tri : anatomy_->mesh(0).triangles) t.emplace_back(tri[0], tri[1], tri[2]);
     model_->beginModel();
@@ -114,11 +115,13 @@ class CollisionTest : public ::testing::Test {
   }
   static Eigen::Isometry3d randomBase(std::mt19937& rng) {
     std::uniform_real_distribution<double> u(-1, 1);
-    Eigen::Vector3d dir = gen_->landmarks.entry_dir_W + 0.35 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    Eigen::Vector3d dir =
+        gen_->landmarks.entry_dir_W + 0.35 * Eigen::Vector3d(u(rng), u(rng), u(rng));
     dir.normalize();
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir).toRotationMatrix() *
-                 Eigen::AngleAxisd(kPi * u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir).toRotationMatrix() *
+        Eigen::AngleAxisd(kPi * u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     X.translation() = gen_->landmarks.entry_W + 2e-3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
     return X;
   }
@@ -175,8 +178,8 @@ TEST_F(CollisionTest, NeverMoreOptimisticThanExactClearance) {
     ASSERT_LE(d, exact) << "shape " << n;
     (exact < 0 ? collided : clear) += 1;
   }
-  std::printf("%d shapes collide, %d are clear; smallest exact - d_col = %.3f mm\n", collided, clear,
-              worst_gap * 1e3);
+  std::printf("%d shapes collide, %d are clear; smallest exact - d_col = %.3f mm\n", collided,
+              clear, worst_gap * 1e3);
   EXPECT_GT(clear, shapes / 50);
   EXPECT_GT(collided, shapes / 50);
 }
@@ -184,7 +187,8 @@ TEST_F(CollisionTest, NeverMoreOptimisticThanExactClearance) {
 TEST_F(CollisionTest, PrunedEqualsPlainSumAndEarlyExitAgrees) {
   std::mt19937 rng(test::testSeed(99));
   CollisionOptions opt;
-  const double margin = collisionMargin(MarginRule::kGuaranteed, opt.arc_step, anatomy_->latticeStep());
+  const double margin =
+      collisionMargin(MarginRule::kGuaranteed, opt.arc_step, anatomy_->latticeStep());
   for (int n = 0; n < 300; ++n) {
     const Eigen::Isometry3d X = randomBase(rng);
     const Shape shape = randomShape(rng, opt.arc_step);
@@ -192,7 +196,8 @@ TEST_F(CollisionTest, PrunedEqualsPlainSumAndEarlyExitAgrees) {
     double plain = 1e300;
     for (int i = 0; i < np; ++i) {
       const Eigen::Vector3d p = X * shape.p[static_cast<std::size_t>(i)];
-      plain = std::min(plain, anatomy_->signedDistance(p) - margin - shape.r[static_cast<std::size_t>(i)]);
+      plain = std::min(plain,
+                       anatomy_->signedDistance(p) - margin - shape.r[static_cast<std::size_t>(i)]);
     }
     const double d = anatomy_->collisionDistance(X, shape.p.data(), shape.r.data(), np, opt);
     ASSERT_NEAR(d, plain, 1e-12) << "shape " << n;
@@ -208,7 +213,9 @@ TEST_F(CollisionTest, PrunedEqualsPlainSumAndEarlyExitAgrees) {
     CollisionOptions paper = opt;
     paper.margin = MarginRule::kPaper;
     const double dp = anatomy_->collisionDistance(X, shape.p.data(), shape.r.data(), np, paper);
-    ASSERT_NEAR(dp - d, margin - collisionMargin(MarginRule::kPaper, opt.arc_step, anatomy_->latticeStep()), 1e-12);
+    ASSERT_NEAR(dp - d,
+                margin - collisionMargin(MarginRule::kPaper, opt.arc_step, anatomy_->latticeStep()),
+                1e-12);
   }
 }
 
@@ -220,8 +227,10 @@ TEST(Collision, ForbiddenStructureAndOutsidePoints) {
   const double r = 1e-3;
   CollisionOptions opt;
   const double margin = collisionMargin(opt.margin, opt.arc_step, a.latticeStep());
-  auto one = [&](const Eigen::Vector3d& p) { return a.collisionDistance(Eigen::Isometry3d::Identity(), &p, &r, 1, opt); };
-  EXPECT_GT(one(Eigen::Vector3d(0.015, 0, 0)), 0);       // free
+  auto one = [&](const Eigen::Vector3d& p) {
+    return a.collisionDistance(Eigen::Isometry3d::Identity(), &p, &r, 1, opt);
+  };
+  EXPECT_GT(one(Eigen::Vector3d(0.015, 0, 0)), 0);              // free
   EXPECT_LE(one(Eigen::Vector3d(0.002, 0, 0)), -(r + margin));  // inside the forbidden sphere
   EXPECT_LE(one(Eigen::Vector3d(0.04, 0, 0)), -(r + margin));   // outside the cavity
   EXPECT_LE(one(Eigen::Vector3d(0.5, 0, 0)), -(r + margin));    // far outside (off the grid)

@@ -24,12 +24,13 @@ TEST_P(GeneratorTest, ClosedPlausibleAndStable) {
   const GeneratedVentricles g = generateVentricles(o);
   const MeshReport r = analyseMesh(g.mesh);
   const Eigen::Vector3d ext = (r.bbox_max - r.bbox_min) * 1e3;
-  std::printf("%s: %d vertices, %d triangles, volume %.2f mL, bbox [%.1f %.1f %.1f]..[%.1f %.1f %.1f] mm, "
-              "extent %.1f x %.1f x %.1f mm, components %d, open %d, non-manifold %d\n",
-              presetName(e.preset), r.vertices, r.triangles, r.volume * 1e6, r.bbox_min.x() * 1e3,
-              r.bbox_min.y() * 1e3, r.bbox_min.z() * 1e3, r.bbox_max.x() * 1e3, r.bbox_max.y() * 1e3,
-              r.bbox_max.z() * 1e3, ext.x(), ext.y(), ext.z(), r.components, r.open_edges,
-              r.non_manifold_edges);
+  std::printf(
+      "%s: %d vertices, %d triangles, volume %.2f mL, bbox [%.1f %.1f %.1f]..[%.1f %.1f %.1f] mm, "
+      "extent %.1f x %.1f x %.1f mm, components %d, open %d, non-manifold %d\n",
+      presetName(e.preset), r.vertices, r.triangles, r.volume * 1e6, r.bbox_min.x() * 1e3,
+      r.bbox_min.y() * 1e3, r.bbox_min.z() * 1e3, r.bbox_max.x() * 1e3, r.bbox_max.y() * 1e3,
+      r.bbox_max.z() * 1e3, ext.x(), ext.y(), ext.z(), r.components, r.open_edges,
+      r.non_manifold_edges);
   EXPECT_EQ(r.open_edges, 0);
   EXPECT_EQ(r.inconsistent_edges, 0);
   EXPECT_EQ(r.components, 2);
@@ -51,8 +52,11 @@ TEST_P(GeneratorTest, ClosedPlausibleAndStable) {
 
 INSTANTIATE_TEST_SUITE_P(Presets, GeneratorTest,
                          ::testing::Values(Expect{VentriclePreset::kNormal, 12, 24, 95, 115},
-                                           Expect{VentriclePreset::kHydrocephalus, 85, 105, 105, 130}),
-                         [](const ::testing::TestParamInfo<Expect>& p) { return std::string(presetName(p.param.preset)); });
+                                           Expect{VentriclePreset::kHydrocephalus, 85, 105, 105,
+                                                  130}),
+                         [](const ::testing::TestParamInfo<Expect>& p) {
+                           return std::string(presetName(p.param.preset));
+                         });
 
 TEST(Generator, RejectsBadInput) {
   EXPECT_THROW(parseVentriclePreset("huge"), std::invalid_argument);

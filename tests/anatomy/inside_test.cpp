@@ -73,8 +73,8 @@ TEST(AnatomyInside, GeneratedVentricleAgainstRayParity) {
   std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
   std::mt19937 rng(seed);
   const Eigen::AlignedBox3d box = anatomy.bounds();
-  std::uniform_real_distribution<double> ux(box.min().x(), box.max().x()), uy(box.min().y(), box.max().y()),
-      uz(box.min().z(), box.max().z()), off(-1e-3, 1e-3);
+  std::uniform_real_distribution<double> ux(box.min().x(), box.max().x()),
+      uy(box.min().y(), box.max().y()), uz(box.min().z(), box.max().z()), off(-1e-3, 1e-3);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(mesh.vertices.size()) - 1);
   int inside_count = 0, near = 0;
   for (int i = 0; i < 3000; ++i) {
@@ -82,7 +82,8 @@ TEST(AnatomyInside, GeneratedVentricleAgainstRayParity) {
     if (i % 2 == 0) {
       p = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
     } else {  // near the wall
-      p = mesh.vertices[static_cast<std::size_t>(pick(rng))] + Eigen::Vector3d(off(rng), off(rng), off(rng));
+      p = mesh.vertices[static_cast<std::size_t>(pick(rng))] +
+          Eigen::Vector3d(off(rng), off(rng), off(rng));
       if (test::bruteDistance(mesh, p) < 1e-7) continue;
       ++near;
     }

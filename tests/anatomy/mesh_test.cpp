@@ -31,7 +31,8 @@ std::string cubeAsciiStl() {
     s += " facet normal 0 0 0\n  outer loop\n";
     for (int k = 0; k < 3; ++k) {
       const auto& p = c.vertices[t[k]];
-      s += "   vertex " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+      s += "   vertex " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " +
+           std::to_string(p.z()) + "\n";
     }
     s += "  endloop\n endfacet\n";
   }
@@ -41,7 +42,9 @@ std::string cubeAsciiStl() {
 std::string cubeObjQuads() {
   std::string s;
   const TriangleMesh c = test::cube(40);
-  for (const auto& p : c.vertices) s += "v " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  for (const auto& p : c.vertices)
+    s += "v " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) +
+         "\n";
   // quads, 1-based, outward
   s += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
   return s;
@@ -49,10 +52,15 @@ std::string cubeObjQuads() {
 
 std::string cubePly() {
   const TriangleMesh c = test::cube(40);
-  std::string s = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
-                  "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : c.vertices) s += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
-  for (const auto& t : c.triangles) s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  std::string s =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
+      "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : c.vertices)
+    s += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  for (const auto& t : c.triangles)
+    s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) +
+         "\n";
   return s;
 }
 
@@ -68,8 +76,10 @@ void expectCube(const TriangleMesh& m, const MeshReport& r) {
 
 TEST(MeshLoad, EachFormat) {
   MeshReport r;
-  for (const auto& [name, text] : {std::pair<std::string, std::string>{"cube_ascii.stl", cubeAsciiStl()},
-                                   {"cube.obj", cubeObjQuads()}, {"cube.ply", cubePly()}}) {
+  for (const auto& [name, text] :
+       {std::pair<std::string, std::string>{"cube_ascii.stl", cubeAsciiStl()},
+        {"cube.obj", cubeObjQuads()},
+        {"cube.ply", cubePly()}}) {
     SCOPED_TRACE(name);
     const TriangleMesh m = loadMesh(writeText(name, text), LengthUnit::kMillimetre, &r);
     expectCube(m, r);
@@ -188,8 +198,12 @@ TEST(MeshOps, SubdivisionBoundAndCover) {
     for (int s = 0; s < 400; ++s) {
       const auto& t = soup.triangles[static_cast<std::size_t>(s % 20)];
       double a = w(rng), b = w(rng);
-      if (a + b > 1) { a = 1 - a; b = 1 - b; }
-      const Eigen::Vector3d p = soup.vertices[t[0]] + a * (soup.vertices[t[1]] - soup.vertices[t[0]]) +
+      if (a + b > 1) {
+        a = 1 - a;
+        b = 1 - b;
+      }
+      const Eigen::Vector3d p = soup.vertices[t[0]] +
+                                a * (soup.vertices[t[1]] - soup.vertices[t[0]]) +
                                 b * (soup.vertices[t[2]] - soup.vertices[t[0]]);
       double best = 1e300;
       for (const auto& v : fine.vertices) best = std::min(best, (v - p).norm());

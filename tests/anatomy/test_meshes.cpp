@@ -10,9 +10,9 @@ namespace ctr::anatomy::test {
 
 TriangleMesh icosphere(double radius, int level, const Eigen::Vector3d& centre) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0},   {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t},   {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1},   {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Eigen::Vector3i> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                     {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -46,7 +46,8 @@ TriangleMesh icosphere(double radius, int level, const Eigen::Vector3d& centre) 
 
 TriangleMesh cube(double s) {
   TriangleMesh m;
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(s * (i & 1), s * ((i >> 1) & 1), s * ((i >> 2) & 1));
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(s * (i & 1), s * ((i >> 1) & 1), s * ((i >> 2) & 1));
   m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return m;
@@ -85,7 +86,8 @@ double pointTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const E
 double bruteDistance(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
   double best = 1e300;
   for (const auto& t : mesh.triangles) {
-    best = std::min(best, pointTriangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
+    best = std::min(
+        best, pointTriangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
   }
   return best;
 }

@@ -16,7 +16,8 @@ inline std::uint32_t testSeed(std::uint32_t fallback) {
 }
 
 /// Icosphere of the given radius [m] and subdivision level, outward, closed.
-TriangleMesh icosphere(double radius, int level, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero());
+TriangleMesh icosphere(double radius, int level,
+                       const Eigen::Vector3d& centre = Eigen::Vector3d::Zero());
 /// Axis-aligned cube [0, side]^3, 12 triangles, outward.
 TriangleMesh cube(double side);
 /// A fresh temporary directory for this test binary.

@@ -27,7 +27,8 @@ TEST(AnatomyTree, QueriesMatchBruteForce) {
   const auto anatomy = twoSpheres();
   std::vector<std::pair<Eigen::Vector3d, int>> all;
   for (int j = 0; j < anatomy->numMeshes(); ++j) {
-    for (int i = 0; i < anatomy->numLatticePoints(j); ++i) all.emplace_back(anatomy->latticePoint(j, i), j);
+    for (int i = 0; i < anatomy->numLatticePoints(j); ++i)
+      all.emplace_back(anatomy->latticePoint(j, i), j);
   }
   ASSERT_EQ(static_cast<int>(all.size()), anatomy->numLatticePoints());
   const std::uint32_t seed = test::testSeed(7);
@@ -46,7 +47,9 @@ TEST(AnatomyTree, QueriesMatchBruteForce) {
     ASSERT_NEAR(n.normal_W.norm(), 1.0, 1e-9);
     const auto k = anatomy->kNearest(p, 7);
     ASSERT_EQ(k.size(), 7u);
-    for (int i = 0; i < 7; ++i) ASSERT_DOUBLE_EQ(k[static_cast<std::size_t>(i)].distance, sorted[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < 7; ++i)
+      ASSERT_DOUBLE_EQ(k[static_cast<std::size_t>(i)].distance,
+                       sorted[static_cast<std::size_t>(i)]);
     const double r = 0.004;
     const auto within = anatomy->withinRadius(p, r);
     const auto count = std::count_if(d.begin(), d.end(), [&](double x) { return x < r; });
@@ -74,7 +77,8 @@ TEST(AnatomyTree, ConstQueriesFromManyThreads) {
       for (int rep = 0; rep < 3; ++rep) {
         for (std::size_t i = 0; i < pts.size(); ++i) {
           if (anatomy->nearest(pts[i]).distance != want[i]) ++bad[static_cast<std::size_t>(t)];
-          if (anatomy->inside(pts[i]) != static_cast<bool>(want_in[i])) ++bad[static_cast<std::size_t>(t)];
+          if (anatomy->inside(pts[i]) != static_cast<bool>(want_in[i]))
+            ++bad[static_cast<std::size_t>(t)];
         }
       }
     });

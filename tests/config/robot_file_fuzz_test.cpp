@@ -30,20 +30,66 @@ std::string readFile(const std::string& path) {
 /// One random edit: byte flips, deletions, duplications, YAML-significant characters, numbers
 /// swapped for odd values, lines dropped or repeated.
 std::string mutate(std::string text, std::mt19937& rng) {
-  static const std::vector<std::string> kTokens = {
-      ":", "-", "[", "]", "{", "}", ",", "#", "&a", "*a", "!!str", "\n", "  ", "'", "\"", "|",
-      ">", "?", "~", "null", ".inf", "-.nan", "1e999", "-0", "0", "1e-300", "nan", "0x10",
-      "VC", "ZC", "FC", "tubes", "sections", "phi_max_mm", "length_mm", "\t", "%YAML 1.2",
-      "---", "...", "\xff\xfe", std::string(1, '\0')};
-  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  static const std::vector<std::string> kTokens = {":",
+                                                   "-",
+                                                   "[",
+                                                   "]",
+                                                   "{",
+                                                   "}",
+                                                   ",",
+                                                   "#",
+                                                   "&a",
+                                                   "*a",
+                                                   "!!str",
+                                                   "\n",
+                                                   "  ",
+                                                   "'",
+                                                   "\"",
+                                                   "|",
+                                                   ">",
+                                                   "?",
+                                                   "~",
+                                                   "null",
+                                                   ".inf",
+                                                   "-.nan",
+                                                   "1e999",
+                                                   "-0",
+                                                   "0",
+                                                   "1e-300",
+                                                   "nan",
+                                                   "0x10",
+                                                   "VC",
+                                                   "ZC",
+                                                   "FC",
+                                                   "tubes",
+                                                   "sections",
+                                                   "phi_max_mm",
+                                                   "length_mm",
+                                                   "\t",
+                                                   "%YAML 1.2",
+                                                   "---",
+                                                   "...",
+                                                   "\xff\xfe",
+                                                   std::string(1, '\0')};
+  auto pick = [&](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
   const int edits = 1 + static_cast<int>(pick(4));
   for (int e = 0; e < edits && !text.empty(); ++e) {
     const std::size_t at = pick(text.size());
     switch (pick(7)) {
-      case 0: text[at] = static_cast<char>(pick(256)); break;
-      case 1: text.erase(at, 1 + pick(20)); break;
-      case 2: text.insert(at, kTokens[pick(kTokens.size())]); break;
-      case 3: text.insert(at, text.substr(at, 1 + pick(80))); break;
+      case 0:
+        text[at] = static_cast<char>(pick(256));
+        break;
+      case 1:
+        text.erase(at, 1 + pick(20));
+        break;
+      case 2:
+        text.insert(at, kTokens[pick(kTokens.size())]);
+        break;
+      case 3:
+        text.insert(at, text.substr(at, 1 + pick(80)));
+        break;
       case 4: {  // replace the number starting at or after `at`
         const std::size_t d = text.find_first_of("0123456789", at);
         if (d == std::string::npos) break;
@@ -63,7 +109,8 @@ std::string mutate(std::string text, std::mt19937& rng) {
         const std::size_t b = text.rfind('\n', at);
         const std::size_t end = text.find('\n', at);
         const std::size_t from = b == std::string::npos ? 0 : b;
-        text.insert(from, text.substr(from, end == std::string::npos ? std::string::npos : end - from));
+        text.insert(from,
+                    text.substr(from, end == std::string::npos ? std::string::npos : end - from));
         break;
       }
     }

@@ -45,9 +45,12 @@ TEST(Cobs, KnownVectors) {
   // Vectors from Cheshire & Baker / Wikipedia.
   EXPECT_EQ(enc({0x00}), (std::vector<std::uint8_t>{0x01, 0x01}));
   EXPECT_EQ(enc({0x00, 0x00}), (std::vector<std::uint8_t>{0x01, 0x01, 0x01}));
-  EXPECT_EQ(enc({0x11, 0x22, 0x00, 0x33}), (std::vector<std::uint8_t>{0x03, 0x11, 0x22, 0x02, 0x33}));
-  EXPECT_EQ(enc({0x11, 0x22, 0x33, 0x44}), (std::vector<std::uint8_t>{0x05, 0x11, 0x22, 0x33, 0x44}));
-  EXPECT_EQ(enc({0x11, 0x00, 0x00, 0x00}), (std::vector<std::uint8_t>{0x02, 0x11, 0x01, 0x01, 0x01}));
+  EXPECT_EQ(enc({0x11, 0x22, 0x00, 0x33}),
+            (std::vector<std::uint8_t>{0x03, 0x11, 0x22, 0x02, 0x33}));
+  EXPECT_EQ(enc({0x11, 0x22, 0x33, 0x44}),
+            (std::vector<std::uint8_t>{0x05, 0x11, 0x22, 0x33, 0x44}));
+  EXPECT_EQ(enc({0x11, 0x00, 0x00, 0x00}),
+            (std::vector<std::uint8_t>{0x02, 0x11, 0x01, 0x01, 0x01}));
   std::vector<std::uint8_t> run(254);
   for (int i = 0; i < 254; ++i) run[i] = static_cast<std::uint8_t>(i + 1);
   auto e = enc(run);
@@ -231,7 +234,8 @@ TEST(Protocol, SeededFuzzNeverYieldsABadFrame) {
     const int mode = static_cast<int>(rng() % 5);
     if (mode == 1) {  // bit flips
       const int flips = 1 + static_cast<int>(rng() % 3);
-      for (int k = 0; k < flips; ++k) buf[rng() % (n - 1)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+      for (int k = 0; k < flips; ++k)
+        buf[rng() % (n - 1)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
     } else if (mode == 2) {  // truncation (delimiter lost too)
       n = 1 + rng() % (n - 1);
     } else if (mode == 3) {  // random bytes

@@ -56,7 +56,8 @@ TEST(Constraints, ClosestPointMatchesDenseSampling) {
     for (int i = 0; i + 1 < path->n; ++i) {
       const Vector3d a = Eigen::Map<const Vector3d>(path->p_W[i].data());
       const Vector3d b = Eigen::Map<const Vector3d>(path->p_W[i + 1].data());
-      for (int k = 0; k <= 1000; ++k) best = std::min(best, (p - (a + (b - a) * (k / 1000.0))).norm());
+      for (int k = 0; k <= 1000; ++k)
+        best = std::min(best, (p - (a + (b - a) * (k / 1000.0))).norm());
     }
     EXPECT_LE(hit.distance, best + 1e-12);
     EXPECT_NEAR(hit.distance, best, 1e-5);

@@ -56,8 +56,8 @@ TEST(IkCost, SphereCavityIsTheBruteForceClearance) {
     const Evaluation e = evaluate(*prob, Eigen::Vector3d::Zero(), q, data);
     double d = 1e9;
     for (int i = 0; i < data.kin.num_points; ++i)
-      d = std::min(d, sphere.radius() - (data.kin.p_BC[i] - sphere.center()).norm() -
-                          data.kin.radius[i]);
+      d = std::min(
+          d, sphere.radius() - (data.kin.p_BC[i] - sphere.center()).norm() - data.kin.radius[i]);
     EXPECT_NEAR(e.d_col, d, 1e-15);
     EXPECT_EQ(e.safe, e.d_col > 0 && e.d_sta >= 0);
     if (!e.safe) {

@@ -66,7 +66,9 @@ TEST(IkOptimizer, EveryRunStopsWithinItsTimeBound) {
       {"plateau", [](const double*) { return 1.0; }, 0},
       {"noise", [&](const double*) { return u(rng); }, 0},
       {"needle",
-       [](const double* x) { return std::abs(x[1] - 1.234567) < 1e-9 ? -1e300 : 1.0 / (1e-300 + x[0] * x[0]); },
+       [](const double* x) {
+         return std::abs(x[1] - 1.234567) < 1e-9 ? -1e300 : 1.0 / (1e-300 + x[0] * x[0]);
+       },
        0},
       {"slow",
        [](const double* x) {
@@ -83,7 +85,8 @@ TEST(IkOptimizer, EveryRunStopsWithinItsTimeBound) {
       std::vector<double> x(n, 0.5);
       const auto t0 = std::chrono::steady_clock::now();
       const RunStats rs = runNlopt(c, n, lo.data(), hi.data(), x.data(), cs.f);
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double dt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       // The deadline is checked before every evaluation: at most one evaluation starts after
       // it. Margin for a loaded 2-core machine: 0.25 s (the NEWUOA_BOUND failure is tens of s).
       EXPECT_LT(dt, c.time_limit_s + cs.eval_s + 0.25) << cs.name << " " << c.name;
@@ -131,7 +134,8 @@ TEST(IkOptimizer, JdampConvergesToReachableTargets) {
     const Eigen::Vector3d p = evaluate(*prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
     Eigen::VectorXd q = qt;
     std::normal_distribution<double> g(0, 1);
-    for (int k = 0; k < 3; ++k) q[k] = std::clamp(q[k] + 2e-3 * g(rng), 0.0, prob->robot->section(k).phi_max);
+    for (int k = 0; k < 3; ++k)
+      q[k] = std::clamp(q[k] + 2e-3 * g(rng), 0.0, prob->robot->section(k).phi_max);
     for (int i = 3; i < 7; ++i) q[i] += 0.1 * g(rng);
     double err = 1;
     jdampReset(jd);

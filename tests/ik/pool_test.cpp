@@ -69,7 +69,8 @@ TEST(IkPool, ArbitrationKeepsTheCheaperResult) {
   EXPECT_FALSE(pool.report(0, worse, data));
   IkOutput out = pool.output();
   EXPECT_EQ(out.setpoint_version, pool.setpointVersion());
-  EXPECT_NEAR(out.error, (p1 - e0.p_WTip).norm(), 1e-9) << "q_opt re-evaluated at the new set-point";
+  EXPECT_NEAR(out.error, (p1 - e0.p_WTip).norm(), 1e-9)
+      << "q_opt re-evaluated at the new set-point";
   EXPECT_EQ(out.improvements, 0u);
   EXPECT_EQ((pool.qOpt() - q0).norm(), 0);
 
@@ -200,7 +201,8 @@ TEST(IkPool, HapticThreadTracksAMovingSetpointWithoutLocks) {
   haptic.join();
   const auto t0 = std::chrono::steady_clock::now();
   pool.stop();
-  const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double stop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(bad.load(), 0);
   EXPECT_EQ(reads.load(), 300);
   const PoolStatistics st = pool.statistics();

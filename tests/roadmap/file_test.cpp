@@ -62,7 +62,8 @@ TEST(RoadmapFile, RoundTrip) {
   const std::string dir = test::tempDir("file");
   const std::string path = dir + "/a.rmap";
   writeRoadmap(path, b.rc);
-  auto r = Roadmap::open(path, {b.problem.robot_hash, b.problem.anatomy_hash, b.problem.scene_hash});
+  auto r =
+      Roadmap::open(path, {b.problem.robot_hash, b.problem.anatomy_hash, b.problem.scene_hash});
   ASSERT_EQ(r->numVertices(), b.v.size());
   EXPECT_EQ(r->numEdges(), b.g.numEdges());
   EXPECT_EQ(r->robotName(), "synthetic-arc");

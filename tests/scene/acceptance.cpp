@@ -24,7 +24,8 @@ AcceptanceStats sampleAcceptance(const Scene& scene, int n, double gamma, std::u
   AcceptanceStats st;
   Eigen::VectorXd phi(model.numSections()), tip(model.numTubes());
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < model.numSections(); ++k) phi[k] = model.section(k).phi_max * u(rng) * gamma;
+    for (int k = 0; k < model.numSections(); ++k)
+      phi[k] = model.section(k).phi_max * u(rng) * gamma;
     for (int k = 0; k < model.numTubes(); ++k) tip[k] = 2 * 3.14159265358979323846 * (u(rng) - 0.5);
     const Eigen::VectorXd s_end = model.tubeEndsFromPhi(phi);
     kinematics::solveTipToBase(model, s_end, tip, pass, data);

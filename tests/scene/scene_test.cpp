@@ -77,7 +77,8 @@ std::string writeScene(const std::string& name, const std::string& text) {
   return p;
 }
 
-const char* kHead = "name: t\nrobot: default\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n";
+const char* kHead =
+    "name: t\nrobot: default\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n";
 
 void expectError(const std::string& name, const std::string& text, const std::string& key,
                  const std::string& reason) {
@@ -96,31 +97,38 @@ void expectError(const std::string& name, const std::string& text, const std::st
 
 TEST(Scene, ValidationErrorsNameFileKeyAndReason) {
   const std::string base_ok = "base: generator\n";
-  expectError("outside.yaml", std::string(kHead) + "base:\n  position_mm: [200, 0, 0]\n  direction: [0, -1, 0]\n",
+  expectError("outside.yaml",
+              std::string(kHead) + "base:\n  position_mm: [200, 0, 0]\n  direction: [0, -1, 0]\n",
               "base", "outside the cavity");
   // Inside the frontal horn but 1 mm from its wall.
   const Scene d = defaultScene();
   const auto n = d.anatomy->nearest(d.X_WB.translation());
   const Eigen::Vector3d near_wall = (n.point_W - 1e-3 * n.normal_W) * 1e3;
-  expectError("close.yaml", std::string(kHead) + "base:\n  position_mm: [" + std::to_string(near_wall.x()) + ", " +
-                                std::to_string(near_wall.y()) + ", " + std::to_string(near_wall.z()) +
-                                "]\n  direction: [0, -1, 0]\n",
+  expectError("close.yaml",
+              std::string(kHead) + "base:\n  position_mm: [" + std::to_string(near_wall.x()) +
+                  ", " + std::to_string(near_wall.y()) + ", " + std::to_string(near_wall.z()) +
+                  "]\n  direction: [0, -1, 0]\n",
               "base", "too close to the wall");
-  expectError("target.yaml", std::string(kHead) + base_ok + "targets_mm:\n  - [0, 0, 100]\n", "targets[0]",
-              "outside the cavity");
-  expectError("key.yaml", std::string(kHead) + base_ok + "thresholds:\n  d_col: 1\n", "thresholds.d_col",
-              "unknown key");
+  expectError("target.yaml", std::string(kHead) + base_ok + "targets_mm:\n  - [0, 0, 100]\n",
+              "targets[0]", "outside the cavity");
+  expectError("key.yaml", std::string(kHead) + base_ok + "thresholds:\n  d_col: 1\n",
+              "thresholds.d_col", "unknown key");
   expectError("units.yaml",
-              "robot: default\nanatomy:\n  - file: x.stl\n    units: inch\n    role: cavity_wall\nbase: generator\n",
+              "robot: default\nanatomy:\n  - file: x.stl\n    units: inch\n    role: "
+              "cavity_wall\nbase: generator\n",
               "anatomy[0].units", "unknown length unit");
   expectError("missing.yaml",
-              "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: cavity_wall\nbase: generator\n",
+              "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: "
+              "cavity_wall\nbase: generator\n",
               "anatomy", "no_such_mesh.stl");
-  expectError("role.yaml", "robot: default\nanatomy:\n  - generate: normal\n    role: wall\nbase: generator\n",
+  expectError("role.yaml",
+              "robot: default\nanatomy:\n  - generate: normal\n    role: wall\nbase: generator\n",
               "anatomy[0].role", "cavity_wall or forbidden_structure");
-  expectError("robot.yaml",
-              "robot: no_robot.yaml\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n" + base_ok,
-              "robot", "no_robot.yaml");
+  expectError(
+      "robot.yaml",
+      "robot: no_robot.yaml\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n" +
+          base_ok,
+      "robot", "no_robot.yaml");
   expectError("nobase.yaml", std::string(kHead), "base", "missing");
 }
 
@@ -130,15 +138,16 @@ TEST(Scene, AcceptanceRateOfRandomConfigurations) {
   std::printf("seed %u (CTR_TEST_SEED overrides)\n", sd);
   for (double gamma : {1.0, 0.5}) {
     const test::AcceptanceStats st = test::sampleAcceptance(s, 2000, gamma, sd);
-    std::printf("gamma %.2f: %d samples, d_col >= thres %.1f%%, accepted (7) %.1f%%\n", gamma, st.samples,
-                100.0 * st.collision_ok / st.samples, 100.0 * st.accepted / st.samples);
+    std::printf("gamma %.2f: %d samples, d_col >= thres %.1f%%, accepted (7) %.1f%%\n", gamma,
+                st.samples, 100.0 * st.collision_ok / st.samples, 100.0 * st.accepted / st.samples);
     EXPECT_GT(st.accepted, gamma == 1.0 ? 8 : 40);  // > 0.4% / 2%: the roadmap can be built
   }
 }
 
 TEST(Scene, SplAtlasScenes) {
   const std::string shared = sourceDir() + "/../shared/assets/anatomy/spl-brain-atlas";
-  if (!exists(shared)) GTEST_SKIP() << "../shared is absent (" << shared << "): SPL scenes not checked";
+  if (!exists(shared))
+    GTEST_SKIP() << "../shared is absent (" << shared << "): SPL scenes not checked";
   for (const char* f : {"spl-enlarged.yaml", "spl-normal.yaml"}) {
     SCOPED_TRACE(f);
     const Scene s = loadScene(sourceDir() + "/config/scenes/" + f);

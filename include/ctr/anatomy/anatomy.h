@@ -33,15 +33,15 @@ enum class MarginRule {
 
 /// Result of a nearest-surface query.
 struct NearestResult {
-  double distance = 0;                            ///< to the nearest Gamma vertex [m]
+  double distance = 0;                                 ///< to the nearest Gamma vertex [m]
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< that vertex, world frame [m]
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< outward surface normal there
-  int mesh = -1;                                  ///< which mesh it belongs to
+  int mesh = -1;                                       ///< which mesh it belongs to
 };
 
 /// Options of d_col (1).
 struct CollisionOptions {
-  double arc_step = 1e-3;                  ///< eps_Arc of the shape [m]
+  double arc_step = 1e-3;  ///< eps_Arc of the shape [m]
   MarginRule margin = MarginRule::kGuaranteed;
   /// Stop as soon as d_col is known to be below this value [m] (the acceptance threshold);
   /// the returned value is then some value below it. -infinity: exact minimum.
@@ -50,7 +50,7 @@ struct CollisionOptions {
 
 /// Indexed triangle mesh, metres. Triangles are counter-clockwise seen from outside.
 struct TriangleMesh {
-  std::vector<Eigen::Vector3d> vertices;  ///< [m]
+  std::vector<Eigen::Vector3d> vertices;   ///< [m]
   std::vector<Eigen::Vector3i> triangles;  ///< vertex indices
 };
 
@@ -63,8 +63,8 @@ double metresPerUnit(LengthUnit unit);
 
 /// What `ctrguide anatomy info` prints; computed on the welded mesh.
 struct MeshReport {
-  int input_vertices = 0;        ///< vertices as stored in the file (STL: 3 per face)
-  int vertices = 0;              ///< after welding by position
+  int input_vertices = 0;  ///< vertices as stored in the file (STL: 3 per face)
+  int vertices = 0;        ///< after welding by position
   int triangles = 0;
   int non_finite_vertices = 0;
   int degenerate_triangles = 0;  ///< repeated index or zero area
@@ -74,9 +74,9 @@ struct MeshReport {
   int components = 0;            ///< edge-connected triangle components
   Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();  ///< [m]
   Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();  ///< [m]
-  double area = 0;               ///< [m^2]
-  double volume = 0;             ///< signed enclosed volume [m^3] (> 0: normals point out)
-  double max_edge = 0;           ///< longest edge [m]
+  double area = 0;                                     ///< [m^2]
+  double volume = 0;    ///< signed enclosed volume [m^3] (> 0: normals point out)
+  double max_edge = 0;  ///< longest edge [m]
   bool watertight() const { return open_edges == 0 && non_manifold_edges == 0; }
 };
 
@@ -184,7 +184,6 @@ class Anatomy {
 
 /// Margin of (1) for the given rule [m].
 double collisionMargin(MarginRule rule, double arc_step, double lattice_step);
-
 
 /// d_col of (1) for the centre line held in shape (base frame), robot base at X_WB. Signed:
 /// a point that has crossed a cavity wall or entered a forbidden structure gives a negative

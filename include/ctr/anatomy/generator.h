@@ -31,7 +31,7 @@ struct GeneratorOptions {
 
 /// Landmarks of the right lateral ventricle, world frame [m].
 struct VentricleLandmarks {
-  Eigen::Vector3d entry_W = Eigen::Vector3d::Zero();     ///< base point in the frontal horn
+  Eigen::Vector3d entry_W = Eigen::Vector3d::Zero();       ///< base point in the frontal horn
   Eigen::Vector3d entry_dir_W = Eigen::Vector3d::UnitZ();  ///< unit, posteriorly along the body
   std::vector<Eigen::Vector3d> floor_targets_W;  ///< 13 along the floor of body and atrium
 };

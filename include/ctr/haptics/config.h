@@ -11,8 +11,8 @@
 namespace ctr::haptics {
 
 struct HapticsConfig {
-  TickConfig tick;       ///< mapping, GVF/FRVF friction, ranges, host force limit
-  ArmRequest arm;        ///< device watchdog and force limit
+  TickConfig tick;                 ///< mapping, GVF/FRVF friction, ranges, host force limit
+  ArmRequest arm;                  ///< device watchdog and force limit
   double state_timeout_s = 0.005;  ///< host watchdog
   LoopConfig loop;
 };

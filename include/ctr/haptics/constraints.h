@@ -54,8 +54,9 @@ struct SurfaceHit {
   bool valid = false;
   double distance = 0;  ///< >= 0, to the nearest surface point [m]
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d permitted_W = Eigen::Vector3d::Zero();  ///< unit, away from the wall, into free space
-  bool penetrated = false;  ///< p has crossed the wall
+  Eigen::Vector3d permitted_W =
+      Eigen::Vector3d::Zero();  ///< unit, away from the wall, into free space
+  bool penetrated = false;      ///< p has crossed the wall
 };
 
 /// What the forbidden-region constraint asks of the anatomy. const queries must be thread safe

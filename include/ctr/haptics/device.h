@@ -44,14 +44,14 @@ struct DeviceInfo {
 
 /// One device sample, SI, device frame D.
 struct DeviceState {
-  double t_s = 0;         ///< host receive time, monotonicSeconds()
-  double t_device_s = 0;  ///< device clock
+  double t_s = 0;                                 ///< host receive time, monotonicSeconds()
+  double t_device_s = 0;                          ///< device clock
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();  ///< hand position [m]
   Eigen::Vector3d v_D = Eigen::Vector3d::Zero();  ///< hand velocity [m/s]
   std::uint32_t buttons = 0;
   std::uint16_t status = 0;  ///< wire::StatusBits
   std::uint16_t seq = 0;
-  std::uint64_t count = 0;   ///< states received so far (changes when a new one arrives)
+  std::uint64_t count = 0;  ///< states received so far (changes when a new one arrives)
 };
 
 /// Link counters (serial driver; zero elsewhere).
@@ -60,7 +60,7 @@ struct LinkStats {
   std::uint64_t rx_frames = 0, rx_bytes = 0;
   std::uint64_t cobs_errors = 0, crc_errors = 0, length_errors = 0, overflows = 0;
   std::uint64_t states = 0, lost = 0, duplicates = 0, old = 0;
-  double loss_ratio = 0;   ///< of the last 100-frame window
+  double loss_ratio = 0;                 ///< of the last 100-frame window
   double rtt_last_s = 0, rtt_max_s = 0;  ///< from the echoed sequence numbers
   std::uint64_t faults = 0, reconnects = 0;
 };
@@ -109,24 +109,24 @@ class HapticDevice {
 
 /// Options of the serial driver.
 struct SerialOptions {
-  std::string port;                ///< "/dev/ttyACM0", or the simulated device's pty
+  std::string port;  ///< "/dev/ttyACM0", or the simulated device's pty
   unsigned baud = 921600;
-  double state_timeout_s = 0.005;  ///< host watchdog: no STATE for this long disarms
-  std::uint32_t loss_window = 100; ///< frames per loss window (100 ms at 1 kHz)
+  double state_timeout_s = 0.005;   ///< host watchdog: no STATE for this long disarms
+  std::uint32_t loss_window = 100;  ///< frames per loss window (100 ms at 1 kHz)
   double max_loss_ratio = 0.10;
-  bool auto_reconnect = true;      ///< reopen the port (and HELLO) after a disconnect
+  bool auto_reconnect = true;  ///< reopen the port (and HELLO) after a disconnect
   double reconnect_period_s = 0.2;
-  int io_priority = 0;             ///< > 0: the I/O thread asks SCHED_FIFO at this priority
+  int io_priority = 0;  ///< > 0: the I/O thread asks SCHED_FIFO at this priority
 };
 /// The serial driver (Boost.Asio serial_port; Asio stays inside its .cpp).
 std::unique_ptr<HapticDevice> makeSerialDevice(const SerialOptions& options);
 
 /// Options of the keyboard/mouse device (for people without hardware).
 struct KeyboardOptions {
-  int input_fd = 0;            ///< keys from this fd (a terminal is put in raw mode)
-  std::string mouse_path;      ///< e.g. /dev/input/mice (PS/2 packets); empty: keys only
-  double step = 0.002;         ///< hand metres per key press
-  double time_constant = 0.05; ///< position follows the keys with this lag [s]
+  int input_fd = 0;             ///< keys from this fd (a terminal is put in raw mode)
+  std::string mouse_path;       ///< e.g. /dev/input/mice (PS/2 packets); empty: keys only
+  double step = 0.002;          ///< hand metres per key press
+  double time_constant = 0.05;  ///< position follows the keys with this lag [s]
 };
 /// Keys: a/d -x/+x, s/w -y/+y, f/r -z/+z, space toggles button 0 (follow), c toggles button 1
 /// (clutch), 0 recentres. Forces are recorded (lastForce) but, having no motors, not rendered.

@@ -24,13 +24,14 @@ namespace ctr::haptics {
 
 /// Parameters of one frictional constraint (Table I of the paper, SI units).
 struct FrictionParams {
-  double f_c = 0.6;            ///< Coulomb (sliding) force f_C [N]
-  double f_s = 0.8;            ///< static (breakaway) force f_S [N], >= f_c
-  double v_s = 0.01;           ///< Stribeck velocity [m/s]
-  double sigma0 = 600.0;       ///< bristle stiffness [N/m]
-  double sigma1 = 5.0;         ///< bristle damping [N s/m]
-  double sigma2 = 1.0;         ///< viscous friction [N s/m]
-  double z_ba_ratio = 0.5;     ///< breakaway z_ba = ratio f_C / sigma0 (< z_ss(v) for all v), in (0, 1)
+  double f_c = 0.6;       ///< Coulomb (sliding) force f_C [N]
+  double f_s = 0.8;       ///< static (breakaway) force f_S [N], >= f_c
+  double v_s = 0.01;      ///< Stribeck velocity [m/s]
+  double sigma0 = 600.0;  ///< bristle stiffness [N/m]
+  double sigma1 = 5.0;    ///< bristle damping [N s/m]
+  double sigma2 = 1.0;    ///< viscous friction [N s/m]
+  double z_ba_ratio =
+      0.5;  ///< breakaway z_ba = ratio f_C / sigma0 (< z_ss(v) for all v), in (0, 1)
   double theta_apex = 1.0472;  ///< Theta_apex, full apex angle of the free cone [rad]
   /// z_ss at rest: f_S / sigma0 [m] (Table I's z_c.s.s is f_C / sigma0, the sliding value).
   double zSsStatic() const { return f_s / sigma0; }

@@ -30,8 +30,8 @@ struct RealtimeGrant {
   bool fifo = false;
   int priority = 0;
   bool memory_locked = false;
-  int cpu = -1;          ///< -1: not pinned
-  std::string detail;    ///< one line per request, with the error when refused
+  int cpu = -1;        ///< -1: not pinned
+  std::string detail;  ///< one line per request, with the error when refused
 };
 /// Applies the request to the calling thread.
 RealtimeGrant applyRealtime(const RealtimeRequest& request);
@@ -76,7 +76,7 @@ struct LoopStats {
   double period_p50_us = 0, period_p99_us = 0, period_p999_us = 0, period_max_us = 0;
   double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0, latency_max_us = 0;
   double tick_p50_us = 0, tick_p99_us = 0, tick_max_us = 0;  ///< compute time of the tick
-  std::string summary() const;  ///< key = value lines
+  std::string summary() const;                               ///< key = value lines
 };
 
 struct LoopConfig {

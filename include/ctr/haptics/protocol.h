@@ -36,7 +36,7 @@ constexpr std::size_t kHeaderSize = 9;
 constexpr std::size_t kCrcSize = 4;
 constexpr std::size_t kMaxPayload = 48;
 constexpr std::size_t kMaxFrame = kHeaderSize + kMaxPayload + kCrcSize;  ///< decoded bytes
-constexpr std::size_t kMaxEncoded = cobsMaxEncoded(kMaxFrame) + 1;     ///< with delimiter
+constexpr std::size_t kMaxEncoded = cobsMaxEncoded(kMaxFrame) + 1;       ///< with delimiter
 
 /// One decoded frame (header fields and raw payload).
 struct Frame {
@@ -62,10 +62,10 @@ enum StatusBits : std::uint16_t {
 /// ERROR codes.
 enum class ErrorCode : std::uint8_t {
   kNone = 0,
-  kBadArm = 1,            ///< watchdog below minimum, or ARM before HELLO
-  kVersionMismatch = 2,   ///< HELLO with another major version
-  kNotArmed = 3,          ///< FORCE while not armed (ignored)
-  kWatchdogTripped = 4,   ///< detail: ms since last valid FORCE
+  kBadArm = 1,           ///< watchdog below minimum, or ARM before HELLO
+  kVersionMismatch = 2,  ///< HELLO with another major version
+  kNotArmed = 3,         ///< FORCE while not armed (ignored)
+  kWatchdogTripped = 4,  ///< detail: ms since last valid FORCE
 };
 
 struct Hello {
@@ -90,14 +90,14 @@ struct Arm {
 };
 struct Force {
   std::int16_t force_mN[3] = {0, 0, 0};  ///< device frame
-  std::uint16_t last_state_seq = 0;       ///< for the round-trip time
+  std::uint16_t last_state_seq = 0;      ///< for the round-trip time
   std::uint8_t flags = 0;
 };
 struct State {
-  std::int32_t position_um[3] = {0, 0, 0};      ///< device frame
+  std::int32_t position_um[3] = {0, 0, 0};  ///< device frame
   std::int32_t velocity_um_s[3] = {0, 0, 0};
   std::uint8_t buttons = 0;
-  std::uint16_t status = 0;                     ///< StatusBits
+  std::uint16_t status = 0;  ///< StatusBits
   std::uint16_t last_force_seq = 0;
 };
 struct Heartbeat {
@@ -136,7 +136,7 @@ DecodeStatus decodeFrame(const std::uint8_t* encoded, std::size_t n, Frame& out)
 
 /// Receive-side counters of a FrameReceiver.
 struct ReceiveStats {
-  std::uint64_t frames = 0;       ///< decoded with a good CRC
+  std::uint64_t frames = 0;  ///< decoded with a good CRC
   std::uint64_t cobs_errors = 0;
   std::uint64_t crc_errors = 0;
   std::uint64_t length_errors = 0;  ///< too short, or len disagreeing with the frame size
@@ -227,8 +227,8 @@ class LossWindow {
 };
 
 // Unit conversions at the wire boundary (SI inside).
-std::int16_t forceToMilliNewton(double f_N);       ///< saturating
-std::int32_t metresToMicrometres(double x_m);      ///< saturating
+std::int16_t forceToMilliNewton(double f_N);   ///< saturating
+std::int32_t metresToMicrometres(double x_m);  ///< saturating
 inline double milliNewtonToNewton(std::int16_t f) { return f * 1e-3; }
 inline double micrometresToMetres(std::int32_t x) { return x * 1e-6; }
 

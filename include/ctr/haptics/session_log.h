@@ -26,15 +26,15 @@ constexpr std::uint32_t kLogVersion = 1;
 /// One tick, as logged. Plain and fixed-size (it crosses the spsc queue out of the loop).
 struct LogRecord {
   std::uint64_t tick = 0;
-  double t_s = 0;             ///< loop time since start [s]
-  double latency_s = 0;       ///< wake-up latency of this tick [s]
-  Vec3 p_D{}, v_D{};          ///< device state [m], [m/s]
+  double t_s = 0;        ///< loop time since start [s]
+  double latency_s = 0;  ///< wake-up latency of this tick [s]
+  Vec3 p_D{}, v_D{};     ///< device state [m], [m/s]
   std::uint32_t buttons = 0;
   std::uint32_t device_status = 0;  ///< wire::StatusBits
   std::uint32_t device_seq = 0;
-  std::uint32_t mode = 0;     ///< SetPointMode bits
-  std::uint32_t fault = 0;    ///< DeviceFault
-  Vec3 p_W{};                 ///< set-point [m]
+  std::uint32_t mode = 0;             ///< SetPointMode bits
+  std::uint32_t fault = 0;            ///< DeviceFault
+  Vec3 p_W{};                         ///< set-point [m]
   Vec3 f_D{}, f_gvf_D{}, f_frvf_D{};  ///< forces [N]
   double d_path = -1, d_wall = -1;    ///< [m]
   // IK output seen this tick

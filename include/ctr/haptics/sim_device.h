@@ -34,7 +34,14 @@ struct HandModel {
 };
 
 enum class FaultKind : std::uint8_t {
-  kDrop, kDuplicate, kReorder, kBitFlip, kTruncate, kStall, kDisconnect, kVersion,
+  kDrop,
+  kDuplicate,
+  kReorder,
+  kBitFlip,
+  kTruncate,
+  kStall,
+  kDisconnect,
+  kVersion,
   kRxDrop,     ///< frames received from the host are lost ("rx-drop")
   kRxBitFlip,  ///< frames received from the host get one bit flipped ("rx-flip")
 };
@@ -54,17 +61,17 @@ struct FaultSpec {
 std::vector<FaultSpec> parseFaultSpecs(const std::string& text);
 
 struct SimDeviceOptions {
-  std::string link_path;          ///< if set, a symlink to the pty's slave is kept here
+  std::string link_path;  ///< if set, a symlink to the pty's slave is kept here
   double rate_hz = 1000.0;
   std::uint8_t version = wire::kVersion;
-  double force_limit = 5.0;       ///< the device's own saturation [N]
+  double force_limit = 5.0;  ///< the device's own saturation [N]
   double min_watchdog_s = 0.005;
-  double ramp_s = 0.005;          ///< force ramp to zero after a watchdog trip
+  double ramp_s = 0.005;  ///< force ramp to zero after a watchdog trip
   HandModel hand;
   std::vector<FaultSpec> faults;  ///< scheduled at start
   std::uint32_t seed = 1;
   std::size_t trace_capacity = 120000;  ///< ticks kept in the trace
-  bool realtime = false;          ///< ask SCHED_FIFO for the device thread
+  bool realtime = false;                ///< ask SCHED_FIFO for the device thread
 };
 
 /// One tick of the device, in its own (simulated) time.
@@ -73,16 +80,16 @@ struct SimTraceRow {
   float force = 0;      ///< |applied force| [N]
   float commanded = 0;  ///< |last commanded force| [N]
   std::uint16_t status = 0;
-  std::uint16_t faults = 0;  ///< bit i: fault kind i active
+  std::uint16_t faults = 0;       ///< bit i: fault kind i active
   std::int64_t since_force = -1;  ///< ticks since the last valid FORCE or ARM (-1: none yet)
 };
 
 struct SimStats {
   std::uint64_t ticks = 0, states_sent = 0, forces_received = 0, bad_frames = 0;
   std::uint64_t arms = 0, watchdog_trips = 0, disarms = 0, reconnects = 0;
-  std::int64_t last_force_tick = -1;   ///< tick of the last valid FORCE (or ARM)
-  std::int64_t trip_tick = -1;         ///< tick of the last watchdog trip
-  std::int64_t watchdog_ticks = 0;     ///< armed watchdog in ticks
+  std::int64_t last_force_tick = -1;  ///< tick of the last valid FORCE (or ARM)
+  std::int64_t trip_tick = -1;        ///< tick of the last watchdog trip
+  std::int64_t watchdog_ticks = 0;    ///< armed watchdog in ticks
   std::int64_t ramp_ticks = 0;
   bool armed = false, tripped = false, connected = false;
   Eigen::Vector3d hand_D = Eigen::Vector3d::Zero();

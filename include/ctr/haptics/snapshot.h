@@ -62,9 +62,9 @@ class TripleBuffer {
     T value{};
   };
   Slot slots_[3];
-  std::uint8_t back_ = 0;                     // writer only
-  std::atomic<std::uint8_t> middle_{1};       // shared
-  std::uint8_t front_ = 2;                    // reader only
+  std::uint8_t back_ = 0;                // writer only
+  std::atomic<std::uint8_t> middle_{1};  // shared
+  std::uint8_t front_ = 2;               // reader only
 };
 
 }  // namespace ctr::haptics

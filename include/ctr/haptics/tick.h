@@ -19,9 +19,9 @@ namespace ctr::haptics {
 /// (while the clutch is held the set-point stays put; on release the offset absorbs the hand's
 /// travel, so the robot does not jump).
 struct MappingParams {
-  double scale = 0.5;                                      ///< workspace metres per hand metre
-  Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();     ///< device axes in the world
-  Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();     ///< p_W for p_D = 0 [m]
+  double scale = 0.5;                                  ///< workspace metres per hand metre
+  Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();  ///< device axes in the world
+  Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();  ///< p_W for p_D = 0 [m]
 };
 
 /// Range of a constraint: full strength up to d_full, raised-cosine fade to 0 at d_max [m].
@@ -37,21 +37,21 @@ struct TickConfig {
   FrictionParams frvf = FrictionParams::forbiddenRegionDefaults();  ///< forbidden region
   ConstraintRange gvf_range{0.010, 0.030};
   ConstraintRange frvf_range{0.001, 0.004};
-  double gvf_blend = 0.001;   ///< on the path the permitted direction turns along it [m]
-  double force_limit = 3.0;   ///< host saturation of |F| [N]
-  double arm_ramp_s = 0.2;    ///< after ARM the limit rises linearly over this time [s]
+  double gvf_blend = 0.001;  ///< on the path the permitted direction turns along it [m]
+  double force_limit = 3.0;  ///< host saturation of |F| [N]
+  double arm_ramp_s = 0.2;   ///< after ARM the limit rises linearly over this time [s]
   std::uint32_t clutch_button = 1u << 1;  ///< device button bit that clutches
   std::uint32_t follow_button = 1u << 0;  ///< device button bit that asks to follow the path
 };
 
 /// What the tick reads: the device, and the latest snapshots (null when none was published).
 struct TickInput {
-  double t_s = 0;        ///< loop time [s]
-  double dt = 1e-3;      ///< tick period [s]
+  double t_s = 0;                                 ///< loop time [s]
+  double dt = 1e-3;                               ///< tick period [s]
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();  ///< hand position [m], device frame
   std::uint32_t buttons = 0;
-  bool armed = false;    ///< forces may be rendered
-  bool fresh = true;     ///< a new device state arrived since the last tick
+  bool armed = false;  ///< forces may be rendered
+  bool fresh = true;   ///< a new device state arrived since the last tick
   const GuidancePath* path = nullptr;
   const IkSnapshot* ik = nullptr;
 };
@@ -62,8 +62,8 @@ struct TickOutput {
   Eigen::Vector3d f_D = Eigen::Vector3d::Zero();       ///< force to render, device frame [N]
   Eigen::Vector3d f_gvf_D = Eigen::Vector3d::Zero();   ///< guidance part [N]
   Eigen::Vector3d f_frvf_D = Eigen::Vector3d::Zero();  ///< forbidden-region part [N]
-  double d_path = -1;   ///< distance to the path [m], -1 without path
-  double d_wall = -1;   ///< distance to the anatomy [m], -1 without anatomy
+  double d_path = -1;      ///< distance to the path [m], -1 without path
+  double d_wall = -1;      ///< distance to the anatomy [m], -1 without anatomy
   std::uint32_t mode = 0;  ///< SetPointMode bits
   bool saturated = false;
 };

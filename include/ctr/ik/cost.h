@@ -36,16 +36,16 @@ enum class StabilityMode {
 
 /// Weights, ramps and discretisation of (11)-(13). Defaults: Table V and SPEC 6.
 struct CostParams {
-  double g_pos_per_mm = 1000.0;   ///< gamma_pos [1/mm]
-  double g_ori_per_deg = 0.0;     ///< gamma_ori [1/deg]
-  double g_col = 0.5;             ///< gamma_col [1]
-  double g_sta = 0.5;             ///< gamma_sta [1]
-  double d_col_low = 0.5e-3;      ///< d_col^low [m]
-  double d_col_up = 1.0e-3;       ///< d_col^up [m]
-  double d_sta_low = 0.0;         ///< d_sta^low [rad]
-  double d_sta_up = 5.0 * kDegToRad;  ///< d_sta^up [rad]
-  double arc_step_fk = 0.3e-3;    ///< eps_Arc,FK [m]
-  double arc_step_sta = 1.0e-3;   ///< eps_Arc,Sta [m]
+  double g_pos_per_mm = 1000.0;             ///< gamma_pos [1/mm]
+  double g_ori_per_deg = 0.0;               ///< gamma_ori [1/deg]
+  double g_col = 0.5;                       ///< gamma_col [1]
+  double g_sta = 0.5;                       ///< gamma_sta [1]
+  double d_col_low = 0.5e-3;                ///< d_col^low [m]
+  double d_col_up = 1.0e-3;                 ///< d_col^up [m]
+  double d_sta_low = 0.0;                   ///< d_sta^low [rad]
+  double d_sta_up = 5.0 * kDegToRad;        ///< d_sta^up [rad]
+  double arc_step_fk = 0.3e-3;              ///< eps_Arc,FK [m]
+  double arc_step_sta = 1.0e-3;             ///< eps_Arc,Sta [m]
   double angle_step_sta = 2.0 * kDegToRad;  ///< eps_alpha,Sta [rad]
   StabilityMode stability = StabilityMode::kGated;
   /// [decision] Added to the cost of any configuration that is in collision (d_col <= 0) or
@@ -93,7 +93,7 @@ class SphereCavity final : public CollisionEvaluator {
 /// base pose and cost parameters. Immutable.
 struct IkProblem {
   std::shared_ptr<const kinematics::RobotModel> robot;
-  std::shared_ptr<const CollisionEvaluator> collision;  ///< null: no anatomy
+  std::shared_ptr<const CollisionEvaluator> collision;     ///< null: no anatomy
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< robot base in world [m]
   CostParams params;
 
@@ -102,15 +102,15 @@ struct IkProblem {
 
 /// Result of one cost evaluation. q = [phi (numSections) m, alpha^T (numTubes) rad].
 struct Evaluation {
-  double cost = 0;        ///< (11) plus unsafe_penalty when unsafe
-  double cost_pos = 0;    ///< g_pos term
-  double c_col = 0;       ///< ramp (12) in [0, 1]
-  double c_sta = 0;       ///< ramp (13) in [0, 1]
-  double error = 0;       ///< ||p^D - p^O|| [m]
-  double d_col = 0;       ///< clearance [m] (+inf without anatomy)
-  double d_sta = 0;       ///< stability distance (4) [rad]; negative: unstable
-  double S = 0;           ///< det(J_TB), the local measure
-  bool safe = false;      ///< d_col > 0 and d_sta >= 0
+  double cost = 0;          ///< (11) plus unsafe_penalty when unsafe
+  double cost_pos = 0;      ///< g_pos term
+  double c_col = 0;         ///< ramp (12) in [0, 1]
+  double c_sta = 0;         ///< ramp (13) in [0, 1]
+  double error = 0;         ///< ||p^D - p^O|| [m]
+  double d_col = 0;         ///< clearance [m] (+inf without anatomy)
+  double d_sta = 0;         ///< stability distance (4) [rad]; negative: unstable
+  double S = 0;             ///< det(J_TB), the local measure
+  bool safe = false;        ///< d_col > 0 and d_sta >= 0
   bool d_sta_exact = true;  ///< false: kGated rejected on S <= 0, d_sta is only a sign
   Eigen::Vector3d p_WTip = Eigen::Vector3d::Zero();  ///< tip in world [m]
 };

@@ -33,23 +33,23 @@ const char* algorithmName(Algorithm a);
 /// One differently parameterised optimiser of the pool.
 struct OptimizerConfig {
   Algorithm algorithm = Algorithm::kBobyqa;
-  std::string name;             ///< unique label in statistics, e.g. "bobyqa/0.05"
-  double time_limit_s = 0.020;  ///< wall-clock limit of one run (the paper's 20 ms)
+  std::string name;                ///< unique label in statistics, e.g. "bobyqa/0.05"
+  double time_limit_s = 0.020;     ///< wall-clock limit of one run (the paper's 20 ms)
   long max_evaluations = 1000000;  ///< second limit of one run
-  double initial_step = 0.05;   ///< initial step in scaled variables (local NLopt algorithms)
-  double box_phi = 0.01;        ///< search box half-width in phi [m] around the start
-  double box_alpha = 1.0;       ///< search box half-width in alpha^T [rad] around the start
-  double xtol_abs = 1e-7;       ///< stop when a step changes x by less (scaled units)
-  unsigned seed = 1;            ///< stochastic algorithms (MLSL, CRS2) reseed every run
-  int population = 0;           ///< CRS2 population (0: NLopt's default 10 (n + 1))
-  Algorithm local = Algorithm::kBobyqa;  ///< MLSL's local optimiser
-  long local_max_evaluations = 200;      ///< MLSL: evaluations per local search
-  double jdamp_lambda_mm = 2.0;          ///< J_damp damping [mm]
-  double jdamp_max_step = 0.1;           ///< J_damp largest step (scaled units, max norm)
-  double report_period_s = 1e-3;         ///< J_damp: intermediate results at 1 kHz
-  double jdamp_arc_step = 1e-3;          ///< J_damp model's arc step [m]
-  double jdamp_jacobian_arc_step = 2e-3; ///< arc step of its finite-difference Jacobian [m]
-  int jdamp_refresh = 10;                ///< steps between Jacobian refreshes (Broyden between)
+  double initial_step = 0.05;      ///< initial step in scaled variables (local NLopt algorithms)
+  double box_phi = 0.01;           ///< search box half-width in phi [m] around the start
+  double box_alpha = 1.0;          ///< search box half-width in alpha^T [rad] around the start
+  double xtol_abs = 1e-7;          ///< stop when a step changes x by less (scaled units)
+  unsigned seed = 1;               ///< stochastic algorithms (MLSL, CRS2) reseed every run
+  int population = 0;              ///< CRS2 population (0: NLopt's default 10 (n + 1))
+  Algorithm local = Algorithm::kBobyqa;   ///< MLSL's local optimiser
+  long local_max_evaluations = 200;       ///< MLSL: evaluations per local search
+  double jdamp_lambda_mm = 2.0;           ///< J_damp damping [mm]
+  double jdamp_max_step = 0.1;            ///< J_damp largest step (scaled units, max norm)
+  double report_period_s = 1e-3;          ///< J_damp: intermediate results at 1 kHz
+  double jdamp_arc_step = 1e-3;           ///< J_damp model's arc step [m]
+  double jdamp_jacobian_arc_step = 2e-3;  ///< arc step of its finite-difference Jacobian [m]
+  int jdamp_refresh = 10;                 ///< steps between Jacobian refreshes (Broyden between)
   /// Secondary task in the damped null space (0: off): pull of phi towards mid-range and of
   /// curved neighbours' tip angles together, per step. Damping leaks it into the tip error
   /// (micrometres), so only one default J_damp configuration uses it.
@@ -62,11 +62,11 @@ std::vector<OptimizerConfig> defaultConfigs();
 
 /// What one run did.
 struct RunStats {
-  double best_f = 0;         ///< best objective value seen
-  long evaluations = 0;      ///< objective evaluations
-  double elapsed_s = 0;      ///< wall-clock duration of the run
-  bool deadline_hit = false; ///< stopped by the deadline (force_stop or maxtime)
-  int nlopt_code = 0;        ///< nlopt_result of the run (0 for J_damp)
+  double best_f = 0;          ///< best objective value seen
+  long evaluations = 0;       ///< objective evaluations
+  double elapsed_s = 0;       ///< wall-clock duration of the run
+  bool deadline_hit = false;  ///< stopped by the deadline (force_stop or maxtime)
+  int nlopt_code = 0;         ///< nlopt_result of the run (0 for J_damp)
 };
 
 /// Objective on scaled variables x (length n). May be called from the running thread only.
@@ -83,16 +83,16 @@ class JdampData {
  public:
   explicit JdampData(const IkProblem& problem);
   kinematics::KinematicsData kin;  ///< passes of J_damp's own model
-  Eigen::MatrixXd J;       ///< 3 x n tip Jacobian, mm per scaled unit (Broyden-updated)
-  Eigen::VectorXd dz;      ///< last step, scaled units
-  Eigen::VectorXd q_try;   ///< scratch
-  Eigen::VectorXd s_end;   ///< scratch
+  Eigen::MatrixXd J;               ///< 3 x n tip Jacobian, mm per scaled unit (Broyden-updated)
+  Eigen::VectorXd dz;              ///< last step, scaled units
+  Eigen::VectorXd q_try;           ///< scratch
+  Eigen::VectorXd s_end;           ///< scratch
   Eigen::Vector3d p_model_B = Eigen::Vector3d::Zero();  ///< model tip at the current q [m]
   Eigen::Vector3d bias_B = Eigen::Vector3d::Zero();     ///< p(eps_Arc,FK) - p(model step)
   int steps_since_refresh = 0;
-  bool valid = false;       ///< J, p_model_B and bias_B belong to the current q
-  double last_error = 0;    ///< ||p^D - p_tip|| before the last step [m]
-  long passes = 0;          ///< tip-to-base passes made
+  bool valid = false;     ///< J, p_model_B and bias_B belong to the current q
+  double last_error = 0;  ///< ||p^D - p_tip|| before the last step [m]
+  long passes = 0;        ///< tip-to-base passes made
 };
 
 /// [decision] J_damp's step, made fast enough for 1 kHz on this machine: the exact AD Jacobian
@@ -114,7 +114,8 @@ inline void jdampReset(JdampData& data) { data.valid = false; }
 /// Scaled variables from q and back.
 void toScaled(const kinematics::RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
               double* x);
-void fromScaled(const kinematics::RobotModel& model, const double* x, Eigen::Ref<Eigen::VectorXd> q);
+void fromScaled(const kinematics::RobotModel& model, const double* x,
+                Eigen::Ref<Eigen::VectorXd> q);
 
 /// Runs one NLopt configuration on the IK cost for the fixed set-point p_WD from q_start, inside
 /// the box of the config around q_start (phi also in [0, phi_max]); q_best receives the best q.

@@ -39,21 +39,21 @@ struct SetpointSnapshot {
 struct IkOutput {
   int num_sections = 0;
   int num_tubes = 0;
-  double phi[kMaxSections] = {};        ///< q_opt: section extensions [m]
-  double alpha_tip[kMaxTubes] = {};     ///< q_opt: tip angles [rad]
-  double alpha_base[kMaxTubes] = {};    ///< q_opt: actuator command alpha^B [rad]
-  double p_WTip[3] = {0, 0, 0};         ///< tip of q_opt, world [m]
-  double p_WD[3] = {0, 0, 0};           ///< set-point the costs refer to, world [m]
-  double cost = 0;                      ///< (11) (+ unsafe penalty)
+  double phi[kMaxSections] = {};      ///< q_opt: section extensions [m]
+  double alpha_tip[kMaxTubes] = {};   ///< q_opt: tip angles [rad]
+  double alpha_base[kMaxTubes] = {};  ///< q_opt: actuator command alpha^B [rad]
+  double p_WTip[3] = {0, 0, 0};       ///< tip of q_opt, world [m]
+  double p_WD[3] = {0, 0, 0};         ///< set-point the costs refer to, world [m]
+  double cost = 0;                    ///< (11) (+ unsafe penalty)
   double cost_pos = 0, c_col = 0, c_sta = 0;
-  double error = 0;                     ///< ||p^D - p^O|| [m]
-  double d_col = 0;                     ///< [m]
-  double d_sta = 0;                     ///< [rad]
+  double error = 0;  ///< ||p^D - p^O|| [m]
+  double d_col = 0;  ///< [m]
+  double d_sta = 0;  ///< [rad]
   bool safe = false;
-  int winner = -1;                      ///< config index of the last improvement (-1: start)
-  std::uint64_t improvements = 0;       ///< cost improvements so far (metric vi)
-  std::uint64_t setpoint_version = 0;   ///< set-point snapshot version the costs refer to
-  double time_s = 0;                    ///< pool clock at publication [s since start()]
+  int winner = -1;                     ///< config index of the last improvement (-1: start)
+  std::uint64_t improvements = 0;      ///< cost improvements so far (metric vi)
+  std::uint64_t setpoint_version = 0;  ///< set-point snapshot version the costs refer to
+  double time_s = 0;                   ///< pool clock at publication [s since start()]
 };
 
 /// A guidance path: joint values and tips of the planner's path vertices.
@@ -76,10 +76,10 @@ struct OptimizerStats {
   Algorithm algorithm = Algorithm::kBobyqa;
   long runs = 0;
   long reports = 0;
-  long wins = 0;           ///< reports that replaced q_opt (cost improvements)
+  long wins = 0;  ///< reports that replaced q_opt (cost improvements)
   long evaluations = 0;
-  double run_time_s = 0;   ///< total
-  double max_run_s = 0;    ///< longest single run
+  double run_time_s = 0;  ///< total
+  double max_run_s = 0;   ///< longest single run
 };
 
 struct PoolStatistics {
@@ -151,9 +151,9 @@ class IkPool {
   mutable std::mutex arb_mutex_;  // solver threads only
   Eigen::VectorXd q_opt_;
   Evaluation q_opt_eval_;
-  std::uint64_t q_opt_version_ = ~std::uint64_t{0};  // set-point version q_opt_eval_ refers to
+  std::uint64_t q_opt_version_ = ~std::uint64_t{0};       // set-point version q_opt_eval_ refers to
   Eigen::Vector3d q_opt_p_WD_ = Eigen::Vector3d::Zero();  // that set-point
-  std::array<double, kMaxTubes> q_opt_alpha_base_{};     // alpha^B of q_opt
+  std::array<double, kMaxTubes> q_opt_alpha_base_{};      // alpha^B of q_opt
   int last_winner_ = -1;
   PoolStatistics stats_;
   long improvements_ = 0;
@@ -163,8 +163,8 @@ class IkPool {
 
 /// One-shot solve: what `ctrguide ik` does.
 struct SolveOptions {
-  double time_s = 0.2;    ///< wall-clock budget
-  int num_threads = 0;    ///< 0: as PoolOptions
+  double time_s = 0.2;  ///< wall-clock budget
+  int num_threads = 0;  ///< 0: as PoolOptions
   std::vector<OptimizerConfig> configs = defaultConfigs();
   double converged_error = 1e-6;  ///< [m] stop early when reached safely with zero ramps
 };

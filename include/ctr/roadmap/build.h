@@ -13,22 +13,22 @@
 namespace ctr::roadmap {
 
 struct BuildRequest {
-  std::string out_path;             ///< FILE.rmap; the journal is FILE.rmap.journal
+  std::string out_path;  ///< FILE.rmap; the journal is FILE.rmap.journal
   std::vector<StageSpec> stages;
-  RandomParams random;              ///< entropy drawn by the caller when not seeded
+  RandomParams random;  ///< entropy drawn by the caller when not seeded
   EdgeParams edges;
-  int threads = 0;                  ///< 0: all cores
+  int threads = 0;  ///< 0: all cores
   double sync_interval_s = 1.0;
   ProgressFn progress;
   std::function<void(const std::string&)> log;  ///< phase messages (may be empty)
   const std::atomic<bool>* stop = nullptr;
-  bool force = false;               ///< rebuild even if OUT already holds this build
-  int ranks = 1;                    ///< recorded in the file
+  bool force = false;  ///< rebuild even if OUT already holds this build
+  int ranks = 1;       ///< recorded in the file
 };
 
 struct BuildReport {
-  bool complete = false;       ///< OUT written (or already there)
-  bool already_done = false;   ///< OUT already held this build; nothing done
+  bool complete = false;      ///< OUT written (or already there)
+  bool already_done = false;  ///< OUT already held this build; nothing done
   std::uint64_t blocks_resumed = 0;
   std::vector<StageStats> stats;
   BuildInfo info;

@@ -22,10 +22,10 @@ namespace ctr::roadmap {
 struct BlockResult {
   std::uint32_t stage = 0;
   std::uint64_t block = 0;
-  std::uint32_t evaluated = 0;              ///< samples evaluated (the block size)
-  double cpu_s = 0;                         ///< evaluator thread CPU time [s]
-  std::vector<std::uint32_t> index;         ///< index of each accepted sample in the block
-  std::vector<VertexRecord> vertices;       ///< accepted samples, in index order
+  std::uint32_t evaluated = 0;         ///< samples evaluated (the block size)
+  double cpu_s = 0;                    ///< evaluator thread CPU time [s]
+  std::vector<std::uint32_t> index;    ///< index of each accepted sample in the block
+  std::vector<VertexRecord> vertices;  ///< accepted samples, in index order
 };
 
 /// Evaluates block `block` of stage `stage`: draws RandomParams::block_size samples from the
@@ -43,7 +43,7 @@ class BlockLedger {
   BlockLedger(std::vector<StageSpec> stages, std::uint32_t block_size);
 
   struct Assignment {
-    bool valid = false;      ///< false: every stage is complete
+    bool valid = false;  ///< false: every stage is complete
     std::uint32_t stage = 0;
     std::uint64_t block = 0;
   };
@@ -75,7 +75,7 @@ class BlockLedger {
     std::set<std::uint64_t> in_flight;
     std::deque<std::uint64_t> requeued;
     std::uint64_t next_block = 0;
-    std::uint64_t prefix_blocks = 0;     ///< blocks 0..prefix_blocks-1 all finished
+    std::uint64_t prefix_blocks = 0;  ///< blocks 0..prefix_blocks-1 all finished
     std::uint64_t prefix_accepted = 0;
     std::uint64_t accepted_all = 0, evaluated_all = 0;
     double wall_s = 0, cpu_s = 0;
@@ -135,35 +135,34 @@ struct Progress {
   std::uint32_t stage = 0, num_stages = 0;
   double gamma = 0;
   std::uint64_t accepted = 0, target = 0, evaluated = 0;
-  double elapsed_s = 0;       ///< this run
-  double samples_per_s = 0;   ///< recent rate
-  double eta_s = -1;          ///< remaining for the whole schedule, -1 unknown
+  double elapsed_s = 0;      ///< this run
+  double samples_per_s = 0;  ///< recent rate
+  double eta_s = -1;         ///< remaining for the whole schedule, -1 unknown
   bool final = false;
 };
 using ProgressFn = std::function<void(const Progress&)>;
 
 /// Options of threaded sampling.
 struct SamplingOptions {
-  int threads = 0;                           ///< 0: all cores
-  std::string journal_path;                  ///< empty: no journal (not resumable)
-  double sync_interval_s = 1.0;              ///< fdatasync period of the journal
+  int threads = 0;               ///< 0: all cores
+  std::string journal_path;      ///< empty: no journal (not resumable)
+  double sync_interval_s = 1.0;  ///< fdatasync period of the journal
   double progress_interval_s = 0.5;
-  ProgressFn progress;                       ///< called from the calling thread
-  const std::atomic<bool>* stop = nullptr;   ///< set (e.g. by SIGINT) to stop early
+  ProgressFn progress;                      ///< called from the calling thread
+  const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT) to stop early
 };
 
 struct SamplingOutcome {
-  bool complete = false;        ///< every stage reached its count (false: stopped)
+  bool complete = false;  ///< every stage reached its count (false: stopped)
   VertexSet vertices;
   std::vector<StageStats> stats;
-  double wall_s = 0;            ///< this run
+  double wall_s = 0;  ///< this run
   std::uint64_t blocks_resumed = 0;
 };
 
 /// Samples the schedule on threads. `random` may have its entropy replaced by the journal's.
-SamplingOutcome sampleVertices(const SamplingProblem& problem,
-                               const std::vector<StageSpec>& stages, RandomParams& random,
-                               const SamplingOptions& options);
+SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector<StageSpec>& stages,
+                               RandomParams& random, const SamplingOptions& options);
 
 /// Formats a progress line: stage, vertices, rate, acceptance, ETA.
 std::string formatProgress(const Progress& p);

@@ -14,8 +14,8 @@ namespace ctr::roadmap {
 
 /// Options of a build as the command line gives them (mm, degrees).
 struct BuildCliOptions {
-  std::string scene = "default";   ///< scene YAML, "default" (defaultScene) or "synthetic"
-  std::string out;                 ///< FILE.rmap
+  std::string scene = "default";          ///< scene YAML, "default" (defaultScene) or "synthetic"
+  std::string out;                        ///< FILE.rmap
   std::optional<std::uint64_t> vertices;  ///< total; default 209,715 per gamma value
   std::vector<double> gammas = {0.12, 0.25, 0.35, 0.70, 0.90};
   std::optional<std::uint64_t> seed;

@@ -1,7 +1,8 @@
 #pragma once
 // The local planner of SPEC 3 / paper III-B: candidates from a box query that bounds (8) in
-// (tip, phi, alpha^B) (k-d tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant of (p_k - p_j), and
-// an undirected CSR graph in which an edge {j, k} is kept iff each endpoint selected the other
+// (tip, phi, alpha^B) (k-d tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant
+// of (p_k - p_j), and an undirected CSR graph in which an edge {j, k} is kept iff each endpoint
+// selected the other
 // ([decision] mutual selection: it keeps the graph undirected with at most 8 k_E edges per
 // vertex, the bound the paper states; the union of selections has no degree bound).
 
@@ -21,10 +22,10 @@ namespace ctr::roadmap {
 /// reach). Held in memory during local planning only; the file does not store them (they are
 /// recomputed from the joint values: one shape pass per vertex).
 struct Centrelines {
-  double step = 1e-3;       ///< arc-length spacing [m]
-  double scale = 0;         ///< metres per quantisation unit
-  std::vector<std::uint64_t> offsets;   ///< n + 1 point offsets
-  std::vector<std::int16_t> xyz;        ///< 3 per point
+  double step = 1e-3;                  ///< arc-length spacing [m]
+  double scale = 0;                    ///< metres per quantisation unit
+  std::vector<std::uint64_t> offsets;  ///< n + 1 point offsets
+  std::vector<std::int16_t> xyz;       ///< 3 per point
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   int count(std::size_t i) const { return static_cast<int>(offsets[i + 1] - offsets[i]); }
   const std::int16_t* points(std::size_t i) const { return xyz.data() + 3 * offsets[i]; }
@@ -45,11 +46,11 @@ double centrelineRms(const Centrelines& c, std::size_t j, std::size_t k);
 
 /// Full evaluation of a candidate edge (tests and diagnostics).
 struct EdgeCheck {
-  bool ok = false;         ///< meets (8)
-  double f_ee = 0;         ///< tip distance [m]
-  double h_cl = 0;         ///< [m]
-  double weight = 0;       ///< (9), EdgeParams units
-  int octant = 0;          ///< octant of p_k - p_j
+  bool ok = false;    ///< meets (8)
+  double f_ee = 0;    ///< tip distance [m]
+  double h_cl = 0;    ///< [m]
+  double weight = 0;  ///< (9), EdgeParams units
+  int octant = 0;     ///< octant of p_k - p_j
 };
 EdgeCheck checkEdge(const VertexSet& v, const Centrelines& c, std::size_t j, std::size_t k,
                     const EdgeParams& params);
@@ -59,16 +60,16 @@ EdgeCheck checkEdge(const VertexSet& v, const Centrelines& c, std::size_t j, std
 struct Selection {
   static constexpr std::uint32_t kNoVertex = 0xFFFFFFFFu;
   int k_e = 2;
-  std::size_t first = 0;            ///< first vertex of this (partial) selection
+  std::size_t first = 0;  ///< first vertex of this (partial) selection
   std::vector<std::uint32_t> ids;
   std::vector<float> weights;
 };
 
 struct PlannerStats {
-  std::uint64_t candidates = 0;     ///< pairs examined (both directions)
-  std::uint64_t passed = 0;         ///< of those, meeting (8)
-  std::uint64_t selected = 0;       ///< directed selections (the paper counts these, we think)
-  std::uint64_t edges = 0;          ///< undirected edges kept (mutual)
+  std::uint64_t candidates = 0;  ///< pairs examined (both directions)
+  std::uint64_t passed = 0;      ///< of those, meeting (8)
+  std::uint64_t selected = 0;    ///< directed selections (the paper counts these, we think)
+  std::uint64_t edges = 0;       ///< undirected edges kept (mutual)
   double select_s = 0, csr_s = 0;
 };
 
@@ -118,11 +119,12 @@ class CandidateIndex {
   void candidates(std::size_t j, std::vector<std::uint32_t>& out) const;
 
   /// Branch and bound over j's box (what selectNeighbours runs): visits the box's vertices
-  /// whose tips are within eps_min..eps_max (as candidates()) in the tree's depth-first order, skipping every subtree and vertex whose lower bound of the
-  /// weight (9) - w_alpha sum |wrap(dalpha^B)|, shrunk by 1e-4 against float rounding -
-  /// exceeds visitor.bound() at that moment (bound() may shrink as visits go on). Each visit
-  /// carries that lower bound and the octant of p_k - p_j (-1 where a tip difference is too
-  /// close to 0 for the index's float coordinates to tell).
+  /// whose tips are within eps_min..eps_max (as candidates()) in the tree's depth-first order,
+  /// skipping every subtree and vertex whose lower bound of the weight (9) - w_alpha sum
+  /// |wrap(dalpha^B)|, shrunk by 1e-4 against float rounding - exceeds visitor.bound() at that
+  /// moment (bound() may shrink as visits go on). Each visit carries that lower bound and the
+  /// octant of p_k - p_j (-1 where a tip difference is too close to 0 for the index's float
+  /// coordinates to tell).
   class Visitor {
    public:
     virtual ~Visitor() = default;
@@ -150,13 +152,12 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const Candi
 CsrGraph mutualGraph(const Selection& selection, std::size_t num_vertices,
                      PlannerStats* stats = nullptr);
 /// Everything: index, selection, CSR.
-CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params,
-                   int threads, PlannerStats* stats = nullptr,
+CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
+                   PlannerStats* stats = nullptr,
                    std::atomic<std::uint64_t>* vertices_done = nullptr);
 
 /// Connected components (labels 0..count-1) of a CSR graph given by raw arrays.
 std::vector<std::uint32_t> componentLabels(std::size_t n, const std::uint64_t* offsets,
-                                           const std::uint32_t* neighbours,
-                                           std::uint32_t* count);
+                                           const std::uint32_t* neighbours, std::uint32_t* count);
 
 }  // namespace ctr::roadmap

@@ -35,12 +35,12 @@ class SampleEvaluator {
 /// What the builder needs to know about a robot in an anatomy.
 struct SamplingProblem {
   Dims dims;
-  std::vector<double> phi_max;      ///< per section [m] (the curved length, (5))
-  double max_reach = 0.2;           ///< bound on |centre-line coordinates| [m] (quantisation)
-  double centreline_step = 1e-3;    ///< h_cl resampling step [m] (eps_Arc,FK)
-  std::uint64_t robot_hash = 0;     ///< RobotModel::hash()
-  std::uint64_t anatomy_hash = 0;   ///< Anatomy::hash()
-  std::uint64_t scene_hash = 0;     ///< Scene::hash (robot, anatomy, base pose, thresholds)
+  std::vector<double> phi_max;     ///< per section [m] (the curved length, (5))
+  double max_reach = 0.2;          ///< bound on |centre-line coordinates| [m] (quantisation)
+  double centreline_step = 1e-3;   ///< h_cl resampling step [m] (eps_Arc,FK)
+  std::uint64_t robot_hash = 0;    ///< RobotModel::hash()
+  std::uint64_t anatomy_hash = 0;  ///< Anatomy::hash()
+  std::uint64_t scene_hash = 0;    ///< Scene::hash (robot, anatomy, base pose, thresholds)
   std::string robot_name, scene_name;
   std::function<std::unique_ptr<SampleEvaluator>()> make_evaluator;
 };

@@ -11,10 +11,10 @@ namespace ctr::roadmap {
 struct SyntheticOptions {
   int num_sections = 3;
   int num_tubes = 4;
-  double phi_max = 0.05;         ///< every section [m]
-  double cavity_radius = 0.06;   ///< sphere centred at (0, 0, cavity_z) [m]
+  double phi_max = 0.05;        ///< every section [m]
+  double cavity_radius = 0.06;  ///< sphere centred at (0, 0, cavity_z) [m]
   double cavity_z = 0.05;
-  double eval_cost_us = 0;       ///< busy-work per evaluation (to mimic a real evaluator)
+  double eval_cost_us = 0;  ///< busy-work per evaluation (to mimic a real evaluator)
 };
 
 /// A SamplingProblem for the synthetic robot (robot_hash / scene_hash derived from options).

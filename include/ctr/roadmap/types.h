@@ -26,15 +26,15 @@ struct Dims {
 
 /// Acceptance thresholds of (7): accept iff d_col >= d_col and d_sta >= d_sta.
 struct AcceptThresholds {
-  double d_col = 1e-3;                  ///< d_col^thres [m]
-  double d_sta = 5.0 * kPi / 180.0;     ///< d_sta^thres [rad]
+  double d_col = 1e-3;               ///< d_col^thres [m]
+  double d_sta = 5.0 * kPi / 180.0;  ///< d_sta^thres [rad]
 };
 
 /// One entry of the sampling schedule: gamma_phi of (5), how many vertices to accept with it,
 /// and the thresholds used for it (the coordinator may change them from stage to stage).
 struct StageSpec {
-  double gamma = 1.0;              ///< gamma_phi in (0, 1]
-  std::uint64_t count = 0;         ///< vertices to accept
+  double gamma = 1.0;       ///< gamma_phi in (0, 1]
+  std::uint64_t count = 0;  ///< vertices to accept
   AcceptThresholds thresholds;
 };
 
@@ -51,9 +51,9 @@ std::vector<StageSpec> makeSchedule(const std::vector<double>& gammas, std::uint
 /// run yields the same vertices however blocks are split over threads and ranks.
 struct RandomParams {
   bool seeded = false;
-  std::uint64_t seed = 0;                     ///< --seed N
-  std::array<std::uint32_t, 624> entropy{};   ///< from std::random_device when not seeded
-  std::uint32_t block_size = 4096;            ///< samples per block (the unit of work)
+  std::uint64_t seed = 0;                    ///< --seed N
+  std::array<std::uint32_t, 624> entropy{};  ///< from std::random_device when not seeded
+  std::uint32_t block_size = 4096;           ///< samples per block (the unit of work)
 };
 
 /// Fills entropy from std::random_device (624 words).
@@ -64,15 +64,15 @@ void drawEntropy(RandomParams& params);
 /// + w_cl[1/m] h_cl[m], a dimensionless number (the paper's units as printed). Since every
 /// term is >= 0, w >= f_ee in metres: the tip distance in metres is an admissible A* heuristic.
 struct EdgeParams {
-  double eps_min = 0.2e-3;                 ///< smallest tip distance f_ee [m]
-  double eps_max = 4e-3;                   ///< largest tip distance f_ee [m]
-  double delta_phi = 5e-3;                 ///< every |dphi| below this [m]
-  double delta_alpha = 40.0 * kPi / 180.0; ///< every |wrap(dalpha^B)| below this [rad]
-  double eps_cl = 3e-3;                    ///< h_cl below this [m] ([decision] default 3 mm)
-  double w_phi = 15.0;                     ///< [1/m]
-  double w_alpha = 0.0056;                 ///< [1/deg]
-  double w_cl = 20.0;                      ///< [1/m]
-  int k_e = 2;                             ///< cheapest edges kept per octant
+  double eps_min = 0.2e-3;                  ///< smallest tip distance f_ee [m]
+  double eps_max = 4e-3;                    ///< largest tip distance f_ee [m]
+  double delta_phi = 5e-3;                  ///< every |dphi| below this [m]
+  double delta_alpha = 40.0 * kPi / 180.0;  ///< every |wrap(dalpha^B)| below this [rad]
+  double eps_cl = 3e-3;                     ///< h_cl below this [m] ([decision] default 3 mm)
+  double w_phi = 15.0;                      ///< [1/m]
+  double w_alpha = 0.0056;                  ///< [1/deg]
+  double w_cl = 20.0;                       ///< [1/m]
+  int k_e = 2;                              ///< cheapest edges kept per octant
   /// Candidates examined per vertex: of those in the candidate box (local_planner.h), only the
   /// max_candidates with the nearest tips (0, the default: all). An approximation that bounds
   /// the cost but may lose edges (docs/benchmarks.md, local planning).
@@ -82,13 +82,13 @@ struct EdgeParams {
 /// One accepted configuration. Rotations compared by the local planner are the actuator base
 /// angles alpha^B (what the motors do along an edge), wrapped to (-pi, pi].
 struct VertexRecord {
-  std::array<double, kMaxSections> phi{};       ///< section extensions [m]
-  std::array<double, kMaxTubes> alpha_tip{};    ///< tip angles alpha^T [rad] (sampled)
-  std::array<double, kMaxTubes> alpha_base{};   ///< base (actuator) angles alpha^B [rad]
-  std::array<double, 3> tip{};                  ///< tip position p_BTip, base frame [m]
-  float d_col = 0;                              ///< (1) [m]
-  float d_sta = 0;                              ///< (4) [rad]
-  std::uint8_t stage = 0;                       ///< index into the schedule
+  std::array<double, kMaxSections> phi{};      ///< section extensions [m]
+  std::array<double, kMaxTubes> alpha_tip{};   ///< tip angles alpha^T [rad] (sampled)
+  std::array<double, kMaxTubes> alpha_base{};  ///< base (actuator) angles alpha^B [rad]
+  std::array<double, 3> tip{};                 ///< tip position p_BTip, base frame [m]
+  float d_col = 0;                             ///< (1) [m]
+  float d_sta = 0;                             ///< (4) [rad]
+  std::uint8_t stage = 0;                      ///< index into the schedule
 };
 
 /// Vertices as structure of arrays (the file's layout). Row i of phi has dims.num_sections
