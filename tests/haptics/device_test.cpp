@@ -105,6 +105,24 @@ class DeviceE2E : public ::testing::Test {
     }
     return -1;
   }
+  // Exact on the simulated clock, for a fault after which no FORCE reaches the device from its
+  // first tick t0 on (the last may have been read in the tick before): the device's force is
+  // zero, with its watchdog bit set, at t0 + watchdog + ramp + 1, and the watchdog tripped.
+  void expectForceOffAfterWatchdog(FaultKind kind) {
+    const std::int64_t t0 = firstFaultTick(kind);
+    ASSERT_GE(t0, 0);
+    const SimStats st = sim_->stats();
+    bool zero = false;
+    for (const auto& r : sim_->trace()) {
+      if (static_cast<std::int64_t>(r.tick) == t0 + st.watchdog_ticks + st.ramp_ticks + 1) {
+        EXPECT_EQ(r.force, 0.0f);
+        EXPECT_TRUE(r.status & wire::kStWatchdogTripped);
+        zero = true;
+      }
+    }
+    EXPECT_TRUE(zero);
+    EXPECT_GE(st.watchdog_trips, 1u);
+  }
   // Runs nominally, injects the fault, expects it reported as `expected`, forces off, and a
   // fresh ARM bringing forces back once the fault is cleared.
   void faultCycle(const FaultSpec& fault, DeviceFault expected) {
@@ -188,22 +206,8 @@ TEST_F(DeviceE2E, NominalOneKilohertzSession) {
 }
 
 TEST_F(DeviceE2E, StallPastTheWatchdog) {
-  // Exact on the simulated clock: the stall starts at T0; no FORCE reaches the device from then
-  // on, so its force is zero by T0 + watchdog + ramp.
   faultCycle(FaultSpec{FaultKind::kStall, 1.0, 0, 1.5}, DeviceFault::kStateTimeout);
-  const std::int64_t t0 = firstFaultTick(FaultKind::kStall);
-  ASSERT_GE(t0, 0);
-  const SimStats st = sim_->stats();
-  bool zero = false;
-  for (const auto& r : sim_->trace()) {
-    if (static_cast<std::int64_t>(r.tick) == t0 + st.watchdog_ticks + st.ramp_ticks + 1) {
-      EXPECT_EQ(r.force, 0.0f);
-      EXPECT_TRUE(r.status & wire::kStWatchdogTripped);
-      zero = true;
-    }
-  }
-  EXPECT_TRUE(zero);
-  EXPECT_GE(st.watchdog_trips, 1u);
+  expectForceOffAfterWatchdog(FaultKind::kStall);
 }
 
 TEST_F(DeviceE2E, Drop) {
@@ -245,21 +249,7 @@ TEST_F(DeviceE2E, DisconnectAndComeBack) {
 // arriving (lost, or rejected by CRC), switch its force off and say so; the host reports it.
 TEST_F(DeviceE2E, ForceFramesLostOnTheWayToTheDevice) {
   faultCycle(FaultSpec{FaultKind::kRxDrop, 1.0, 0, -1}, DeviceFault::kDeviceWatchdog);
-  const std::int64_t t0 = firstFaultTick(FaultKind::kRxDrop);
-  ASSERT_GE(t0, 0);
-  const SimStats st = sim_->stats();
-  EXPECT_GE(st.watchdog_trips, 1u);
-  // Exact on the simulated clock: no FORCE arrives from t0 on (the last one may have been read
-  // in the same tick), so the force is zero by t0 + watchdog + ramp + 1.
-  bool zero = false;
-  for (const auto& r : sim_->trace()) {
-    if (static_cast<std::int64_t>(r.tick) == t0 + st.watchdog_ticks + st.ramp_ticks + 1) {
-      EXPECT_EQ(r.force, 0.0f);
-      EXPECT_TRUE(r.status & wire::kStWatchdogTripped);
-      zero = true;
-    }
-  }
-  EXPECT_TRUE(zero);
+  expectForceOffAfterWatchdog(FaultKind::kRxDrop);
 }
 TEST_F(DeviceE2E, ForceFramesCorruptedOnTheWayToTheDevice) {
   faultCycle(FaultSpec{FaultKind::kRxBitFlip, 1.0, 0, -1}, DeviceFault::kDeviceWatchdog);
