@@ -1,0 +1,86 @@
+#pragma once
+// A* over a roadmap's CSR graph (SPEC 4): per-thread search data reused across queries with
+// generation stamps (no O(V) clearing per query), the Euclidean tip distance as heuristic
+// (admissible and consistent because every edge weight (9) >= f_ee, checked by the Planner on
+// construction), optionally weighted (w >= 1), one or several goals, an optional cost bound
+// shared between parallel searches.
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace ctr::planner {
+
+inline constexpr std::uint32_t kNoVertex = 0xFFFFFFFFu;
+
+/// Heuristic scale: h = kHeuristicScale |p_v - p_goal|. The Planner accepts an edge iff
+/// weight >= kHeuristicScale f_ee, so h never exceeds an edge weight despite float rounding.
+inline constexpr double kHeuristicScale = 1.0 - 1e-6;
+
+/// A read-only CSR graph with tip positions (a view; the caller keeps the arrays alive).
+struct GraphView {
+  std::size_t num_vertices = 0;
+  const std::uint64_t* offsets = nullptr;     ///< n + 1
+  const std::uint32_t* neighbours = nullptr;  ///< offsets[n] entries
+  const float* weights = nullptr;             ///< (9) per entry
+  const double* tips = nullptr;               ///< 3 per vertex, one frame [m]
+};
+
+/// One thread's search scratch: per-vertex records valid only where their stamp matches the
+/// current search, so a new search costs nothing per vertex. Sized on first use.
+class SearchData {
+ public:
+  struct Node {
+    double g;              ///< best cost found
+    std::uint32_t parent;  ///< predecessor on that path (kNoVertex: start)
+    std::uint32_t stamp;   ///< 2 gen: reached, 2 gen + 1: closed
+  };
+  struct Entry {
+    double f, g;
+    std::uint32_t v;
+  };
+  /// Starts a new search over n vertices: bumps the generation (clears only on wrap-around or
+  /// when the size changes).
+  void begin(std::size_t n);
+  bool reached(std::uint32_t v) const { return (nodes_[v].stamp >> 1) == gen_; }
+  bool closed(std::uint32_t v) const { return nodes_[v].stamp == 2 * gen_ + 1; }
+  std::vector<Node>& nodes() { return nodes_; }
+  const std::vector<Node>& nodes() const { return nodes_; }
+  std::vector<Entry>& heap() { return heap_; }
+  std::uint32_t generation() const { return gen_; }
+
+ private:
+  std::vector<Node> nodes_;
+  std::vector<Entry> heap_;
+  std::uint32_t gen_ = 0;
+};
+
+/// Outcome of one search.
+struct SearchResult {
+  enum class Status {
+    found,       ///< a goal was reached
+    exhausted,   ///< no goal reachable from the start
+    bounded_out  ///< every path to a goal costs more than the shared bound
+  };
+  Status status = Status::exhausted;
+  std::uint32_t goal = kNoVertex;   ///< the goal reached
+  double cost = 0;                  ///< sum of the path's edge weights
+  std::vector<std::uint32_t> path;  ///< start ... goal
+  std::uint64_t expanded = 0;       ///< vertices closed
+  std::uint64_t pushed = 0;         ///< heap pushes
+};
+
+struct SearchOptions {
+  double weight = 1.0;  ///< heuristic weight w >= 1 (weighted A*: cost <= w * optimal)
+  /// Shared cost bound (may be null): vertices whose g + h exceeds it are pruned, and a found
+  /// path lowers it. Only for weight == 1 (then pruning never changes the result).
+  std::atomic<double>* bound = nullptr;
+};
+
+/// A* from `start` to the nearest (in cost) of `goals` (h = min over goals of the scaled tip
+/// distance). Uses and reuses `data`; allocates only when the path or the heap grow.
+SearchResult astar(const GraphView& graph, SearchData& data, std::uint32_t start,
+                   const std::uint32_t* goals, std::size_t num_goals,
+                   const SearchOptions& options = {});
+
+}  // namespace ctr::planner

@@ -1,0 +1,440 @@
+#include "ctr/planner/planner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "ctr/planner/catmull_rom.h"
+#include "ctr/planner/weight.h"
+#include "ctr/roadmap/local_planner.h"
+
+namespace ctr::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// A small persistent pool: `size() - 1` workers plus the calling thread, each with its own
+/// SearchData (index 0: the caller). run() hands tasks out through an atomic counter.
+class SearchPool {
+ public:
+  explicit SearchPool(int threads) : data_(static_cast<std::size_t>(std::max(1, threads))) {
+    for (int i = 1; i < static_cast<int>(data_.size()); ++i) {
+      workers_.emplace_back([this, i] { work(i); });
+    }
+  }
+  ~SearchPool() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    cv_work_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  int size() const { return static_cast<int>(data_.size()); }
+  SearchData& data(int thread) { return data_[static_cast<std::size_t>(thread)]; }
+
+  /// Runs fn(task, thread) for every task in [0, tasks); returns when all are done.
+  void run(std::size_t tasks, const std::function<void(std::size_t, int)>& fn) {
+    if (workers_.empty() || tasks <= 1) {
+      for (std::size_t t = 0; t < tasks; ++t) fn(t, 0);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      job_ = &fn;
+      tasks_ = tasks;
+      next_.store(0, std::memory_order_relaxed);
+      busy_ = static_cast<int>(workers_.size());
+      ++generation_;
+    }
+    cv_work_.notify_all();
+    drain(0);
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_done_.wait(lock, [this] { return busy_ == 0; });
+    job_ = nullptr;
+  }
+
+ private:
+  void drain(int thread) {
+    for (std::size_t t = next_.fetch_add(1); t < tasks_; t = next_.fetch_add(1)) (*job_)(t, thread);
+  }
+  void work(int thread) {
+    std::uint64_t seen = 0;
+    while (true) {
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_work_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      drain(thread);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        --busy_;
+      }
+      cv_done_.notify_one();
+    }
+  }
+  std::vector<SearchData> data_;
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable cv_work_, cv_done_;
+  const std::function<void(std::size_t, int)>* job_ = nullptr;
+  std::size_t tasks_ = 0;
+  std::atomic<std::size_t> next_{0};
+  int busy_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+};
+
+int poolSize(int threads) {
+  if (threads > 0) return threads;
+  const int hw = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(hw, 1, 8);
+}
+
+}  // namespace
+
+const char* toString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::found:
+      return "found";
+    case PlanStatus::no_candidates:
+      return "no_candidates";
+    case PlanStatus::not_connected:
+      return "not_connected";
+    case PlanStatus::no_source:
+      return "no_source";
+  }
+  return "?";
+}
+
+const char* toString(SourceMethod m) {
+  switch (m) {
+    case SourceMethod::none:
+      return "none";
+    case SourceMethod::criteria8:
+      return "criteria8";
+    case SourceMethod::coincident:
+      return "coincident";
+    case SourceMethod::nearest_fallback:
+      return "nearest_fallback";
+  }
+  return "?";
+}
+
+struct Planner::Impl {
+  roadmap::SamplingProblem problem;
+  roadmap::VertexSet tips;  // tips only: what TipIndex reads
+  std::unique_ptr<roadmap::TipIndex> tip_index;
+  std::unique_ptr<SearchPool> pool;
+  // Query scratch (guarded by mu).
+  std::mutex mu;
+  std::unique_ptr<roadmap::SampleEvaluator> evaluator;
+  std::vector<std::uint32_t> found;
+  std::vector<std::vector<Eigen::Vector3d>> cl;  // centre-line slots
+  std::vector<Eigen::Vector3d> cl_current;
+};
+
+Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingProblem problem,
+                 const Eigen::Isometry3d& X_WB, PlannerOptions options)
+    : roadmap_(std::move(rm)), options_(options), X_WB_(X_WB), impl_(std::make_unique<Impl>()) {
+  if (!roadmap_) throw PlannerError("planner: no roadmap");
+  if (!(options_.heuristic_weight >= 1.0)) {
+    throw std::invalid_argument("planner: heuristic weight must be >= 1");
+  }
+  if (!(options_.sample_step > 0)) throw std::invalid_argument("planner: sample step must be > 0");
+  const roadmap::Roadmap& r = *roadmap_;
+  const std::size_t n = r.numVertices();
+  if (n >= kNoVertex) throw PlannerError("planner: too many vertices");
+  // Admissibility of the tip-distance heuristic: every edge weight >= f_ee (float rounding
+  // allowed through kHeuristicScale).
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto nb = r.neighbours(i);
+    const auto pi = r.tip(i);
+    for (std::size_t q = 0; q < nb.size; ++q) {
+      const double w = nb.weights[q];
+      const double f = (r.tip(nb.ids[q]) - pi).norm();
+      if (!(w >= kHeuristicScale * f) || !std::isfinite(w)) {
+        std::ostringstream m;
+        m.precision(9);
+        m << "planner: roadmap " << r.path() << " refused: edge " << i << " - " << nb.ids[q]
+          << " has weight " << w << " below its tip distance f_ee = " << f
+          << " m (every weight (9) must be >= f_ee for the A* heuristic to be admissible)";
+        throw PlannerError(m.str());
+      }
+    }
+  }
+  std::uint32_t count = 0;
+  component_ = roadmap::componentLabels(n, r.csrOffsets(), r.csrNeighbours(), &count);
+  num_components_ = count;
+  impl_->tips.dims = r.dims();
+  impl_->tips.tip.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto p = r.tip(i);
+    for (int d = 0; d < 3; ++d) impl_->tips.tip[3 * i + static_cast<std::size_t>(d)] = p[d];
+  }
+  impl_->tip_index = std::make_unique<roadmap::TipIndex>(impl_->tips);
+  impl_->problem = std::move(problem);
+  if (impl_->problem.make_evaluator) impl_->evaluator = impl_->problem.make_evaluator();
+  impl_->pool = std::make_unique<SearchPool>(poolSize(options_.threads));
+}
+
+Planner::~Planner() = default;
+
+int Planner::threads() const { return impl_->pool->size(); }
+
+GraphView Planner::graph() const {
+  const roadmap::Roadmap& r = *roadmap_;
+  GraphView g;
+  g.num_vertices = r.numVertices();
+  g.offsets = r.csrOffsets();
+  g.neighbours = r.csrNeighbours();
+  g.weights = g.num_vertices ? r.neighbours(0).weights : nullptr;
+  g.tips = g.num_vertices ? r.tip(0).data() : nullptr;
+  return g;
+}
+
+Configuration Planner::vertexConfiguration(std::uint32_t i) const {
+  Configuration c;
+  c.phi = roadmap_->phi(i);
+  c.alpha_tip = roadmap_->alphaTip(i);
+  c.alpha_base = roadmap_->alphaBase(i);
+  c.p_WTip = X_WB_ * Eigen::Vector3d(roadmap_->tip(i));
+  return c;
+}
+
+PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTarget) const {
+  const auto t_start = Clock::now();
+  const roadmap::Roadmap& r = *roadmap_;
+  const roadmap::Dims dims = r.dims();
+  const roadmap::EdgeParams& ep = r.edgeParams();
+  if (cur.phi.size() != dims.num_sections || cur.alpha_base.size() != dims.num_tubes ||
+      cur.alpha_tip.size() != dims.num_tubes) {
+    throw std::invalid_argument("planner: configuration has the wrong number of joints");
+  }
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  Impl& im = *impl_;
+  PlanResult res;
+  const double cl_step = r.centrelineStep() > 0 ? r.centrelineStep() : im.problem.centreline_step;
+  auto vertexView = [&](std::uint32_t v, const std::vector<Eigen::Vector3d>* cl) {
+    ConfigView c;
+    c.phi = r.phi(v).data();
+    c.alpha_base = r.alphaBase(v).data();
+    c.tip = r.tip(v).data();
+    c.centreline = cl;
+    return c;
+  };
+  auto vertexCentreline = [&](std::uint32_t v, std::vector<Eigen::Vector3d>& out) {
+    im.evaluator->centreline(r.phi(v).data(), r.alphaTip(v).data(), cl_step, out);
+  };
+  if (im.cl.size() < 1) im.cl.resize(1);
+
+  // --- Source (8)-(9).
+  const Eigen::Vector3d p_BCur = X_WB_.inverse() * cur.p_WTip;
+  const bool have_cl = im.evaluator != nullptr;
+  res.source_h_cl = have_cl;
+  ConfigView cv;
+  cv.phi = cur.phi.data();
+  cv.alpha_base = cur.alpha_base.data();
+  cv.tip = p_BCur.data();
+  if (have_cl) {
+    im.evaluator->centreline(cur.phi.data(), cur.alpha_tip.data(), cl_step, im.cl_current);
+    cv.centreline = &im.cl_current;
+  }
+  struct Cand {
+    double lower;
+    std::uint32_t v;
+    PairTerms t;
+  };
+  std::vector<Cand> cands;
+  im.tip_index->radius(p_BCur.data(), ep.eps_max, im.found);
+  for (std::uint32_t v : im.found) {
+    const PairTerms t = pairTerms(dims, cv, vertexView(v, nullptr));
+    if (t.meets8(ep, /*ignore_eps_min=*/true)) cands.push_back({t.lowerWeight(ep), v, t});
+  }
+  std::sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) {
+    return a.lower != b.lower ? a.lower < b.lower : a.v < b.v;
+  });
+  double best_w = std::numeric_limits<double>::infinity();
+  PairTerms best_t;
+  // Branch and bound: h_cl (one shape pass per vertex) only while the cheap terms can still win.
+  for (const Cand& c : cands) {
+    if (!(c.lower < best_w)) break;
+    PairTerms t = c.t;
+    if (have_cl) {
+      vertexCentreline(c.v, im.cl[0]);
+      addCentrelines(t, cv, vertexView(c.v, &im.cl[0]));
+      if (!(t.h_cl < ep.eps_cl)) continue;
+    }
+    const double w = t.weight(ep);
+    if (w < best_w) {
+      best_w = w;
+      best_t = t;
+      res.source_vertex = c.v;
+    }
+  }
+  if (res.source_vertex != kNoVertex) {
+    res.source_method =
+        best_t.f_ee < ep.eps_min ? SourceMethod::coincident : SourceMethod::criteria8;
+  } else if (options_.allow_source_fallback) {
+    im.tip_index->nearest(p_BCur.data(), options_.source_fallback_radius,
+                          options_.source_fallback_count, im.found);
+    std::sort(im.found.begin(), im.found.end());
+    for (std::uint32_t v : im.found) {
+      PairTerms t = pairTerms(dims, cv, vertexView(v, nullptr));
+      if (!(t.lowerWeight(ep) < best_w)) continue;
+      if (have_cl) {
+        vertexCentreline(v, im.cl[0]);
+        addCentrelines(t, cv, vertexView(v, &im.cl[0]));
+      }
+      const double w = t.weight(ep);
+      if (w < best_w) {
+        best_w = w;
+        best_t = t;
+        res.source_vertex = v;
+      }
+    }
+    if (res.source_vertex != kNoVertex) res.source_method = SourceMethod::nearest_fallback;
+  }
+  res.times.source_s = since(t_start);
+  if (res.source_vertex == kNoVertex) {
+    res.status = PlanStatus::no_source;
+    res.query_time_s = since(t_start);
+    return res;
+  }
+  res.source_weight = best_w;
+  res.source_f_ee = best_t.f_ee;
+  const std::uint32_t src = res.source_vertex;
+
+  // --- Candidates and the target set V^T (10).
+  const auto t_targets = Clock::now();
+  const Eigen::Vector3d p_BT = X_WB_.inverse() * p_WTarget;
+  im.tip_index->radius(p_BT.data(), options_.target_radius, im.found);
+  res.candidates = im.found.size();
+  std::vector<std::pair<double, std::uint32_t>> near;
+  near.reserve(im.found.size());
+  for (std::uint32_t v : im.found) {
+    if (component_[v] == component_[src]) near.emplace_back((r.tip(v) - p_BT).norm(), v);
+  }
+  std::sort(near.begin(), near.end());
+  if (options_.max_target_candidates > 0 &&
+      near.size() > static_cast<std::size_t>(options_.max_target_candidates)) {
+    near.resize(static_cast<std::size_t>(options_.max_target_candidates));
+  }
+  res.reachable_candidates = near.size();
+  if (res.candidates == 0 || near.empty()) {
+    res.status = res.candidates == 0 ? PlanStatus::no_candidates : PlanStatus::not_connected;
+    res.times.targets_s = since(t_targets);
+    res.query_time_s = since(t_start);
+    return res;
+  }
+  const std::size_t nc = near.size();
+  if (have_cl) {
+    if (im.cl.size() < nc) im.cl.resize(nc);
+    for (std::size_t i = 0; i < nc; ++i) vertexCentreline(near[i].second, im.cl[i]);
+  }
+  auto candView = [&](std::size_t i) {
+    return vertexView(near[i].second, have_cl ? &im.cl[i] : nullptr);
+  };
+  const std::size_t want =
+      std::min(nc, static_cast<std::size_t>(std::max(1, options_.max_targets)));
+  std::vector<double> summed(nc, 0.0);
+  std::vector<char> chosen(nc, 0);
+  std::size_t pick = 0;  // the candidate nearest p^T
+  while (true) {
+    chosen[pick] = 1;
+    res.targets.push_back(near[pick].second);
+    if (res.targets.size() >= want) break;
+    const ConfigView pv = candView(pick);
+    std::size_t next = nc;
+    for (std::size_t i = 0; i < nc; ++i) {
+      if (chosen[i]) continue;
+      const ConfigView iv = candView(i);
+      PairTerms t = pairTerms(dims, pv, iv);
+      addCentrelines(t, pv, iv);
+      summed[i] += t.weight(ep);
+      if (next == nc || summed[i] > summed[next]) next = i;  // ties: the nearer to p^T
+    }
+    pick = next;
+  }
+  res.times.targets_s = since(t_targets);
+
+  // --- A* (parallel per target, or one multi-goal search).
+  const auto t_search = Clock::now();
+  const GraphView g = graph();
+  SearchOptions so;
+  so.weight = options_.heuristic_weight;
+  std::atomic<double> bound{std::numeric_limits<double>::infinity()};
+  if (options_.share_bound && so.weight == 1.0) so.bound = &bound;
+  std::vector<SearchResult> results;
+  if (options_.mode == SearchMode::multi_target) {
+    results.push_back(astar(g, im.pool->data(0), src, res.targets.data(), res.targets.size(), so));
+  } else {
+    results.resize(res.targets.size());
+    im.pool->run(res.targets.size(), [&](std::size_t task, int thread) {
+      results[task] = astar(g, im.pool->data(thread), src, &res.targets[task], 1, so);
+    });
+  }
+  std::size_t win = results.size();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    res.expanded += results[i].expanded;
+    if (results[i].status != SearchResult::Status::found) continue;
+    if (win == results.size() || results[i].cost < results[win].cost) win = i;
+  }
+  res.times.search_s = since(t_search);
+  if (win == results.size()) {  // cannot happen within one component; never hang or lie
+    res.status = PlanStatus::not_connected;
+    res.query_time_s = since(t_start);
+    return res;
+  }
+  res.status = PlanStatus::found;
+  res.cost = results[win].cost;
+  res.target_vertex = results[win].goal;
+  res.path_vertices = std::move(results[win].path);
+
+  // --- Smoothing: centripetal Catmull-Rom through the world-frame tips.
+  const auto t_smooth = Clock::now();
+  std::vector<Eigen::Vector3d> tips_W;
+  tips_W.reserve(res.path_vertices.size());
+  for (std::uint32_t v : res.path_vertices) tips_W.push_back(X_WB_ * Eigen::Vector3d(r.tip(v)));
+  std::vector<int> kept;
+  const std::vector<Eigen::Vector3d> pts = dedupe(tips_W, options_.duplicate_tolerance, &kept);
+  const std::vector<SplinePoint> spline = sampleCatmullRom(pts, options_.sample_step, 0.5);
+  res.samples.resize(spline.size());
+  for (std::size_t i = 0; i < spline.size(); ++i) {
+    const SplinePoint& sp = spline[i];
+    PathSample& s = res.samples[i];
+    s.p_W = sp.p;
+    const auto seg = static_cast<std::size_t>(sp.segment);
+    std::size_t k = static_cast<std::size_t>(kept[seg]);
+    if (seg + 1 < kept.size()) {
+      const auto k1 = static_cast<std::size_t>(kept[seg + 1]);
+      if ((sp.p - tips_W[k1]).norm() < (sp.p - tips_W[k]).norm()) k = k1;
+    }
+    const std::uint32_t v = res.path_vertices[k];
+    s.vertex = v;
+    s.path_index = static_cast<std::uint32_t>(k);
+    for (int j = 0; j < dims.num_sections; ++j) s.phi[static_cast<std::size_t>(j)] = r.phi(v)[j];
+    for (int j = 0; j < dims.num_tubes; ++j) {
+      s.alpha_tip[static_cast<std::size_t>(j)] = r.alphaTip(v)[j];
+      s.alpha_base[static_cast<std::size_t>(j)] = r.alphaBase(v)[j];
+    }
+    if (i > 0) res.path_length += (s.p_W - res.samples[i - 1].p_W).norm();
+  }
+  res.times.smooth_s = since(t_smooth);
+  res.query_time_s = since(t_start);
+  return res;
+}
+
+}  // namespace ctr::planner

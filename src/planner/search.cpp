@@ -1,0 +1,125 @@
+#include "ctr/planner/search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ctr::planner {
+
+void SearchData::begin(std::size_t n) {
+  // Generations 1..2^31-2; stamps 2 gen (reached) and 2 gen + 1 (closed). Stamp 0 never matches.
+  if (nodes_.size() != n || gen_ >= 0x7FFFFFFEu) {
+    nodes_.assign(n, Node{0.0, kNoVertex, 0});
+    gen_ = 0;
+  }
+  ++gen_;
+  heap_.clear();
+}
+
+namespace {
+
+// Min-heap on f; ties: larger g first (deeper, towards the goal), then smaller vertex id, so the
+// expansion order and the result depend on nothing but the graph and the query.
+struct Later {
+  bool operator()(const SearchData::Entry& a, const SearchData::Entry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.g != b.g) return a.g < b.g;
+    return a.v > b.v;
+  }
+};
+
+inline double dist(const double* a, const double* b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+}  // namespace
+
+SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
+                   const std::uint32_t* goals, std::size_t num_goals,
+                   const SearchOptions& options) {
+  SearchResult out;
+  if (start >= g.num_vertices || num_goals == 0) return out;
+  data.begin(g.num_vertices);
+  auto& nodes = data.nodes();
+  auto& heap = data.heap();
+  const std::uint32_t reached = 2 * data.generation(), closed = reached + 1;
+  const double hw = options.weight * kHeuristicScale;
+  const double* goal_tip[8];
+  const bool few = num_goals <= 8;
+  if (few) {
+    for (std::size_t i = 0; i < num_goals; ++i) goal_tip[i] = g.tips + 3 * goals[i];
+  }
+  // Unweighted part of the heuristic (min over goals of the tip distance, scaled).
+  auto h = [&](std::uint32_t v) {
+    const double* p = g.tips + 3 * static_cast<std::size_t>(v);
+    double best = few ? dist(p, goal_tip[0]) : dist(p, g.tips + 3 * goals[0]);
+    for (std::size_t i = 1; i < num_goals; ++i) {
+      best = std::min(best, dist(p, few ? goal_tip[i] : g.tips + 3 * goals[i]));
+    }
+    return best;
+  };
+  auto isGoal = [&](std::uint32_t v) {
+    for (std::size_t i = 0; i < num_goals; ++i) {
+      if (goals[i] == v) return true;
+    }
+    return false;
+  };
+  std::atomic<double>* bound = options.weight == 1.0 ? options.bound : nullptr;
+  auto limit = [&]() {
+    return bound ? bound->load(std::memory_order_relaxed) : std::numeric_limits<double>::infinity();
+  };
+  bool pruned = false;
+
+  nodes[start] = {0.0, kNoVertex, reached};
+  heap.push_back({hw * h(start), 0.0, start});
+  ++out.pushed;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), Later{});
+    const SearchData::Entry e = heap.back();
+    heap.pop_back();
+    auto& node = nodes[e.v];
+    if (node.stamp == closed || e.g > node.g) continue;  // stale entry
+    // With w == 1, f = g + h is a lower bound of any path through e.v.
+    if (bound && e.f > limit()) {
+      pruned = true;
+      break;  // everything left in the heap is at least as expensive
+    }
+    node.stamp = closed;
+    ++out.expanded;
+    if (isGoal(e.v)) {
+      out.status = SearchResult::Status::found;
+      out.goal = e.v;
+      out.cost = e.g;
+      for (std::uint32_t v = e.v; v != kNoVertex; v = nodes[v].parent) out.path.push_back(v);
+      std::reverse(out.path.begin(), out.path.end());
+      if (bound) {
+        double cur = bound->load(std::memory_order_relaxed);
+        while (e.g < cur && !bound->compare_exchange_weak(cur, e.g, std::memory_order_relaxed)) {
+        }
+      }
+      return out;
+    }
+    const std::uint64_t b = g.offsets[e.v], end = g.offsets[e.v + 1];
+    for (std::uint64_t q = b; q < end; ++q) {
+      const std::uint32_t k = g.neighbours[q];
+      const double ng = e.g + static_cast<double>(g.weights[q]);
+      auto& nk = nodes[k];
+      if (nk.stamp == closed) continue;  // consistent heuristic: never reopened
+      if (nk.stamp == reached && !(ng < nk.g)) continue;
+      const double hk = h(k);
+      if (bound && ng + kHeuristicScale * hk > limit()) {
+        pruned = true;
+        continue;
+      }
+      nk = {ng, e.v, reached};
+      heap.push_back({ng + hw * hk, ng, k});
+      std::push_heap(heap.begin(), heap.end(), Later{});
+      ++out.pushed;
+    }
+  }
+  out.status = pruned ? SearchResult::Status::bounded_out : SearchResult::Status::exhausted;
+  return out;
+}
+
+}  // namespace ctr::planner

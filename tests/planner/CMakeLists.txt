@@ -1,0 +1,8 @@
+ctr_add_test(planner_test
+  SOURCES astar_test.cpp spline_test.cpp
+  DEPS ctr_planner
+  LABELS "sanitize")
+ctr_add_test(planner_pool_test
+  SOURCES pool_test.cpp
+  DEPS ctr_planner
+  LABELS "sanitize;threads")

@@ -1,0 +1,177 @@
+// A* against a plain Dijkstra written apart (test_util.h) on random graphs; weighted A*
+// within w of optimal; the planner's statuses and refusals; repeated queries.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ctr/planner/planner.h"
+#include "ctr/planner/search.h"
+#include "test_util.h"
+
+namespace ctr::planner {
+namespace {
+
+std::shared_ptr<const roadmap::Roadmap> writeAndOpen(const test::HandGraph& h,
+                                                     const std::string& tag) {
+  const std::string path = test::tempDir(tag) + "/g.rmap";
+  h.write(path);
+  return roadmap::Roadmap::open(path);
+}
+
+TEST(AStar, EqualsDijkstraOnRandomGraphs) {
+  const auto seed = test::testSeed();
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < 4; ++trial) {
+    const auto h = test::randomGraph(rng, 400, 0.012);
+    const auto r = writeAndOpen(h, "astar");
+    Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
+    const GraphView g = planner.graph();
+    SearchData data;
+    std::uniform_int_distribution<std::uint32_t> pick(0, 399);
+    int found = 0;
+    for (int q = 0; q < 40; ++q) {
+      const std::uint32_t s = pick(rng), t = pick(rng);
+      const std::vector<double> d = test::dijkstra(*r, s);
+      const SearchResult a = astar(g, data, s, &t, 1);
+      if (!std::isfinite(d[t])) {
+        EXPECT_EQ(a.status, SearchResult::Status::exhausted) << s << " -> " << t;
+        continue;
+      }
+      ++found;
+      ASSERT_EQ(a.status, SearchResult::Status::found) << s << " -> " << t;
+      EXPECT_NEAR(a.cost, d[t], 1e-9 * (1 + d[t])) << s << " -> " << t;
+      ASSERT_FALSE(a.path.empty());
+      EXPECT_EQ(a.path.front(), s);
+      EXPECT_EQ(a.path.back(), t);
+      EXPECT_NEAR(test::pathCost(*r, a.path), a.cost, 1e-9 * (1 + a.cost)) << "valid path";
+      for (double w : {1.5, 3.0}) {
+        SearchOptions o;
+        o.weight = w;
+        const SearchResult b = astar(g, data, s, &t, 1, o);
+        ASSERT_EQ(b.status, SearchResult::Status::found);
+        const double c = test::pathCost(*r, b.path);
+        ASSERT_GE(c, 0) << "weighted path uses only edges";
+        EXPECT_NEAR(c, b.cost, 1e-9 * (1 + c));
+        EXPECT_LE(b.cost, w * d[t] * (1 + 1e-9) + 1e-12) << "w = " << w;
+        EXPECT_GE(b.cost, d[t] * (1 - 1e-9));
+      }
+      // Several goals at once: the cheapest of them.
+      const std::uint32_t goals[3] = {t, pick(rng), pick(rng)};
+      const SearchResult m = astar(g, data, s, goals, 3);
+      double best = std::numeric_limits<double>::infinity();
+      for (auto x : goals) best = std::min(best, d[x]);
+      ASSERT_EQ(m.status, SearchResult::Status::found);
+      EXPECT_NEAR(m.cost, best, 1e-9 * (1 + best));
+    }
+    EXPECT_GT(found, 10) << "the random graphs should be mostly connected";
+  }
+}
+
+TEST(AStar, SharedBoundPrunesWithoutChangingTheAnswer) {
+  std::mt19937_64 rng(test::testSeed());
+  const auto h = test::randomGraph(rng, 300, 0.015);
+  const auto r = writeAndOpen(h, "bound");
+  Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
+  SearchData data;
+  const std::uint32_t s = 0, t = 1;
+  const std::vector<double> d = test::dijkstra(*r, s);
+  if (!std::isfinite(d[t])) GTEST_SKIP() << "0 and 1 not connected with this seed";
+  std::atomic<double> bound{d[t]};  // exactly the optimum: the search must still find it
+  SearchOptions o;
+  o.bound = &bound;
+  const SearchResult a = astar(planner.graph(), data, s, &t, 1, o);
+  ASSERT_EQ(a.status, SearchResult::Status::found);
+  EXPECT_NEAR(a.cost, d[t], 1e-9);
+  std::atomic<double> tight{d[t] * 0.5};
+  o.bound = &tight;
+  EXPECT_EQ(astar(planner.graph(), data, s, &t, 1, o).status, SearchResult::Status::bounded_out);
+}
+
+TEST(AStar, ManySearchesReuseStamps) {
+  std::mt19937_64 rng(test::testSeed());
+  const auto h = test::randomGraph(rng, 200, 0.015);
+  const auto r = writeAndOpen(h, "stamps");
+  Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
+  SearchData data;
+  const std::uint32_t s = 3, t = 7;
+  const SearchResult first = astar(planner.graph(), data, s, &t, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const std::uint32_t u = static_cast<std::uint32_t>(i % 200), v = (u * 7 + 1) % 200;
+    astar(planner.graph(), data, u, &v, 1);
+  }
+  const SearchResult again = astar(planner.graph(), data, s, &t, 1);
+  EXPECT_EQ(first.status, again.status);
+  EXPECT_EQ(first.path, again.path);
+  EXPECT_EQ(first.cost, again.cost);
+  EXPECT_EQ(first.expanded, again.expanded);
+}
+
+TEST(Planner, RefusesAnEdgeCheaperThanItsTipDistance) {
+  std::mt19937_64 rng(test::testSeed());
+  auto h = test::randomGraph(rng, 50, 0.02);
+  h.addEdge(0, 1, static_cast<float>(0.5 * h.dist(0, 1)));
+  const auto r = writeAndOpen(h, "refuse");
+  try {
+    Planner planner(r, {});
+    FAIL() << "a roadmap with an edge weight below f_ee must be refused";
+  } catch (const PlannerError& e) {
+    EXPECT_NE(std::string(e.what()).find("below its tip distance"), std::string::npos) << e.what();
+  }
+}
+
+// Two clusters 1 m apart, no edge between them.
+TEST(Planner, StatusesNoCandidatesAndNotConnected) {
+  std::mt19937_64 rng(test::testSeed());
+  auto a = test::randomGraph(rng, 150, 0.015);
+  const auto b = test::randomGraph(rng, 150, 0.015, 1.0);
+  test::HandGraph h(300);
+  for (std::size_t i = 0; i < 150; ++i) h.v.append(a.v.record(i));
+  for (std::size_t i = 0; i < 150; ++i) h.v.append(b.v.record(i));
+  for (std::uint32_t i = 0; i < 150; ++i) {
+    for (const auto& [k, w] : a.adj[i]) h.adj[i].insert({k, w});
+    for (const auto& [k, w] : b.adj[i]) h.adj[i + 150].insert({k + 150, w});
+  }
+  const auto r = writeAndOpen(h, "status");
+  Planner planner(r, {});
+  EXPECT_GE(planner.numComponents(), 2u);
+  const Configuration start = planner.vertexConfiguration(0);
+  // Far from every tip.
+  PlanResult res = planner.plan(start, Eigen::Vector3d(5, 5, 5));
+  EXPECT_EQ(res.status, PlanStatus::no_candidates);
+  EXPECT_EQ(res.source_vertex, 0u);
+  EXPECT_EQ(res.source_method, SourceMethod::coincident);
+  EXPECT_TRUE(res.path_vertices.empty());
+  // A tip of the other cluster.
+  const Eigen::Vector3d far = r->tip(200);
+  res = planner.plan(start, far);
+  EXPECT_EQ(res.status, PlanStatus::not_connected);
+  EXPECT_GE(res.candidates, 1u);
+  EXPECT_EQ(res.reachable_candidates, 0u);
+  // A tip of its own cluster, in 0's component.
+  std::uint32_t same = kNoVertex;
+  for (std::uint32_t i = 1; i < 150; ++i) {
+    if (planner.component(i) == planner.component(0)) same = i;
+  }
+  ASSERT_NE(same, kNoVertex);
+  res = planner.plan(start, r->tip(same));
+  ASSERT_EQ(res.status, PlanStatus::found);
+  EXPECT_EQ(res.path_vertices.front(), 0u);
+  EXPECT_EQ(res.path_vertices.back(), res.target_vertex);
+  EXPECT_NEAR(test::pathCost(*r, res.path_vertices), res.cost, 1e-9);
+  // A start far from every vertex: the fallback is off, then on with a wide radius.
+  Configuration lost = start;
+  lost.p_WTip = Eigen::Vector3d(0.5, 0.5, 0.5);
+  PlannerOptions strict;
+  strict.allow_source_fallback = false;
+  Planner strict_planner(r, {}, Eigen::Isometry3d::Identity(), strict);
+  EXPECT_EQ(strict_planner.plan(lost, r->tip(same)).status, PlanStatus::no_source);
+  PlannerOptions wide;
+  wide.source_fallback_radius = 2.0;
+  Planner wide_planner(r, {}, Eigen::Isometry3d::Identity(), wide);
+  res = wide_planner.plan(lost, r->tip(same));
+  EXPECT_EQ(res.source_method, SourceMethod::nearest_fallback);
+  EXPECT_GT(res.source_f_ee, 0.1);
+}
+
+}  // namespace
+}  // namespace ctr::planner
