@@ -110,6 +110,15 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
+      // assimp's structure validation is off (it would hide defects we report): check every
+      // index against the vertex count ourselves.
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) {
+          fail(path, "triangle " + std::to_string(f) + " of mesh " + std::to_string(m) +
+                         " uses vertex " + std::to_string(face.mIndices[k]) + " of " +
+                         std::to_string(mesh->mNumVertices));
+        }
+      }
       tris.emplace_back(base + static_cast<int>(face.mIndices[0]),
                         base + static_cast<int>(face.mIndices[1]),
                         base + static_cast<int>(face.mIndices[2]));

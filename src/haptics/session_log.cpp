@@ -1,8 +1,10 @@
 #include "ctr/haptics/session_log.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -123,7 +125,15 @@ SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& h
   std::memcpy(p, header_text.data(), header_text.size());
   p += header_text.size();
   putLe(p, crc32c(h.data(), static_cast<std::size_t>(p - h.data())));
-  writeAll(fd_, h.data(), h.size(), path_);
+  try {
+    writeAll(fd_, h.data(), h.size(), path_);
+  } catch (...) {
+    ::close(fd_);
+    fd_ = -1;
+    ::unlink(path.c_str());  // nothing of this session is in it yet: leave no half header
+    throw;
+  }
+  good_end_ = h.size();
 }
 
 SessionLogWriter::~SessionLogWriter() {
@@ -134,6 +144,7 @@ SessionLogWriter::~SessionLogWriter() {
 }
 
 void SessionLogWriter::append(const LogRecord& r) {
+  if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
   std::uint8_t* p = buf_.data() + kBlockHeader + in_buf_ * logRecordBytes();
   visitRecord(r, [&](const char*, const auto& v) { putLe(p, v); });
   ++records_;
@@ -148,6 +159,7 @@ void SessionLogWriter::flush() {
 
 void SessionLogWriter::writeSummary(const std::string& text) {
   flush();
+  if (fd_ < 0) return;
   std::vector<std::uint8_t> b(kBlockHeader + text.size() + 4);
   std::memcpy(b.data() + kBlockHeader, text.data(), text.size());
   std::swap(b, buf_);
@@ -167,7 +179,22 @@ void SessionLogWriter::writeBlock(std::uint16_t type, std::uint32_t count, const
   putLe(p, static_cast<std::uint32_t>(n));
   std::uint8_t* c = buf_.data() + kBlockHeader + n;
   putLe(c, crc32c(buf_.data(), kBlockHeader + n));
-  writeAll(fd_, buf_.data(), kBlockHeader + n + 4, path_);
+  try {
+    writeAll(fd_, buf_.data(), kBlockHeader + n + 4, path_);
+  } catch (const std::exception& e) {
+    // Disk full, file-size limit, I/O error: cut the torn block so that the file ends at its
+    // last complete block (a reader then sees a clean end), close it and refuse further writes.
+    failure_ = e.what();
+    if (::ftruncate(fd_, static_cast<off_t>(good_end_)) != 0) {
+      failure_ += " (and the torn block could not be cut)";
+    }
+    ::fsync(fd_);
+    ::close(fd_);
+    fd_ = -1;
+    in_buf_ = 0;
+    throw;
+  }
+  good_end_ += kBlockHeader + n + 4;
 }
 
 void SessionLogWriter::close() {
@@ -182,6 +209,13 @@ SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
   f_ = std::fopen(path.c_str(), "rb");
   if (!f_)
     throw std::runtime_error("session log " + path + ": cannot open: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(::fileno(f_), &st) != 0 || !S_ISREG(st.st_mode)) {
+    std::fclose(f_);
+    f_ = nullptr;
+    throw std::runtime_error("session log " + path + ": not a regular file");
+  }
+  file_size_ = static_cast<std::uint64_t>(st.st_size);
   std::uint8_t fixed[28];
   if (std::fread(fixed, 1, sizeof(fixed), f_) != sizeof(fixed) || std::memcmp(fixed, kMagic, 8)) {
     throw std::runtime_error("session log " + path + ": not a CTRGuide haptic session log");
@@ -196,8 +230,16 @@ SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
     throw std::runtime_error("session log " + path + ": version " + std::to_string(info_.version) +
                              ", this program reads " + std::to_string(kLogVersion));
   }
-  if (info_.record_bytes != logRecordBytes() || text_len > (1u << 20)) {
-    throw std::runtime_error("session log " + path + ": bad header (record size)");
+  if (info_.record_bytes != logRecordBytes()) {
+    throw std::runtime_error("session log " + path + ": bad header (record size " +
+                             std::to_string(info_.record_bytes) + ", expected " +
+                             std::to_string(logRecordBytes()) + ")");
+  }
+  // Sizes from the file are checked against what the file holds before any read or allocation.
+  if (text_len > (1u << 20) || sizeof(fixed) + std::uint64_t{text_len} + 4 > file_size_) {
+    throw std::runtime_error("session log " + path + ": truncated header (text of " +
+                             std::to_string(text_len) + " bytes, file of " +
+                             std::to_string(file_size_) + ")");
   }
   std::vector<std::uint8_t> all(sizeof(fixed) + text_len + 4);
   std::memcpy(all.data(), fixed, sizeof(fixed));
@@ -211,6 +253,7 @@ SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
     throw std::runtime_error("session log " + path + ": header CRC mismatch");
   }
   info_.header_text.assign(reinterpret_cast<const char*>(all.data() + sizeof(fixed)), text_len);
+  pos_ = sizeof(fixed) + std::uint64_t{text_len} + 4;
 }
 
 SessionLogReader::~SessionLogReader() {
@@ -227,6 +270,7 @@ bool SessionLogReader::loadBlock() {
       info_.end_detail = "truncated block header after block " + std::to_string(info_.blocks);
       return false;
     }
+    pos_ += sizeof(h);
     const std::uint8_t* p = h;
     std::uint32_t magic, index, count, bytes;
     std::uint16_t type, reserved;
@@ -241,6 +285,12 @@ bool SessionLogReader::loadBlock() {
       info_.end_detail = "bad block header after block " + std::to_string(info_.blocks);
       return false;
     }
+    // The payload must fit in what is left of the file (no allocation the file cannot back).
+    if (std::uint64_t{bytes} + 4 > file_size_ - std::min(pos_, file_size_)) {
+      info_.clean_end = false;
+      info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
+      return false;
+    }
     block_.resize(kBlockHeader + bytes + 4);
     std::memcpy(block_.data(), h, kBlockHeader);
     if (std::fread(block_.data() + kBlockHeader, 1, bytes + 4, f_) != bytes + 4) {
@@ -248,6 +298,7 @@ bool SessionLogReader::loadBlock() {
       info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
       return false;
     }
+    pos_ += std::uint64_t{bytes} + 4;
     const std::uint8_t* c = block_.data() + kBlockHeader + bytes;
     std::uint32_t crc;
     getLe(c, crc);
@@ -261,7 +312,10 @@ bool SessionLogReader::loadBlock() {
       info_.summary.assign(reinterpret_cast<const char*>(block_.data() + kBlockHeader), bytes);
       continue;
     }
-    if (type != kBlockRecords || bytes != count * info_.record_bytes) continue;
+    // 64-bit product: a 32-bit count * record_bytes can wrap around to `bytes` (a crafted log
+    // would then have next() read far past the block).
+    if (type != kBlockRecords || std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes)
+      continue;
     block_count_ = count;
     block_pos_ = 0;
     return true;

@@ -313,6 +313,12 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   if (XXH3_64bits(table.data(), table.size() * sizeof(SectionEntry)) != h.table_checksum) {
     fail(p, "section table checksum mismatch (corrupted)");
   }
+  // Every entry (known id or not: verify() hashes them all) must lie inside the file.
+  for (const auto& e : table) {
+    if (e.offset > size_ || e.size > size_ - e.offset) {
+      fail(p, "section " + std::to_string(e.id) + " out of bounds (corrupted)");
+    }
+  }
   robot_hash_ = h.robot_hash;
   scene_hash_ = h.scene_hash;
   anatomy_hash_ = h.anatomy_hash;
@@ -346,7 +352,7 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   dims_ = {static_cast<int>(meta.num_sections_dof), static_cast<int>(meta.num_tubes)};
   const SectionEntry& st_e = find(kStages, "stages");
   check(st_e, "stages");
-  if (st_e.size != meta.num_stages * sizeof(StageBlock))
+  if (std::uint64_t{meta.num_stages} * sizeof(StageBlock) != st_e.size)
     fail(p, "stages section has the wrong size");
   for (std::uint32_t i = 0; i < meta.num_stages; ++i) {
     StageBlock b;
@@ -409,6 +415,11 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   auto array = [&](std::uint32_t id, const char* name, std::uint64_t count,
                    std::uint32_t elem) -> const void* {
     const SectionEntry& e = find(id, name);
+    // count comes from the file: compare it with what the file can hold before multiplying.
+    if (count > size_ / elem) {
+      fail(p, std::string("section ") + name + ": " + std::to_string(count) +
+                  " elements cannot fit in a file of " + std::to_string(size_) + " bytes");
+    }
     if (e.elem_size != elem || e.size != count * elem) {
       fail(p, std::string("section ") + name + " has " + std::to_string(e.size) +
                   " bytes, expected " + std::to_string(count * elem));
@@ -428,7 +439,8 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   // CSR offsets are always checked: the accessors index with them.
   if (offsets_[0] != 0) fail(p, "CSR offsets do not start at 0 (corrupted)");
   for (std::size_t i = 0; i < n; ++i) {
-    if (offsets_[i + 1] < offsets_[i] || offsets_[i + 1] - offsets_[i] > 8u * meta.k_e) {
+    if (offsets_[i + 1] < offsets_[i] ||
+        offsets_[i + 1] - offsets_[i] > 8u * std::uint64_t{meta.k_e}) {
       fail(p, "CSR offsets are not monotone or exceed 8 k_E per vertex (corrupted)");
     }
   }

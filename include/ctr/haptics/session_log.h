@@ -58,6 +58,9 @@ class SessionLogWriter {
   /// Writes the partial block now.
   void flush();
   /// Writes a summary block (key = value text).
+  /// A failed write (disk full, file-size limit) throws std::runtime_error naming the file and
+  /// the reason, after cutting the torn block: the file stays valid up to its last complete
+  /// block and is closed; later appends throw again, writeSummary() and close() do nothing.
   void writeSummary(const std::string& text);
   void close();
   std::uint64_t records() const { return records_; }
@@ -71,6 +74,8 @@ class SessionLogWriter {
   std::vector<std::uint8_t> buf_;
   std::uint32_t in_buf_ = 0, index_ = 0;
   std::uint64_t records_ = 0;
+  std::uint64_t good_end_ = 0;  ///< file offset after the last complete block
+  std::string failure_;         ///< why writing stopped (the file is closed then)
 };
 
 /// What a log holds.
@@ -104,6 +109,7 @@ class SessionLogReader {
   LogInfo info_;
   std::vector<std::uint8_t> block_;
   std::uint32_t block_count_ = 0, block_pos_ = 0;
+  std::uint64_t file_size_ = 0, pos_ = 0;  ///< every size read is checked against these
 };
 
 /// Writes the records of a log as CSV (one row per tick, SI units); returns the row count.

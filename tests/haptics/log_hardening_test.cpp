@@ -1,0 +1,131 @@
+// Session log hardening: crafted sizes never read or allocate past the file, and a disk that
+// fills (here: a file-size limit in a child process) leaves a log valid up to its last block.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <vector>
+
+#include "ctr/haptics/crc32c.h"
+#include "ctr/haptics/session_log.h"
+
+using namespace ctr::haptics;
+
+namespace {
+std::string tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+template <class T>
+void put(std::vector<std::uint8_t>& b, T v) {
+  const auto at = b.size();
+  b.resize(at + sizeof(T));
+  std::memcpy(b.data() + at, &v, sizeof(T));
+}
+
+/// A valid header with `text_len` claimed (the text itself: `text`).
+std::vector<std::uint8_t> header(std::uint32_t text_len, const std::string& text) {
+  std::vector<std::uint8_t> b(8);
+  std::memcpy(b.data(), "CTRHLOG1", 8);
+  put(b, kLogVersion);
+  put(b, static_cast<std::uint32_t>(logRecordBytes()));
+  put(b, 0.0);
+  put(b, text_len);
+  b.insert(b.end(), text.begin(), text.end());
+  put(b, crc32c(b.data(), b.size()));
+  return b;
+}
+
+void block(std::vector<std::uint8_t>& b, std::uint16_t type, std::uint32_t count,
+           std::uint32_t bytes, std::uint32_t payload) {
+  const auto at = b.size();
+  put(b, std::uint32_t{0x314B4C42});
+  put(b, type);
+  put(b, std::uint16_t{0});
+  put(b, std::uint32_t{0});
+  put(b, count);
+  put(b, bytes);
+  b.resize(b.size() + payload, 0x41);
+  put(b, crc32c(b.data() + at, b.size() - at));
+}
+
+void save(const std::string& p, const std::vector<std::uint8_t>& b) {
+  std::ofstream(p, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+}  // namespace
+
+// The crafted log of the hardening issue (about 150 bytes): count * record_bytes wraps around
+// 32 bits to the small payload; `ctrguide log info` died of SIGSEGV reading the records.
+TEST(SessionLogHardening, CountTimesRecordSizeWrapping32BitsIsNotRecords) {
+  const std::uint64_t rb = logRecordBytes();
+  const std::uint64_t count = ((1ull << 32) + rb - 1) / rb;  // count * rb just above 2^32
+  const auto bytes = static_cast<std::uint32_t>(count * rb - (1ull << 32));
+  ASSERT_LT(bytes, rb);
+  auto b = header(0, "");
+  block(b, 1, static_cast<std::uint32_t>(count), bytes, bytes);
+  const std::string p = tmp("wrap.ctrlog");
+  save(p, b);
+  SessionLogReader r(p);
+  const LogInfo info = r.readAll();
+  EXPECT_EQ(info.records, 0u);
+}
+
+TEST(SessionLogHardening, SizesBeyondTheFileAreRefusedBeforeAllocation) {
+  // Header text claims 1 MiB in a 40-byte file.
+  const std::string p = tmp("bigtext.ctrlog");
+  save(p, header(1u << 20, "abcd"));
+  EXPECT_THROW(SessionLogReader r(p), std::runtime_error);
+  // A block claims 60 MiB of payload; the file holds 24 bytes of it.
+  auto b = header(0, "");
+  block(b, 1, 1, 60u << 20, 0);
+  const std::string q = tmp("bigblock.ctrlog");
+  save(q, b);
+  SessionLogReader r(q);
+  const LogInfo info = r.readAll();
+  EXPECT_EQ(info.records, 0u);
+  EXPECT_FALSE(info.clean_end);
+  EXPECT_NE(info.end_detail.find("truncated"), std::string::npos) << info.end_detail;
+}
+
+// Disk full: a child process writes under RLIMIT_FSIZE (SIGXFSZ ignored, so write() fails with
+// EFBIG, as on a full disk it fails with ENOSPC). The writer throws naming the file, cuts the
+// torn block, and the log reads back cleanly up to its last complete block.
+TEST(SessionLogHardening, FileSizeLimitLeavesAValidLogUpToItsLastBlock) {
+  const std::string p = tmp("full.ctrlog");
+  ::unlink(p.c_str());
+  const std::size_t block_bytes = 20 + 10 * logRecordBytes() + 4;
+  const rlim_t limit = 4096 + 3 * block_bytes + block_bytes / 2;  // room for 3.5 blocks
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    rlimit rl{limit, limit};
+    if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
+    try {
+      SessionLogWriter w(p, std::string(4000, 'h'), 10);
+      for (int i = 0; i < 1000; ++i) {
+        LogRecord r;
+        r.tick = static_cast<std::uint64_t>(i);
+        w.append(r);
+      }
+      _exit(11);  // never ran out of room
+    } catch (const std::runtime_error& e) {
+      const bool named = std::strstr(e.what(), p.c_str()) != nullptr;
+      _exit(named ? 0 : 12);
+    }
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "child died of signal " << WTERMSIG(status);
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  SessionLogReader r(p);
+  const LogInfo info = r.readAll();
+  EXPECT_TRUE(info.clean_end) << info.end_detail;
+  EXPECT_EQ(info.records, 30u);  // three complete blocks of ten
+  EXPECT_EQ(info.blocks, 3u);
+}
