@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "ctr/core/bad_input.h"
 #include "ctr/kinematics/robot_model.h"
 
 namespace ctr::config {
@@ -18,7 +19,7 @@ namespace ctr::config {
 /// A robot file that cannot be used: unreadable, not YAML, a key missing or of the wrong type,
 /// a value out of range, or a model RobotModel rejects. what() reads
 /// "<file>[:line]: <key>: expected <what>, got <what>" on one line.
-class ConfigError : public std::runtime_error {
+class ConfigError : public std::runtime_error, public core::BadInput {
  public:
   /// file: the file (or name given for a text); key: dotted path such as `tubes[1].length_mm`
   /// (empty for whole-file problems); line: 1-based, 0 if unknown; message: the rest.

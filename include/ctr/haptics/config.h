@@ -2,8 +2,10 @@
 // Haptics configuration (config/haptics/default.yaml). The file speaks millimetres, degrees
 // and newtons (`sigma0_N_per_mm`, `theta_apex_deg`); everything here is SI.
 
+#include <stdexcept>
 #include <string>
 
+#include "ctr/core/bad_input.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/loop.h"
 #include "ctr/haptics/tick.h"
@@ -17,8 +19,24 @@ struct HapticsConfig {
   LoopConfig loop;
 };
 
-/// Loads a haptics YAML file; every key is optional (defaults as in HapticsConfig). Throws
-/// std::runtime_error naming the file, the key and what was expected.
+/// A haptics file that cannot be used: unreadable, not YAML, an unknown key (a typo would
+/// silently keep the default), a wrong type or a value out of range. what() reads
+/// "<file>[:line]: <key>: <expectation>" on one line (as config::ConfigError for robot files).
+class HapticsConfigError : public std::runtime_error, public core::BadInput {
+ public:
+  HapticsConfigError(const std::string& file, int line, const std::string& key,
+                     const std::string& message);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+  int line() const { return line_; }
+
+ private:
+  std::string file_, key_;
+  int line_ = 0;
+};
+
+/// Loads a haptics YAML file; every key is optional (defaults as in HapticsConfig), unknown
+/// keys are refused. Throws HapticsConfigError naming the file, line, key and expectation.
 HapticsConfig loadHapticsConfig(const std::string& path);
 /// The project's default file: <source>/config/haptics/default.yaml (CTR_SOURCE_DIR).
 std::string defaultHapticsConfigPath();
