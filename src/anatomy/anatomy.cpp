@@ -22,6 +22,7 @@
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/core/fnv1a.h"
+#include "ctr/core/worker_error.h"
 
 namespace ctr::anatomy {
 
@@ -536,8 +537,10 @@ void Anatomy::Impl::buildGrid() {
   // Plain std::threads over z slices (visible to ThreadSanitizer, unlike an uninstrumented
   // TBB).
   std::atomic<int> next_slice{0};
+  core::WorkerError error;  // first exception of any slice thread, rethrown after the join
   auto work = [&] {
-    for (int iz = next_slice++; iz < nz; iz = next_slice++) {
+    for (int iz = next_slice++; iz < nz && !error.failed(); iz = next_slice++) {
+      core::failPoint("anatomy.grid");
       for (int iy = 0; iy < ny; ++iy) {
         double prev = kInf;
         for (int ix = 0; ix < nx; ++ix) {
@@ -568,10 +571,7 @@ void Anatomy::Impl::buildGrid() {
   };
   const int workers =
       static_cast<int>(std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (std::thread& th : pool) th.join();
+  core::runOnThreads(workers, error, work);
 }
 
 Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)
@@ -586,6 +586,28 @@ Anatomy::Anatomy(std::vector<MeshSpec> meshes, const AnatomyOptions& options)
   core::Fnv1a64 hs(core::kContentHashOffset);
   hs.f64(options.lattice_step);
   hs.f64(options.grid_step);
+  // The constructor is public: meshes may come from anywhere, not only loadMesh. Indices and
+  // coordinates are checked before any use.
+  for (const MeshSpec& s : meshes) {
+    const auto nv = static_cast<long long>(s.mesh.vertices.size());
+    if (s.mesh.triangles.empty())
+      throw std::invalid_argument("anatomy: " + s.name + ": no triangles");
+    for (const Eigen::Vector3d& p : s.mesh.vertices) {
+      if (!p.allFinite()) {
+        throw std::invalid_argument("anatomy: " + s.name + ": non-finite vertex coordinates");
+      }
+    }
+    for (std::size_t t = 0; t < s.mesh.triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const int i = s.mesh.triangles[t][k];
+        if (i < 0 || i >= nv) {
+          throw std::invalid_argument("anatomy: " + s.name + ": triangle " + std::to_string(t) +
+                                      " uses vertex " + std::to_string(i) + " of " +
+                                      std::to_string(nv));
+        }
+      }
+    }
+  }
   for (std::size_t j = 0; j < meshes.size(); ++j) {
     MeshData& m = im.meshes[j];
     m.spec = std::move(meshes[j]);

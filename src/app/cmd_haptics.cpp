@@ -4,6 +4,7 @@
 //   log info / log export   session logs
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -33,10 +34,10 @@ void installSignals() {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 }
-bool sleepUnlessStopped(double seconds) {
+bool sleepUnlessStopped(double seconds, const std::function<bool()>& failed = {}) {
   const auto step = std::chrono::milliseconds(20);
   for (double t = 0; t < seconds; t += 0.02) {
-    if (g_stop) return false;
+    if (g_stop || (failed && failed())) return false;
     std::this_thread::sleep_for(step);
   }
   return !g_stop;
@@ -136,7 +137,12 @@ void runHaptics(const RunCli& c) {
     throw UsageError{"haptics: give exactly one of --port PATH, --sim, --keyboard"};
   }
   const std::string cfg_path = c.config.empty() ? haptics::defaultHapticsConfigPath() : c.config;
-  haptics::HapticsConfig cfg = haptics::loadHapticsConfig(cfg_path);
+  haptics::HapticsConfig cfg;
+  try {
+    cfg = haptics::loadHapticsConfig(cfg_path);
+  } catch (const haptics::HapticsConfigError& e) {
+    throw UsageError{e.what()};  // a bad configuration file is bad input: exit 2
+  }
   if (c.no_fifo) cfg.loop.realtime.fifo = false;
 
   std::unique_ptr<haptics::SimulatedDevice> sim;
@@ -159,6 +165,7 @@ void runHaptics(const RunCli& c) {
     dev = haptics::makeSerialDevice(so);
   }
   if (!dev->open() || !dev->hello(2.0)) {
+    if (sim && !sim->stats().error.empty()) throw std::runtime_error(sim->stats().error);
     const auto s = dev->status();
     throw std::runtime_error(std::string("device: ") + haptics::toString(s.fault) + ": " +
                              s.fault_detail);
@@ -177,9 +184,25 @@ void runHaptics(const RunCli& c) {
                              ": " + s.fault_detail);
   }
   installSignals();
+  // A failed session-log writer, device I/O thread or simulated device ends the session: the
+  // loop has already turned forces off and holds; the log keeps what was written; exit 1.
+  const auto failure = [&]() -> std::string {
+    if (loop.failed()) return loop.failure();
+    const haptics::DeviceStatus ds = dev->status();
+    if (ds.fault == haptics::DeviceFault::kHostFailure) return ds.fault_detail;
+    if (sim) {
+      const std::string e = sim->stats().error;
+      if (!e.empty()) return e;
+    }
+    return {};
+  };
+  const auto failed = [&] {
+    return loop.failed() || dev->currentFault() == haptics::DeviceFault::kHostFailure ||
+           (sim && !sim->stats().error.empty());
+  };
   double t = 0;
   while (!g_stop && t < c.seconds) {
-    if (!sleepUnlessStopped(1.0)) break;
+    if (!sleepUnlessStopped(1.0, failed)) break;
     t += 1.0;
     const haptics::LoopStats s = loop.stats();
     const haptics::DeviceStatus ds = dev->status();
@@ -192,12 +215,14 @@ void runHaptics(const RunCli& c) {
         ds.fault == haptics::DeviceFault::kNone ? "" : haptics::toString(ds.fault));
     std::fflush(stdout);
   }
+  const std::string why = failure();
   loop.stop();
   dev->disarm();
   std::printf("%s", loop.stats().summary().c_str());
   if (!c.log.empty()) std::printf("session log: %s\n", c.log.c_str());
   dev->close();
   if (sim) sim->stop();
+  if (!why.empty()) throw std::runtime_error("session ended: " + why);
 }
 
 const CommandRegistrar kRegisterDeviceSim("device-sim", [](CLI::App& root) {

@@ -42,7 +42,14 @@ class KeyboardDevice final : public HapticDevice {
     if (!opt_.mouse_path.empty())
       mouse_fd_ = ::open(opt_.mouse_path.c_str(), O_RDONLY | O_NONBLOCK);
     running_.store(true);
-    thread_ = std::thread([this] { run(); });
+    thread_ = std::thread([this]() noexcept {
+      try {
+        run();
+      } catch (...) {  // hand over: disarmed, and status() reports the host failure
+        armed_.store(false);
+        failed_.store(true);
+      }
+    });
     return true;
   }
   bool hello(double) override { return running_.load(); }
@@ -64,12 +71,18 @@ class KeyboardDevice final : public HapticDevice {
   }
   void sendForce(const Eigen::Vector3d&) override {}
   bool armed() const override { return armed_.load(std::memory_order_relaxed); }
-  DeviceFault currentFault() const override { return DeviceFault::kNone; }
+  DeviceFault currentFault() const override {
+    return failed_.load(std::memory_order_relaxed) ? DeviceFault::kHostFailure : DeviceFault::kNone;
+  }
   void disarm() override { armed_.store(false); }
   DeviceStatus status() const override {
     DeviceStatus s;
     s.open = s.ready = running_.load();
     s.armed = armed_.load();
+    if (failed_.load()) {
+      s.fault = DeviceFault::kHostFailure;
+      s.fault_detail = "keyboard input thread failed";
+    }
     std::snprintf(s.info.model, sizeof(s.info.model), "keyboard");
     s.info.rate_hz = 1000;
     return s;
@@ -154,7 +167,7 @@ class KeyboardDevice final : public HapticDevice {
 
   KeyboardOptions opt_;
   std::thread thread_;
-  std::atomic<bool> running_{false}, armed_{false};
+  std::atomic<bool> running_{false}, armed_{false}, failed_{false};
   termios saved_{};
   bool restore_ = false;
   int mouse_fd_ = -1;

@@ -12,6 +12,8 @@
 
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include "ctr/core/worker_error.h"
+
 namespace ctr::haptics {
 
 double monotonicSeconds() {
@@ -146,14 +148,22 @@ class SessionLogger {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
+  /// Joins the thread, writes what is queued and the summary, closes the file. Never throws:
+  /// a failure (now or earlier on the thread) is kept for error().
   void stop(const std::string& summary) {
     if (!running_.exchange(false)) return;
     thread_.join();
-    drain();
-    if (!summary.empty()) writer_.writeSummary(summary);
-    writer_.close();
+    if (failed_.load()) return;  // the writer closed the file at its last complete block
+    guarded([&] {
+      drain();
+      if (!summary.empty()) writer_.writeSummary(summary);
+      writer_.close();
+    });
   }
   std::uint64_t dropped() const { return dropped_.load(); }
+  /// Loop thread: one relaxed load.
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
+  std::string error() const { return error_.message(); }
 
  private:
   using Queue = boost::lockfree::spsc_queue<LogRecord, boost::lockfree::capacity<8192>>;
@@ -161,16 +171,29 @@ class SessionLogger {
     LogRecord r;
     while (queue_->pop(r)) writer_.append(r);
   }
-  void run() {
-    while (running_.load()) {
-      drain();
-      timespec ts{0, 5000000};
-      nanosleep(&ts, nullptr);
+  template <class F>
+  void guarded(F f) noexcept {
+    try {
+      f();
+    } catch (...) {
+      error_.capture();
+      failed_.store(true);
     }
+  }
+  void run() {
+    guarded([&] {
+      while (running_.load()) {
+        core::failPoint("haptics.log_writer");
+        drain();
+        timespec ts{0, 5000000};
+        nanosleep(&ts, nullptr);
+      }
+    });
   }
   SessionLogWriter writer_;
   std::unique_ptr<Queue> queue_;
-  std::atomic<bool> running_{true};
+  std::atomic<bool> running_{true}, failed_{false};
+  core::WorkerError error_;
   std::atomic<std::uint64_t> dropped_{0};
   std::thread thread_;
 };
@@ -200,6 +223,13 @@ void HapticLoop::stop() {
 }
 
 RealtimeGrant HapticLoop::grant() const { return grant_; }
+
+bool HapticLoop::failed() const { return halted_flag_.load() || (logger_ && logger_->failed()); }
+
+std::string HapticLoop::failure() const {
+  if (!logger_ || !logger_->failed()) return {};
+  return "session log writer failed: " + logger_->error();
+}
 
 LoopStats HapticLoop::stats() const {
   LoopStats s;
@@ -240,6 +270,20 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
   in.path = path.n >= 2 ? &path : nullptr;
   in.ik = ik_.seq != 0 ? &ik_ : nullptr;
   tick_.step(in, out_);
+  // The session log cannot be written (disk full, I/O error): forces off and the set-point
+  // held where it was, until the owner (failed()) ends the session. One relaxed load per tick.
+  if (!halted_ && logger_ && logger_->failed()) {
+    halted_ = true;
+    held_p_W_ = out_.p_W;
+    halted_flag_.store(true);
+  }
+  if (halted_) {
+    out_.f_D.setZero();
+    out_.f_gvf_D.setZero();
+    out_.f_frvf_D.setZero();
+    out_.p_W = held_p_W_;
+    out_.mode = (out_.mode & ~std::uint32_t{kModeArmed}) | kModeFault;
+  }
   device_.sendForce(out_.f_D);
   const DeviceFault fault = device_.currentFault();
   if (fault != DeviceFault::kNone) out_.mode |= kModeFault;

@@ -22,6 +22,7 @@
 #include <boost/asio/serial_port.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "ctr/core/worker_error.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/protocol.h"
 #include "ctr/haptics/snapshot.h"
@@ -53,6 +54,8 @@ const char* toString(DeviceFault f) {
       return "emergency stop";
     case DeviceFault::kArmRejected:
       return "arm rejected";
+    case DeviceFault::kHostFailure:
+      return "host I/O thread failed";
   }
   return "unknown";
 }
@@ -81,7 +84,20 @@ class SerialDevice final : public HapticDevice {
         sp.sched_priority = opt_.io_priority;
         pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
       }
-      io_.run();
+      // A handler that throws must not end the process: forces off, DISARM sent, the fault
+      // latched for the owner (status().fault == kHostFailure), and the context runs on so that
+      // close() and the destructor still work.
+      for (;;) {
+        try {
+          io_.run();
+          return;
+        } catch (const std::exception& e) {
+          onIoFailure(e.what());
+        } catch (...) {
+          onIoFailure("unknown exception");
+        }
+        io_.restart();
+      }
     });
     asio::post(io_, [this] { startTimer(); });
   }
@@ -252,6 +268,25 @@ class SerialDevice final : public HapticDevice {
       fault_code_.store(f);
     }
     ++st_.link.faults;
+  }
+
+  void onIoFailure(const std::string& why) noexcept {
+    try {
+      io_failed_ = true;
+      armed_.store(false);
+      arming_ = false;
+      if (fd_.load() >= 0) {
+        wire::Frame fr;
+        wire::packEmpty(wire::MsgType::kDisarm, fr);
+        writeOnIo(fr);
+      }
+    } catch (...) {
+    }
+    std::lock_guard<std::mutex> lk(mu_);
+    st_.fault = DeviceFault::kNone;  // this fault overrides any earlier one
+    latchLocked(DeviceFault::kHostFailure, "device I/O thread failed: " + why);
+    if (arm_result_ == 0) arm_result_ = -1;
+    cv_.notify_all();
   }
 
   // Forces off, DISARM sent, fault latched and reported (I/O thread).
@@ -506,6 +541,8 @@ class SerialDevice final : public HapticDevice {
   }
 
   void supervise() {
+    if (io_failed_) return;  // nothing more is sent after a host failure
+    core::failPoint("haptics.device_io");
     const double now = monotonicSeconds();
     // Bytes already waiting in the port mean this thread, not the link, was late: let the read
     // handler take them before judging the link.
@@ -548,6 +585,7 @@ class SerialDevice final : public HapticDevice {
   asio::steady_timer timer_;
   asio::executor_work_guard<asio::io_context::executor_type> work_;
   std::thread io_thread_;
+  bool io_failed_ = false;  // I/O thread only
   std::uint8_t rx_buf_[1024];
 
   std::atomic<int> fd_{-1};

@@ -1,5 +1,6 @@
 #include "ctr/haptics/sim_device.h"
 
+#include "ctr/core/worker_error.h"
 #include "ctr/haptics/snapshots.h"
 
 #include <fcntl.h>
@@ -525,8 +526,29 @@ struct SimulatedDevice::Impl {
       }
       const double late = monotonicSeconds() - (next.tv_sec + next.tv_nsec * 1e-9);
       if (late > 4.0 * period_ns * 1e-9) clock_gettime(CLOCK_MONOTONIC, &next);  // skip ahead
+      core::failPoint("haptics.sim_device");
       tickOnce();
       ++k;
+    }
+  }
+  /// The thread's top: an exception stops the simulated device (a firmware fault: forces off,
+  /// no more STATE, so the host's watchdog trips) and is handed to the owner through stats().
+  void runGuarded() noexcept {
+    try {
+      run();
+    } catch (const std::exception& e) {
+      fail(e.what());
+    } catch (...) {
+      fail("unknown exception");
+    }
+  }
+  void fail(const char* why) noexcept {
+    try {
+      std::lock_guard<std::mutex> lk(mu);
+      stats.error = std::string("simulated device thread failed: ") + why;
+      stats.armed = false;
+      stats.force_D.setZero();
+    } catch (...) {
     }
   }
 };
@@ -539,13 +561,22 @@ void SimulatedDevice::start() {
   if (impl_->running.load()) return;
   impl_->openPty();
   impl_->running.store(true);
-  impl_->thread = std::thread([this] { impl_->run(); });
+  impl_->thread = std::thread([this] { impl_->runGuarded(); });
 }
 
 void SimulatedDevice::stop() {
   if (!impl_->running.exchange(false)) return;
   impl_->thread.join();
   impl_->closePty();
+}
+
+void SimulatedDevice::feedHostBytes(const std::uint8_t* data, std::size_t n, int ticks) {
+  if (impl_->running.load()) throw std::logic_error("feedHostBytes: the device thread runs");
+  impl_->receive(data, n);
+  for (int i = 0; i < ticks; ++i) {
+    impl_->tickOnce();
+    ++impl_->k;
+  }
 }
 
 std::string SimulatedDevice::portName() const {

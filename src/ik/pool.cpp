@@ -1,6 +1,8 @@
 // The IK pool: solver threads, arbitration (14), snapshots, one-shot solve.
 #include "ctr/ik/pool.h"
 
+#include "ctr/core/worker_error.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -80,7 +82,26 @@ double IkPool::now() const { return static_cast<double>(nowNs() - t0_ns_) * 1e-9
 void IkPool::start() {
   if (!threads_.empty()) return;
   stop_.store(false);
-  for (int t = 0; t < num_threads_; ++t) threads_.emplace_back([this, t] { worker(t); });
+  for (int t = 0; t < num_threads_; ++t) {
+    threads_.emplace_back([this, t]() noexcept {
+      try {
+        worker(t);
+      } catch (...) {
+        // Hand the error to the owner (failed(), stop() keeps it) and stop the siblings:
+        // q_opt and the last output stay as published, so the robot holds.
+        error_.capture();
+        stop_.store(true);
+      }
+    });
+  }
+}
+
+void IkPool::rethrowIfFailed() const {
+  try {
+    error_.rethrow();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("IK solver thread failed: ") + e.what());
+  }
 }
 
 void IkPool::stop() {
@@ -281,6 +302,7 @@ void IkPool::worker(int t) {
   Eigen::VectorXd q_start(n), q_best(n);
   std::size_t i = 0;
   while (!stop_.load(std::memory_order_relaxed)) {
+    core::failPoint("ik.worker");
     runConfig(sequence[i % sequence.size()], data, jd, q_start, q_best);
     ++i;
   }
@@ -302,9 +324,10 @@ SolveResult solveOnce(std::shared_ptr<const IkProblem> problem, const Eigen::Vec
     const IkOutput out = pool.output();
     const bool done = out.setpoint_version == pool.setpointVersion() && out.safe &&
                       out.error < options.converged_error && out.c_col == 0 && out.c_sta == 0;
-    if (done || el >= options.time_s) break;
+    if (done || el >= options.time_s || pool.failed()) break;
   }
   pool.stop();
+  pool.rethrowIfFailed();
   SolveResult r;
   r.elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.q = pool.qOpt();

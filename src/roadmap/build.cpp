@@ -81,7 +81,11 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
         std::snprintf(buf, sizeof buf,
                       "local planning: %.0f/%.0f vertices selected, %.1fk/s, ETA %.0f s", d, n,
                       d / el / 1e3, d > 0 ? (n - d) * el / d : -1.0);
-        request.log(buf);
+        try {
+          request.log(buf);
+        } catch (...) {  // progress is optional: a failing log callback must not terminate
+          return;
+        }
       }
     });
   }

@@ -1,5 +1,7 @@
 #include "ctr/roadmap/local_planner.h"
 
+#include "ctr/core/worker_error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -31,21 +33,16 @@ int threadCount(int threads) {
 template <class F>
 void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_t chunk, F f) {
   std::atomic<std::size_t> next{first};
+  core::WorkerError error;  // the first exception of any thread, rethrown here after the join
   auto run = [&]() {
-    while (true) {
+    while (!error.failed()) {
       const std::size_t b = next.fetch_add(chunk);
       if (b >= last) return;
+      core::failPoint("roadmap.local_planner");
       f(b, std::min(last, b + chunk));
     }
   };
-  const int t = threadCount(threads);
-  if (t == 1) {
-    run();
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int i = 0; i < t; ++i) pool.emplace_back(run);
-  for (auto& th : pool) th.join();
+  core::runOnThreads(threadCount(threads), error, run);
 }
 
 /// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used).
@@ -69,16 +66,16 @@ Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& 
   const std::size_t num_chunks = (n + chunk - 1) / chunk;
   std::vector<std::vector<std::int16_t>> parts(num_chunks);
   std::vector<std::vector<std::uint32_t>> counts(num_chunks);
-  std::mutex mu;
   std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
+  core::WorkerError error;
   const double inv = 1.0 / c.scale;
   auto run = [&]() {
     auto ev = problem.make_evaluator();
     std::vector<Eigen::Vector3d> pts;
-    while (true) {
+    while (!error.failed()) {
       const std::size_t ci = next.fetch_add(1);
       if (ci >= num_chunks) return;
+      core::failPoint("roadmap.centrelines");
       auto& part = parts[ci];
       auto& cnt = counts[ci];
       for (std::size_t i = ci * chunk; i < std::min(n, (ci + 1) * chunk); ++i) {
@@ -93,9 +90,7 @@ Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& 
       }
     }
   };
-  const int t = threadCount(threads);
-  for (int i = 0; i < t; ++i) pool.emplace_back(run);
-  for (auto& th : pool) th.join();
+  core::runOnThreads(threadCount(threads), error, run);
   c.offsets.resize(n + 1);
   c.offsets[0] = 0;
   std::size_t i = 0;

@@ -10,3 +10,4 @@ ctr_add_test(anatomy_tree_test SOURCES tree_test.cpp DEPS ctr_anatomy_test_meshe
 ctr_add_test(anatomy_inside_test SOURCES inside_test.cpp DEPS ctr_anatomy_test_meshes LABELS sanitize)
 ctr_add_test(anatomy_collision_test SOURCES collision_test.cpp DEPS ctr_anatomy_test_meshes fcl
              LABELS sanitize)
+ctr_add_test(anatomy_failure_test SOURCES failure_test.cpp DEPS ctr_anatomy_test_meshes LABELS "sanitize")

@@ -27,6 +27,7 @@ enum class DeviceFault : std::uint8_t {
   kDeviceError,      ///< ERROR frame, over-current, over-temperature
   kEstop,            ///< emergency stop
   kArmRejected,      ///< the device refused the ARM
+  kHostFailure,      ///< a host thread of the driver failed (exception): forces off, disarmed
 };
 const char* toString(DeviceFault f);
 

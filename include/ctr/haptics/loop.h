@@ -106,6 +106,11 @@ class HapticLoop {
   void tickOnce(double t_s, double latency_s);
   LoopStats stats() const;
   RealtimeGrant grant() const;
+  /// Whether the session must end: the log writer failed (disk full, I/O error). From then on
+  /// every tick sends zero force and holds the set-point; the log ends at its last complete
+  /// block. The owner polls this, stops the loop and reports failure() (one line).
+  bool failed() const;
+  std::string failure() const;
   /// The last tick's output (loop thread only, or after stop()).
   const TickOutput& lastOutput() const { return out_; }
 
@@ -126,6 +131,9 @@ class HapticLoop {
   DeviceState state_;
   IkSnapshot ik_;
   std::uint64_t last_count_ = 0;
+  bool halted_ = false;  // loop thread
+  Eigen::Vector3d held_p_W_ = Eigen::Vector3d::Zero();
+  std::atomic<bool> halted_flag_{false};
 };
 
 }  // namespace ctr::haptics

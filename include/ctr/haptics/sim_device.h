@@ -92,6 +92,7 @@ struct SimStats {
   std::int64_t watchdog_ticks = 0;    ///< armed watchdog in ticks
   std::int64_t ramp_ticks = 0;
   bool armed = false, tripped = false, connected = false;
+  std::string error;  ///< non-empty: the device thread failed (exception) and stopped, forces off
   Eigen::Vector3d hand_D = Eigen::Vector3d::Zero();
   Eigen::Vector3d force_D = Eigen::Vector3d::Zero();  ///< applied now
 };
@@ -106,6 +107,10 @@ class SimulatedDevice {
   /// Opens the pty and starts the device thread. Throws std::runtime_error on failure.
   void start();
   void stop();
+  /// The device's command parser on the calling thread, for fuzzing and tests: feeds host bytes
+  /// (framed or not) as if received, then runs `ticks` device ticks. Only before start(); replies
+  /// go nowhere (no pty is open).
+  void feedHostBytes(const std::uint8_t* data, std::size_t n, int ticks = 1);
   /// What to open: the link path if one was given, else the pty's slave name.
   std::string portName() const;
   /// Starts a fault at the next tick (start_s ignored). Thread safe.

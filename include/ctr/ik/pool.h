@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "ctr/core/seqlock.h"
+#include "ctr/core/worker_error.h"
 #include "ctr/ik/cost.h"
 #include "ctr/ik/optimizer.h"
 
@@ -106,6 +107,10 @@ class IkPool {
   /// Stops and joins them; every run ends within its time bound.
   void stop();
   bool running() const { return !threads_.empty(); }
+  /// Whether a solver thread failed (threw); the others then stop, q_opt stays as it was.
+  bool failed() const { return error_.failed(); }
+  /// Throws std::runtime_error("IK solver thread failed: <why>") if one did (the owner's check).
+  void rethrowIfFailed() const;
   int numThreads() const { return num_threads_; }
 
   // --- haptic thread: lock free, allocation free ---
@@ -144,6 +149,7 @@ class IkPool {
   int num_threads_ = 1;
   std::vector<std::thread> threads_;
   std::atomic<bool> stop_{false};
+  core::WorkerError error_;
   core::Seqlock<SetpointSnapshot> setpoint_;
   core::Seqlock<IkOutput> output_;
   std::shared_ptr<const GuidancePath> guidance_;  // std::atomic_load / atomic_store
