@@ -83,13 +83,26 @@ TEST(IkOptimizer, EveryRunStopsWithinItsTimeBound) {
       c.time_limit_s = 0.020;
       c.xtol_abs = 0;  // no convergence exit: only the limits can stop the plateau and noise
       std::vector<double> x(n, 0.5);
-      const auto t0 = std::chrono::steady_clock::now();
-      const RunStats rs = runNlopt(c, n, lo.data(), hi.data(), x.data(), cs.f);
-      const double dt =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // The deadline is checked before every evaluation: at most one evaluation starts after
-      // it. Margin for a loaded 2-core machine: 0.25 s (the NEWUOA_BOUND failure is tens of s).
-      EXPECT_LT(dt, c.time_limit_s + cs.eval_s + 0.25) << cs.name << " " << c.name;
+      // Start times of the evaluations. The run's deadline is at most first + time_limit (the
+      // run starts before its first evaluation), so counting evaluations that start after that
+      // checks the deadline rule itself, whatever this machine's speed or load: the guard runs
+      // before every evaluation, so at most one may start after the deadline.
+      using Clock = std::chrono::steady_clock;
+      std::vector<Clock::time_point> starts;
+      starts.reserve(1 << 16);
+      const Objective timed = [&](const double* v) {
+        starts.push_back(Clock::now());
+        return cs.f(v);
+      };
+      const auto t0 = Clock::now();
+      const RunStats rs = runNlopt(c, n, lo.data(), hi.data(), x.data(), timed);
+      const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+      ASSERT_FALSE(starts.empty()) << cs.name << " " << c.name;
+      const auto deadline = starts.front() + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(c.time_limit_s));
+      long late = 0;
+      for (const auto& t : starts) late += t > deadline;
+      EXPECT_LE(late, 1) << cs.name << " " << c.name << ": evaluations started after the deadline";
       EXPECT_LE(rs.elapsed_s, dt);
       if (cs.eval_s > 0) {
         EXPECT_LE(rs.evaluations, static_cast<long>(c.time_limit_s / cs.eval_s) + 1)
