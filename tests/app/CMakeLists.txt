@@ -7,7 +7,10 @@ if(TARGET ctrguide)
   add_test(NAME app_demo_cli
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
                    ${CMAKE_CURRENT_BINARY_DIR}/demo_out)
-  set_tests_properties(app_fk_cli app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  add_test(NAME app_cli_table
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_test.sh $<TARGET_FILE:ctrguide>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(app_fk_cli app_demo_cli app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 120)
   # The asan preset builds only target tests_sanitize (ctr_label_test_targets): make it build
   # the executable these tests run.
   set_property(GLOBAL APPEND PROPERTY CTR_TESTS_sanitize ctrguide)
