@@ -18,6 +18,7 @@ PACKAGES=(
   libxxhash-dev            # roadmap file checksums
   libopenmpi-dev openmpi-bin  # distributed roadmap builds
   libboost-dev             # Boost.Asio serial port, lock-free queues
+  libboost-graph-dev       # bench_planner only: boost::astar_search as the reference timing
   libboost-iostreams-dev   # required by OpenVDB's CMake package (not a dependency of libopenvdb-dev)
   socat                    # out-of-process pseudo-terminal pairs for device tests
 )

@@ -158,13 +158,31 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
   const std::size_t n = r.numVertices();
   if (n >= kNoVertex) throw PlannerError("planner: too many vertices");
   // Admissibility of the tip-distance heuristic: every edge weight >= f_ee (float rounding
-  // allowed through kHeuristicScale).
+  // allowed through kHeuristicScale); and whether the joint lower bound holds as well.
+  const roadmap::EdgeParams& ep = r.edgeParams();
+  const double w_alpha_rad = ep.w_alpha * 180.0 / roadmap::kPi;
+  const roadmap::Dims dims = r.dims();
+  std::size_t joint_bad = 0;
+  std::ostringstream joint_msg;
   for (std::size_t i = 0; i < n; ++i) {
     const auto nb = r.neighbours(i);
     const auto pi = r.tip(i);
     for (std::size_t q = 0; q < nb.size; ++q) {
       const double w = nb.weights[q];
       const double f = (r.tip(nb.ids[q]) - pi).norm();
+      const double lb =
+          f + ep.w_phi * (r.phi(i) - r.phi(nb.ids[q])).cwiseAbs().sum() + w_alpha_rad * [&] {
+            double sa = 0;
+            for (int t = 0; t < dims.num_tubes; ++t) {
+              sa += std::abs(wrapAngle(r.alphaBase(i)[t] - r.alphaBase(nb.ids[q])[t]));
+            }
+            return sa;
+          }();
+      if (!(w >= kHeuristicScale * lb) && joint_bad++ == 0) {
+        joint_msg.precision(9);
+        joint_msg << "edge " << i << " - " << nb.ids[q] << " has weight " << w
+                  << " below the joint lower bound " << lb;
+      }
       if (!(w >= kHeuristicScale * f) || !std::isfinite(w)) {
         std::ostringstream m;
         m.precision(9);
@@ -174,6 +192,12 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
         throw PlannerError(m.str());
       }
     }
+  }
+  joint_bound_ok_ = joint_bad == 0;
+  if (options_.heuristic == Heuristic::joint_lower_bound && !joint_bound_ok_) {
+    throw PlannerError("planner: roadmap " + r.path() +
+                       " refused for the joint lower-bound heuristic: " + joint_msg.str() + " (" +
+                       std::to_string(joint_bad) + " entries; use Heuristic::tip_distance)");
   }
   std::uint32_t count = 0;
   component_ = roadmap::componentLabels(n, r.csrOffsets(), r.csrNeighbours(), &count);
@@ -202,6 +226,12 @@ GraphView Planner::graph() const {
   g.neighbours = r.csrNeighbours();
   g.weights = g.num_vertices ? r.neighbours(0).weights : nullptr;
   g.tips = g.num_vertices ? r.tip(0).data() : nullptr;
+  g.phi = g.num_vertices ? r.phi(0).data() : nullptr;
+  g.alpha_base = g.num_vertices ? r.alphaBase(0).data() : nullptr;
+  g.num_sections = r.dims().num_sections;
+  g.num_tubes = r.dims().num_tubes;
+  g.w_phi = r.edgeParams().w_phi;
+  g.w_alpha_rad = r.edgeParams().w_alpha * 180.0 / roadmap::kPi;
   return g;
 }
 
@@ -375,6 +405,7 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
   const GraphView g = graph();
   SearchOptions so;
   so.weight = options_.heuristic_weight;
+  so.heuristic = options_.heuristic;
   std::atomic<double> bound{std::numeric_limits<double>::infinity()};
   if (options_.share_bound && so.weight == 1.0) so.bound = &bound;
   std::vector<SearchResult> results;

@@ -28,6 +28,8 @@ struct Later {
   }
 };
 
+constexpr double kPiD = 3.14159265358979323846;
+
 inline double dist(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
   return std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -50,12 +52,31 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
   if (few) {
     for (std::size_t i = 0; i < num_goals; ++i) goal_tip[i] = g.tips + 3 * goals[i];
   }
-  // Unweighted part of the heuristic (min over goals of the tip distance, scaled).
+  const bool joint = options.heuristic == Heuristic::joint_lower_bound && g.phi && g.alpha_base;
+  const std::size_t ns = static_cast<std::size_t>(g.num_sections),
+                    nt = static_cast<std::size_t>(g.num_tubes);
+  auto toGoal = [&](std::uint32_t v, std::uint32_t goal, const double* goal_p) {
+    double d = dist(g.tips + 3 * static_cast<std::size_t>(v), goal_p);
+    if (joint) {
+      const double* a = g.phi + ns * v;
+      const double* b = g.phi + ns * goal;
+      double sp = 0, sa = 0;
+      for (std::size_t k = 0; k < ns; ++k) sp += std::abs(a[k] - b[k]);
+      a = g.alpha_base + nt * v;
+      b = g.alpha_base + nt * goal;
+      for (std::size_t k = 0; k < nt; ++k) {
+        const double e = a[k] - b[k];
+        sa += std::abs(e - 2.0 * kPiD * std::rint(e * (0.5 / kPiD)));
+      }
+      d += g.w_phi * sp + g.w_alpha_rad * sa;
+    }
+    return d;
+  };
+  // Unweighted part of the heuristic (min over goals, before kHeuristicScale).
   auto h = [&](std::uint32_t v) {
-    const double* p = g.tips + 3 * static_cast<std::size_t>(v);
-    double best = few ? dist(p, goal_tip[0]) : dist(p, g.tips + 3 * goals[0]);
+    double best = toGoal(v, goals[0], few ? goal_tip[0] : g.tips + 3 * goals[0]);
     for (std::size_t i = 1; i < num_goals; ++i) {
-      best = std::min(best, dist(p, few ? goal_tip[i] : g.tips + 3 * goals[i]));
+      best = std::min(best, toGoal(v, goals[i], few ? goal_tip[i] : g.tips + 3 * goals[i]));
     }
     return best;
   };

@@ -21,10 +21,13 @@ std::shared_ptr<const roadmap::Roadmap> writeAndOpen(const test::HandGraph& h,
 TEST(AStar, EqualsDijkstraOnRandomGraphs) {
   const auto seed = test::testSeed();
   std::mt19937_64 rng(seed);
-  for (int trial = 0; trial < 4; ++trial) {
-    const auto h = test::randomGraph(rng, 400, 0.012);
+  for (int trial = 0; trial < 6; ++trial) {
+    const bool joint = trial % 2 == 1;  // weights above the joint bound: test that heuristic
+    const auto h = test::randomGraph(rng, 400, 0.012, 0, joint);
     const auto r = writeAndOpen(h, "astar");
     Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
+    EXPECT_EQ(planner.jointBoundHolds(), joint);
+    const Heuristic heur = joint ? Heuristic::joint_lower_bound : Heuristic::tip_distance;
     const GraphView g = planner.graph();
     SearchData data;
     std::uniform_int_distribution<std::uint32_t> pick(0, 399);
@@ -32,7 +35,9 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
     for (int q = 0; q < 40; ++q) {
       const std::uint32_t s = pick(rng), t = pick(rng);
       const std::vector<double> d = test::dijkstra(*r, s);
-      const SearchResult a = astar(g, data, s, &t, 1);
+      SearchOptions base;
+      base.heuristic = heur;
+      const SearchResult a = astar(g, data, s, &t, 1, base);
       if (!std::isfinite(d[t])) {
         EXPECT_EQ(a.status, SearchResult::Status::exhausted) << s << " -> " << t;
         continue;
@@ -45,7 +50,7 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
       EXPECT_EQ(a.path.back(), t);
       EXPECT_NEAR(test::pathCost(*r, a.path), a.cost, 1e-9 * (1 + a.cost)) << "valid path";
       for (double w : {1.5, 3.0}) {
-        SearchOptions o;
+        SearchOptions o = base;
         o.weight = w;
         const SearchResult b = astar(g, data, s, &t, 1, o);
         ASSERT_EQ(b.status, SearchResult::Status::found);
@@ -57,7 +62,10 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
       }
       // Several goals at once: the cheapest of them.
       const std::uint32_t goals[3] = {t, pick(rng), pick(rng)};
-      const SearchResult m = astar(g, data, s, goals, 3);
+      const SearchResult m = astar(g, data, s, goals, 3, base);
+      if (joint) {  // the joint bound expands no more than the tip distance
+        EXPECT_LE(a.expanded, astar(g, data, s, &t, 1).expanded);
+      }
       double best = std::numeric_limits<double>::infinity();
       for (auto x : goals) best = std::min(best, d[x]);
       ASSERT_EQ(m.status, SearchResult::Status::found);
@@ -120,6 +128,16 @@ TEST(Planner, RefusesAnEdgeCheaperThanItsTipDistance) {
 }
 
 // Two clusters 1 m apart, no edge between them.
+TEST(Planner, RefusesTheJointHeuristicWhereAnEdgeIsBelowIt) {
+  std::mt19937_64 rng(test::testSeed());
+  const auto h = test::randomGraph(rng, 50, 0.02);  // weights ~ f_ee: below the joint bound
+  const auto r = writeAndOpen(h, "refuse_joint");
+  PlannerOptions o;
+  o.heuristic = Heuristic::joint_lower_bound;
+  EXPECT_THROW(Planner(r, {}, Eigen::Isometry3d::Identity(), o), PlannerError);
+  EXPECT_NO_THROW(Planner(r, {}));
+}
+
 TEST(Planner, StatusesNoCandidatesAndNotConnected) {
   std::mt19937_64 rng(test::testSeed());
   auto a = test::randomGraph(rng, 150, 0.015);

@@ -81,6 +81,12 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
   PlannerOptions ow = o;
   ow.heuristic_weight = 2.0;
   Planner weighted(b.r, b.problem, somePose(), ow);
+  PlannerOptions oj = o;
+  oj.heuristic = Heuristic::joint_lower_bound;
+  ASSERT_NO_THROW(Planner(b.r, b.problem, somePose(), oj)) << "(9) >= the joint bound";
+  Planner joint(b.r, b.problem, somePose(), oj);
+  oj.mode = SearchMode::multi_target;
+  Planner joint_multi(b.r, b.problem, somePose(), oj);
   auto evaluator = b.problem.make_evaluator();
   int found = 0, several = 0;
   for (const Query& q : queries(planner, rng, 30)) {
@@ -121,6 +127,15 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
     const PlanResult m = multi.plan(q.start, q.target);
     ASSERT_EQ(m.status, PlanStatus::found);
     EXPECT_NEAR(m.cost, res.cost, 1e-9 * (1 + best));
+    for (const Planner* jp : {&joint, &joint_multi}) {
+      const PlanResult j = jp->plan(q.start, q.target);
+      ASSERT_EQ(j.status, PlanStatus::found);
+      EXPECT_NEAR(j.cost, res.cost, 1e-9 * (1 + best));
+      // Single searches are deterministic (the shared bound's pruning depends on timing).
+      if (jp == &joint_multi) {
+        EXPECT_LE(j.expanded, m.expanded) << "the joint bound is tighter";
+      }
+    }
     const PlanResult w = weighted.plan(q.start, q.target);
     ASSERT_EQ(w.status, PlanStatus::found);
     EXPECT_LE(w.cost, 2.0 * best * (1 + 1e-9) + 1e-12);

@@ -80,12 +80,26 @@ struct HandGraph {
     c.graph = &g;
     roadmap::writeRoadmap(path, c);
   }
+
+  /// (9) without h_cl with the default EdgeParams (the joint lower bound of the heuristic).
+  double jointBound(std::uint32_t a, std::uint32_t b) const {
+    const roadmap::EdgeParams p;
+    double s = dist(a, b);
+    for (int k = 0; k < 3; ++k) s += p.w_phi * std::abs(v.phi[3 * a + k] - v.phi[3 * b + k]);
+    for (int k = 0; k < 4; ++k) {
+      const double e = v.alpha_base[4 * a + k] - v.alpha_base[4 * b + k];
+      s += p.w_alpha * 180 / roadmap::kPi *
+           std::abs(e - 2 * roadmap::kPi * std::rint(e / (2 * roadmap::kPi)));
+    }
+    return s;
+  }
 };
 
 /// Random vertices in a 50 mm cube; each vertex linked to random others within `radius` with
-/// weights f_ee (1 + U[0, 2]) + U[0, 5e-3] (>= f_ee), at most 16 per vertex.
+/// weights f_ee (1 + U[0, 2]) + U[0, 5e-3] (>= f_ee), or with `joint` the joint lower bound
+/// times (1 + U[0, 1]) (what (9) is with an h_cl term), at most 16 per vertex.
 inline HandGraph randomGraph(std::mt19937_64& rng, std::size_t n, double radius,
-                             double offset_x = 0) {
+                             double offset_x = 0, bool joint = false) {
   HandGraph h(n);
   std::uniform_real_distribution<double> u(0, 1);
   for (std::size_t i = 0; i < n; ++i) {
@@ -104,7 +118,9 @@ inline HandGraph randomGraph(std::mt19937_64& rng, std::size_t n, double radius,
     for (std::uint32_t b = a + 1; b < n; ++b) {
       const double f = h.dist(a, b);
       if (f > radius || u(rng) < 0.3 || h.degree(a) >= 16 || h.degree(b) >= 16) continue;
-      h.addEdge(a, b, static_cast<float>(f * (1 + 2 * u(rng)) + 5e-3 * u(rng)));
+      const double w =
+          joint ? h.jointBound(a, b) * (1 + u(rng)) : f * (1 + 2 * u(rng)) + 5e-3 * u(rng);
+      h.addEdge(a, b, static_cast<float>(w));
     }
   }
   return h;

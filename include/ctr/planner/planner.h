@@ -43,6 +43,9 @@ struct PlannerOptions {
   /// Candidates considered for (10): the nearest this many within target_radius (0: all).
   int max_target_candidates = 256;
   double heuristic_weight = 1.0;  ///< w >= 1 (weighted A*: cost <= w * optimal)
+  /// tip_distance: SPEC 4's; joint_lower_bound: the tighter admissible bound (search.h),
+  /// refused (PlannerError) for a roadmap with an edge below it.
+  Heuristic heuristic = Heuristic::tip_distance;
   SearchMode mode = SearchMode::per_target;
   int threads = 0;  ///< search threads incl. the caller (0: hardware_concurrency, at most 8)
   /// Share the cheapest cost found between the parallel searches (pruning; w == 1 only).
@@ -149,6 +152,8 @@ class Planner {
   /// Connected component of every vertex (labels 0..numComponents()-1).
   std::uint32_t component(std::uint32_t i) const { return component_[i]; }
   std::uint32_t numComponents() const { return num_components_; }
+  /// Every edge weight >= the joint lower bound (Heuristic::joint_lower_bound is admissible).
+  bool jointBoundHolds() const { return joint_bound_ok_; }
   int threads() const;
   /// The graph as the searches see it (tips in the base frame).
   GraphView graph() const;
@@ -160,6 +165,7 @@ class Planner {
   Eigen::Isometry3d X_WB_;
   std::vector<std::uint32_t> component_;
   std::uint32_t num_components_ = 0;
+  bool joint_bound_ok_ = true;
   std::unique_ptr<Impl> impl_;
 };
 

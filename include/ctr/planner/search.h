@@ -24,6 +24,25 @@ struct GraphView {
   const std::uint32_t* neighbours = nullptr;  ///< offsets[n] entries
   const float* weights = nullptr;             ///< (9) per entry
   const double* tips = nullptr;               ///< 3 per vertex, one frame [m]
+  // Joint values and (9)'s coefficients, for Heuristic::joint_lower_bound only.
+  const double* phi = nullptr;         ///< num_sections per vertex [m]
+  const double* alpha_base = nullptr;  ///< num_tubes per vertex [rad]
+  int num_sections = 0, num_tubes = 0;
+  double w_phi = 0;        ///< [1/m]
+  double w_alpha_rad = 0;  ///< w_alpha [1/deg] * 180 / pi  [1/rad]
+};
+
+/// A* heuristics; both admissible and consistent where every edge weight is at least the
+/// bound (the Planner checks this on construction).
+enum class Heuristic {
+  /// kHeuristicScale |p_v - p_goal| (SPEC 4): admissible because every weight (9) >= f_ee.
+  tip_distance,
+  /// kHeuristicScale (|p_v - p_goal| + w_phi sum_k |phi_k(v) - phi_k(goal)|
+  /// + w_alpha sum_i |wrap(alpha^B_i(v) - alpha^B_i(goal))|): every term of (9) but h_cl
+  /// summed along a path is at least its value between the path's ends (triangle inequality
+  /// per coordinate, on the circle for the angles), so this is admissible and consistent too,
+  /// and far tighter (docs/planner.md: the rotation term dominates (9) with the paper's units).
+  joint_lower_bound
 };
 
 /// One thread's search scratch: per-vertex records valid only where their stamp matches the
@@ -72,6 +91,7 @@ struct SearchResult {
 
 struct SearchOptions {
   double weight = 1.0;  ///< heuristic weight w >= 1 (weighted A*: cost <= w * optimal)
+  Heuristic heuristic = Heuristic::tip_distance;
   /// Shared cost bound (may be null): vertices whose g + h exceeds it are pruned, and a found
   /// path lowers it. Only for weight == 1 (then pruning never changes the result).
   std::atomic<double>* bound = nullptr;

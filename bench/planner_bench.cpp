@@ -1,0 +1,361 @@
+// Planner benchmarks (docs/planner.md, docs/benchmarks.md "Planner"): 1,000 random queries
+// (start = a random vertex's configuration, target = a random vertex's tip offset by < 1 mm,
+// world frame) timed whole (source, target set, A*, smoothing), p50 / p95 / p99 as counters;
+// the same graph and the same (source, V^T) searched by Boost Graph Library's
+// boost::astar_search with the same heuristic, for the ratio; A* expansions per query (the
+// local-graph question of docs/planner.md). Roadmap: CTR_PLANNER_BENCH_ROADMAP=FILE.rmap, else
+// a synthetic roadmap built here (20,000 vertices, a few seconds). Run:
+//   CTR_PLANNER_BENCH_ROADMAP=/tmp/p100k.rmap build/<dir>/bench/bench_planner
+#include <benchmark/benchmark.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+// BGL only here (bench), never in the library.
+#include <boost/graph/astar_search.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+
+#include "ctr/planner/planner.h"
+#include "ctr/roadmap/build.h"
+#include "ctr/roadmap/synthetic.h"
+#if defined(CTR_ROADMAP_WITH_KINEMATICS) && defined(CTR_ROADMAP_WITH_SCENE)
+#include "ctr/roadmap/scene_evaluator.h"
+#include "ctr/scene/scene.h"
+#define CTR_BENCH_SCENE 1
+#endif
+
+namespace {
+using namespace ctr;
+using Clock = std::chrono::steady_clock;
+
+struct Setup {
+  std::shared_ptr<const roadmap::Roadmap> r;
+  roadmap::SamplingProblem problem;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  std::string what;
+};
+
+Setup& setup() {
+  static Setup s = [] {
+    Setup out;
+    const char* env = std::getenv("CTR_PLANNER_BENCH_ROADMAP");
+    struct stat st {};
+    if (env && ::stat(env, &st) == 0) {
+      out.r = roadmap::Roadmap::open(env);
+      out.what = env;
+      if (out.r->sceneName() == "synthetic-sphere") {
+        out.problem = roadmap::syntheticProblem();
+      } else {
+#ifdef CTR_BENCH_SCENE
+        const scene::Scene sc = scene::defaultScene();
+        if (out.r->robotHash() == sc.robot->hash()) {
+          out.problem = roadmap::sceneProblem(sc);  // centre lines need the robot only
+          out.X_WB = sc.X_WB;
+          if (out.r->sceneHash() != sc.hash) {
+            std::fprintf(stderr,
+                         "note: %s was built for another version of the default scene "
+                         "(same robot): centre lines valid, X_WB may differ\n",
+                         env);
+          }
+        } else {
+          std::fprintf(stderr, "note: %s is not for the default robot: h_cl left out\n", env);
+        }
+#endif
+      }
+    } else {
+      if (env) {
+        std::fprintf(stderr, "CTR_PLANNER_BENCH_ROADMAP=%s absent: synthetic roadmap\n", env);
+      } else {
+        std::fprintf(stderr, "CTR_PLANNER_BENCH_ROADMAP not set: synthetic roadmap\n");
+      }
+      // CTR_PLANNER_BENCH_SYNTHETIC=N: vertices of the synthetic roadmap (default 20,000),
+      // kept as /tmp/ctr_planner_bench_synthetic_N.rmap for the next run. Windows loosened
+      // (the synthetic joint space is sparse at these sizes) so that one component holds most.
+      const char* sn = std::getenv("CTR_PLANNER_BENCH_SYNTHETIC");
+      const std::uint64_t n = sn ? std::strtoull(sn, nullptr, 10) : 20000;
+      roadmap::BuildRequest q;
+      q.out_path = "/tmp/ctr_planner_bench_synthetic_" + std::to_string(n) + ".rmap";
+      q.stages = roadmap::makeSchedule({0.3, 0.6, 0.9}, n, {});
+      q.random.seeded = true;
+      q.random.seed = 5;
+      const double scale = std::cbrt(20000.0 / static_cast<double>(n));
+      q.edges.eps_max = 8e-3 * scale;
+      q.edges.delta_phi = 20e-3 * scale;
+      q.edges.delta_alpha = std::min(roadmap::kPi, roadmap::kPi * scale * 1.5);
+      q.edges.eps_cl = 10e-3 * scale;
+      q.threads = 2;
+      out.problem = roadmap::syntheticProblem();
+      roadmap::buildRoadmap(out.problem, q);  // does nothing if the file holds this build
+      out.r = roadmap::Roadmap::open(q.out_path);
+      out.what = "synthetic " + std::to_string(n);
+    }
+    std::fprintf(stderr, "roadmap %s: %zu vertices, %llu edges\n", out.what.c_str(),
+                 out.r->numVertices(), static_cast<unsigned long long>(out.r->numEdges()));
+    return out;
+  }();
+  return s;
+}
+
+struct Query {
+  std::uint32_t start;
+  Eigen::Vector3d target_W;
+};
+
+const std::vector<Query>& queries() {
+  static const std::vector<Query> qs = [] {
+    const Setup& s = setup();
+    std::mt19937_64 rng(42);
+    std::uniform_int_distribution<std::uint32_t> pick(
+        0, static_cast<std::uint32_t>(s.r->numVertices() - 1));
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Query> out;
+    const char* nq = std::getenv("CTR_PLANNER_BENCH_QUERIES");  // default 1,000
+    const int count = nq ? std::atoi(nq) : 1000;
+    for (int i = 0; i < count; ++i) {
+      Eigen::Vector3d dir(g(rng), g(rng), g(rng));
+      dir.normalize();
+      const std::uint32_t a = pick(rng), b = pick(rng);
+      const Eigen::Vector3d p_B = Eigen::Vector3d(s.r->tip(b)) + 0.99e-3 * std::cbrt(u(rng)) * dir;
+      out.push_back({a, s.X_WB * p_B});
+    }
+    return out;
+  }();
+  return qs;
+}
+
+double threadCpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+void report(benchmark::State& state, const std::vector<double>& t_s, const char* prefix = "") {
+  const std::string p(prefix);
+  state.counters[p + "p50_ms"] = 1e3 * percentile(t_s, 0.5);
+  state.counters[p + "p95_ms"] = 1e3 * percentile(t_s, 0.95);
+  state.counters[p + "p99_ms"] = 1e3 * percentile(t_s, 0.99);
+  state.counters[p + "max_ms"] = 1e3 * percentile(t_s, 1.0);
+}
+
+// The whole query, per_target (arg 0) or multi_target (1), on arg 1 threads, w = arg 2 / 10,
+// heuristic tip_distance (arg 3 = 0) or joint_lower_bound (1).
+void BM_PlannerQuery(benchmark::State& state) {
+  Setup& s = setup();
+  planner::PlannerOptions o;
+  o.mode = state.range(0) ? planner::SearchMode::multi_target : planner::SearchMode::per_target;
+  o.threads = static_cast<int>(state.range(1));
+  o.heuristic_weight = static_cast<double>(state.range(2)) / 10.0;
+  o.heuristic =
+      state.range(3) ? planner::Heuristic::joint_lower_bound : planner::Heuristic::tip_distance;
+  const planner::Planner p(s.r, s.problem, s.X_WB, o);
+  // For w > 1: the optimal cost of the same query (exact, multi-target, joint bound: fastest).
+  std::unique_ptr<planner::Planner> exact;
+  if (o.heuristic_weight > 1.0) {
+    planner::PlannerOptions e;
+    e.mode = planner::SearchMode::multi_target;
+    e.threads = 1;
+    e.heuristic = planner::Heuristic::joint_lower_bound;
+    exact = std::make_unique<planner::Planner>(s.r, s.problem, s.X_WB, e);
+  }
+  const auto& qs = queries();
+  std::vector<double> total, cpu, search, source, targets, smooth, expanded, over;
+  std::size_t found = 0, fallback = 0, nt = 0;
+  for (auto _ : state) {
+    total.clear();
+    for (const Query& q : qs) {
+      const planner::Configuration c = p.vertexConfiguration(q.start);
+      const auto t0 = Clock::now();
+      const double c0 = threadCpu();
+      const planner::PlanResult res = p.plan(c, q.target_W);
+      cpu.push_back(threadCpu() - c0);
+      const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+      benchmark::DoNotOptimize(res.cost);
+      total.push_back(dt);
+      search.push_back(res.times.search_s);
+      source.push_back(res.times.source_s);
+      targets.push_back(res.times.targets_s);
+      smooth.push_back(res.times.smooth_s);
+      if (res.status == planner::PlanStatus::found) {
+        ++found;
+        expanded.push_back(static_cast<double>(res.expanded));
+        nt += res.targets.size();
+        if (exact) {
+          const planner::PlanResult opt = exact->plan(c, q.target_W);
+          if (opt.cost > 0) over.push_back(res.cost / opt.cost);
+        }
+      }
+      if (res.source_method == planner::SourceMethod::nearest_fallback) ++fallback;
+    }
+  }
+  report(state, total);
+  // The calling thread's CPU time: the whole query when threads == 1 (robust to a loaded box).
+  state.counters["cpu_p50_ms"] = 1e3 * percentile(cpu, 0.5);
+  state.counters["cpu_p95_ms"] = 1e3 * percentile(cpu, 0.95);
+  state.counters["search_p50_ms"] = 1e3 * percentile(search, 0.5);
+  state.counters["search_p95_ms"] = 1e3 * percentile(search, 0.95);
+  state.counters["source_p50_ms"] = 1e3 * percentile(source, 0.5);
+  state.counters["targets_p50_ms"] = 1e3 * percentile(targets, 0.5);
+  state.counters["smooth_p50_ms"] = 1e3 * percentile(smooth, 0.5);
+  state.counters["expanded_p50"] = percentile(expanded, 0.5);
+  state.counters["expanded_p95"] = percentile(expanded, 0.95);
+  state.counters["found_pct"] = 100.0 * static_cast<double>(found) /
+                                static_cast<double>(qs.size()) /
+                                static_cast<double>(state.iterations());
+  state.counters["targets_mean"] = found ? static_cast<double>(nt) / static_cast<double>(found) : 0;
+  state.counters["fallback"] = static_cast<double>(fallback);
+  if (!over.empty()) {
+    state.counters["cost_over_opt_p50"] = percentile(over, 0.5);
+    state.counters["cost_over_opt_p95"] = percentile(over, 0.95);
+  }
+}
+BENCHMARK(BM_PlannerQuery)
+    ->ArgNames({"multi", "threads", "w10", "joint"})
+    ->Args({0, 1, 10, 0})
+    ->Args({0, 2, 10, 0})
+    ->Args({1, 1, 10, 0})
+    ->Args({0, 2, 15, 0})
+    ->Args({0, 1, 10, 1})
+    ->Args({0, 2, 10, 1})
+    ->Args({1, 1, 10, 1})
+    ->Args({1, 1, 20, 1})
+    ->Args({1, 1, 50, 1})
+    ->Args({1, 1, 200, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+// BGL: the same (source, V^T) from our planner, one boost::astar_search per target (as a BGL
+// user would: one goal per call), sequential, over a compressed_sparse_row_graph built once.
+struct EdgeW {
+  double w;
+};
+using Bgl = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, EdgeW>;
+using BVertex = boost::graph_traits<Bgl>::vertex_descriptor;
+struct FoundGoal {};
+struct GoalVisitor : boost::default_astar_visitor {
+  BVertex goal;
+  explicit GoalVisitor(BVertex g) : goal(g) {}
+  void examine_vertex(BVertex u, const Bgl&) {
+    if (u == goal) throw FoundGoal{};
+  }
+};
+// The same heuristics as planner::astar (search.h), written again for BGL.
+struct TipHeuristic : boost::astar_heuristic<Bgl, double> {
+  planner::GraphView g;
+  bool joint;
+  BVertex goal;
+  TipHeuristic(const planner::GraphView& gv, bool j, BVertex t) : g(gv), joint(j), goal(t) {}
+  double operator()(BVertex v) const {
+    const double* a = g.tips + 3 * v;
+    const double* b = g.tips + 3 * goal;
+    double d = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                         (a[2] - b[2]) * (a[2] - b[2]));
+    if (joint) {
+      const std::size_t ns = static_cast<std::size_t>(g.num_sections),
+                        nt = static_cast<std::size_t>(g.num_tubes);
+      for (std::size_t k = 0; k < ns; ++k)
+        d += g.w_phi * std::abs(g.phi[ns * v + k] - g.phi[ns * goal + k]);
+      for (std::size_t k = 0; k < nt; ++k) {
+        const double e = g.alpha_base[nt * v + k] - g.alpha_base[nt * goal + k];
+        d += g.w_alpha_rad * std::abs(e - 2 * roadmap::kPi * std::rint(e / (2 * roadmap::kPi)));
+      }
+    }
+    return planner::kHeuristicScale * d;
+  }
+};
+
+void BM_BglAstar(benchmark::State& state) {
+  Setup& s = setup();
+  const roadmap::Roadmap& r = *s.r;
+  const std::size_t n = r.numVertices();
+  std::vector<std::pair<BVertex, BVertex>> edges;
+  std::vector<EdgeW> w;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto nb = r.neighbours(i);
+    for (std::size_t q = 0; q < nb.size; ++q) {
+      edges.emplace_back(static_cast<BVertex>(i), static_cast<BVertex>(nb.ids[q]));
+      w.push_back({static_cast<double>(nb.weights[q])});
+    }
+  }
+  const Bgl g(boost::edges_are_sorted, edges.begin(), edges.end(), w.begin(), n);
+  std::vector<BVertex> pred(n);
+  std::vector<double> dist(n), cost(n);
+  std::vector<boost::default_color_type> color(n);
+  // Our queries give the (source, V^T) pairs and our costs (threads 1, per target).
+  const bool joint = state.range(0) != 0;
+  planner::PlannerOptions o;
+  o.threads = 1;
+  o.heuristic = joint ? planner::Heuristic::joint_lower_bound : planner::Heuristic::tip_distance;
+  const planner::Planner p(s.r, s.problem, s.X_WB, o);
+  const planner::GraphView gv = p.graph();
+  struct Job {
+    std::uint32_t source;
+    std::vector<std::uint32_t> targets;
+    double cost, our_search_s;
+  };
+  std::vector<Job> jobs;
+  for (const Query& q : queries()) {
+    const auto res = p.plan(p.vertexConfiguration(q.start), q.target_W);
+    if (res.status == planner::PlanStatus::found) {
+      jobs.push_back({res.source_vertex, res.targets, res.cost, res.times.search_s});
+    }
+  }
+  std::vector<double> t_bgl, t_ours;
+  std::size_t mismatch = 0;
+  for (auto _ : state) {
+    for (const Job& j : jobs) {
+      const auto t0 = Clock::now();
+      double best = std::numeric_limits<double>::infinity();
+      for (std::uint32_t t : j.targets) {
+        try {
+          boost::astar_search(g, j.source, TipHeuristic(gv, joint, t),
+                              boost::visitor(GoalVisitor(t))
+                                  .predecessor_map(boost::make_iterator_property_map(
+                                      pred.begin(), boost::get(boost::vertex_index, g)))
+                                  .distance_map(boost::make_iterator_property_map(
+                                      dist.begin(), boost::get(boost::vertex_index, g)))
+                                  .rank_map(boost::make_iterator_property_map(
+                                      cost.begin(), boost::get(boost::vertex_index, g)))
+                                  .color_map(boost::make_iterator_property_map(
+                                      color.begin(), boost::get(boost::vertex_index, g)))
+                                  .weight_map(boost::get(&EdgeW::w, g)));
+        } catch (const FoundGoal&) {
+          best = std::min(best, dist[t]);
+        }
+      }
+      t_bgl.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+      t_ours.push_back(j.our_search_s);
+      if (std::abs(best - j.cost) > 1e-6 * (1 + j.cost)) ++mismatch;
+    }
+  }
+  report(state, t_bgl, "bgl_");
+  state.counters["ours_search_p50_ms"] = 1e3 * percentile(t_ours, 0.5);
+  state.counters["ratio_p50"] = percentile(t_bgl, 0.5) / std::max(1e-12, percentile(t_ours, 0.5));
+  state.counters["cost_mismatch"] = static_cast<double>(mismatch);
+  state.counters["queries"] = static_cast<double>(jobs.size());
+}
+BENCHMARK(BM_BglAstar)
+    ->ArgName("joint")
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
