@@ -37,6 +37,7 @@ using namespace ctr;
 using Clock = std::chrono::steady_clock;
 
 struct Setup {
+  std::vector<std::uint8_t> band;  // 3 equal-count bands of tip distance to the base
   std::shared_ptr<const roadmap::Roadmap> r;
   roadmap::SamplingProblem problem;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
@@ -96,6 +97,17 @@ Setup& setup() {
       roadmap::buildRoadmap(out.problem, q);  // does nothing if the file holds this build
       out.r = roadmap::Roadmap::open(q.out_path);
       out.what = "synthetic " + std::to_string(n);
+    }
+    {  // The paper's local graphs partition by distance to the base: three bands here.
+      const std::size_t n = out.r->numVertices();
+      std::vector<std::pair<double, std::uint32_t>> d(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        d[i] = {out.r->tip(i).norm(), static_cast<std::uint32_t>(i)};
+      }
+      std::sort(d.begin(), d.end());
+      out.band.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        out.band[d[i].second] = static_cast<std::uint8_t>(3 * i / n);
     }
     std::fprintf(stderr, "roadmap %s: %zu vertices, %llu edges\n", out.what.c_str(),
                  out.r->numVertices(), static_cast<unsigned long long>(out.r->numEdges()));
@@ -175,7 +187,7 @@ void BM_PlannerQuery(benchmark::State& state) {
   }
   const auto& qs = queries();
   std::vector<double> total, cpu, search, source, targets, smooth, expanded, over;
-  std::size_t found = 0, fallback = 0, nt = 0;
+  std::size_t found = 0, fallback = 0, nt = 0, one_band = 0;
   for (auto _ : state) {
     total.clear();
     for (const Query& q : qs) {
@@ -195,6 +207,9 @@ void BM_PlannerQuery(benchmark::State& state) {
         ++found;
         expanded.push_back(static_cast<double>(res.expanded));
         nt += res.targets.size();
+        bool same = true;
+        for (auto v : res.path_vertices) same = same && s.band[v] == s.band[res.path_vertices[0]];
+        one_band += same ? 1 : 0;
         if (exact) {
           const planner::PlanResult opt = exact->plan(c, q.target_W);
           if (opt.cost > 0) over.push_back(res.cost / opt.cost);
@@ -219,6 +234,11 @@ void BM_PlannerQuery(benchmark::State& state) {
                                 static_cast<double>(state.iterations());
   state.counters["targets_mean"] = found ? static_cast<double>(nt) / static_cast<double>(found) : 0;
   state.counters["fallback"] = static_cast<double>(fallback);
+  state.counters["expanded_pct_of_V"] =
+      100.0 * percentile(expanded, 0.5) / static_cast<double>(s.r->numVertices());
+  // Paths wholly inside one distance-to-base band: the only ones a local graph could return.
+  state.counters["path_in_one_band_pct"] =
+      found ? 100.0 * static_cast<double>(one_band) / static_cast<double>(found) : 0;
   if (!over.empty()) {
     state.counters["cost_over_opt_p50"] = percentile(over, 0.5);
     state.counters["cost_over_opt_p95"] = percentile(over, 0.95);

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <queue>
 #include <sstream>
 #include <thread>
 
@@ -144,7 +145,34 @@ struct Planner::Impl {
   std::vector<std::uint32_t> found;
   std::vector<std::vector<Eigen::Vector3d>> cl;  // centre-line slots
   std::vector<Eigen::Vector3d> cl_current;
+  // Heuristic::landmarks: num_landmarks distances per vertex.
+  std::vector<float> landmarks;
+  int num_landmarks = 0;
 };
+
+namespace {
+/// Plain Dijkstra over the roadmap from s (distances; infinity where unreachable).
+void dijkstraAll(const roadmap::Roadmap& r, std::uint32_t s, std::vector<double>& d) {
+  d.assign(r.numVertices(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+  d[s] = 0;
+  q.push({0.0, s});
+  while (!q.empty()) {
+    const auto [dv, v] = q.top();
+    q.pop();
+    if (dv > d[v]) continue;
+    const auto nb = r.neighbours(v);
+    for (std::size_t i = 0; i < nb.size; ++i) {
+      const double nd = dv + static_cast<double>(nb.weights[i]);
+      if (nd < d[nb.ids[i]]) {
+        d[nb.ids[i]] = nd;
+        q.push({nd, nb.ids[i]});
+      }
+    }
+  }
+}
+}  // namespace
 
 Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingProblem problem,
                  const Eigen::Isometry3d& X_WB, PlannerOptions options)
@@ -202,6 +230,38 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
   std::uint32_t count = 0;
   component_ = roadmap::componentLabels(n, r.csrOffsets(), r.csrNeighbours(), &count);
   num_components_ = count;
+  if (options_.heuristic == Heuristic::landmarks && n > 0 && options_.num_landmarks > 0) {
+    // Farthest-first landmarks in the largest component (Goldberg and Harrelson's "farthest").
+    std::vector<std::uint32_t> size(count, 0);
+    for (auto c : component_) ++size[c];
+    const auto big =
+        static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::uint32_t first = 0;
+    while (component_[first] != big) ++first;
+    const int k = options_.num_landmarks;
+    impl_->num_landmarks = k;
+    impl_->landmarks.assign(n * static_cast<std::size_t>(k), 0.0f);
+    std::vector<double> d, closest(n, std::numeric_limits<double>::infinity());
+    dijkstraAll(r, first, d);
+    auto farthest = [&](const std::vector<double>& by) {
+      std::uint32_t best = first;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::isfinite(by[i]) && by[i] > by[best]) best = static_cast<std::uint32_t>(i);
+      }
+      return best;
+    };
+    std::uint32_t l = farthest(d);
+    for (int j = 0; j < k; ++j) {
+      dijkstraAll(r, l, d);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(d[i])) continue;
+        impl_->landmarks[i * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] =
+            static_cast<float>(d[i]);
+        closest[i] = std::min(closest[i], d[i]);
+      }
+      l = farthest(closest);
+    }
+  }
   impl_->tips.dims = r.dims();
   impl_->tips.tip.resize(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -232,6 +292,10 @@ GraphView Planner::graph() const {
   g.num_tubes = r.dims().num_tubes;
   g.w_phi = r.edgeParams().w_phi;
   g.w_alpha_rad = r.edgeParams().w_alpha * 180.0 / roadmap::kPi;
+  if (!impl_->landmarks.empty()) {
+    g.landmarks = impl_->landmarks.data();
+    g.num_landmarks = impl_->num_landmarks;
+  }
   return g;
 }
 

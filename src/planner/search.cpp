@@ -72,12 +72,26 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
     }
     return d;
   };
-  // Unweighted part of the heuristic (min over goals, before kHeuristicScale).
-  auto h = [&](std::uint32_t v) {
-    double best = toGoal(v, goals[0], few ? goal_tip[0] : g.tips + 3 * goals[0]);
-    for (std::size_t i = 1; i < num_goals; ++i) {
-      best = std::min(best, toGoal(v, goals[i], few ? goal_tip[i] : g.tips + 3 * goals[i]));
+  const bool alt = options.heuristic == Heuristic::landmarks && g.landmarks && g.num_landmarks > 0;
+  const std::size_t nl = static_cast<std::size_t>(g.num_landmarks);
+  auto landmarkBound = [&](std::uint32_t v, std::uint32_t goal) {
+    const float* a = g.landmarks + nl * v;
+    const float* b = g.landmarks + nl * goal;
+    float best = 0;
+    for (std::size_t k = 0; k < nl; ++k) {
+      best = std::max(best, std::abs(a[k] - b[k]) - 1e-6f * (a[k] + b[k]));
     }
+    return static_cast<double>(best);
+  };
+  // Unweighted part of the heuristic (min over goals, before kHeuristicScale).
+  auto toGoalAll = [&](std::uint32_t v, std::size_t i) {
+    const std::uint32_t goal = goals[i];
+    const double d = toGoal(v, goal, few ? goal_tip[i] : g.tips + 3 * goal);
+    return alt ? std::max(d, landmarkBound(v, goal)) : d;
+  };
+  auto h = [&](std::uint32_t v) {
+    double best = toGoalAll(v, 0);
+    for (std::size_t i = 1; i < num_goals; ++i) best = std::min(best, toGoalAll(v, i));
     return best;
   };
   auto isGoal = [&](std::uint32_t v) {

@@ -27,6 +27,12 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
     const auto r = writeAndOpen(h, "astar");
     Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
     EXPECT_EQ(planner.jointBoundHolds(), joint);
+    PlannerOptions lo;
+    lo.heuristic = Heuristic::landmarks;
+    lo.num_landmarks = 6;
+    Planner landmarks(r, {}, Eigen::Isometry3d::Identity(), lo);
+    SearchOptions alt;
+    alt.heuristic = Heuristic::landmarks;
     const Heuristic heur = joint ? Heuristic::joint_lower_bound : Heuristic::tip_distance;
     const GraphView g = planner.graph();
     SearchData data;
@@ -63,11 +69,19 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
       // Several goals at once: the cheapest of them.
       const std::uint32_t goals[3] = {t, pick(rng), pick(rng)};
       const SearchResult m = astar(g, data, s, goals, 3, base);
+      double best = std::numeric_limits<double>::infinity();
+      for (auto x : goals) best = std::min(best, d[x]);
       if (joint) {  // the joint bound expands no more than the tip distance
         EXPECT_LE(a.expanded, astar(g, data, s, &t, 1).expanded);
       }
-      double best = std::numeric_limits<double>::infinity();
-      for (auto x : goals) best = std::min(best, d[x]);
+      // Landmarks (float distances shrunk by 1e-6: optimal to that tolerance).
+      const SearchResult l = astar(landmarks.graph(), data, s, &t, 1, alt);
+      ASSERT_EQ(l.status, SearchResult::Status::found);
+      EXPECT_NEAR(l.cost, d[t], 1e-6 * (1 + d[t]));
+      EXPECT_NEAR(test::pathCost(*r, l.path), l.cost, 1e-9 * (1 + l.cost));
+      const SearchResult lm = astar(landmarks.graph(), data, s, goals, 3, alt);
+      ASSERT_EQ(lm.status, SearchResult::Status::found);
+      EXPECT_NEAR(lm.cost, best, 1e-6 * (1 + best));
       ASSERT_EQ(m.status, SearchResult::Status::found);
       EXPECT_NEAR(m.cost, best, 1e-9 * (1 + best));
     }

@@ -87,6 +87,11 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
   Planner joint(b.r, b.problem, somePose(), oj);
   oj.mode = SearchMode::multi_target;
   Planner joint_multi(b.r, b.problem, somePose(), oj);
+  PlannerOptions ol = o;
+  ol.heuristic = Heuristic::landmarks;
+  Planner alt(b.r, b.problem, somePose(), ol);
+  ol.mode = SearchMode::multi_target;
+  Planner alt_multi(b.r, b.problem, somePose(), ol);
   auto evaluator = b.problem.make_evaluator();
   int found = 0, several = 0;
   for (const Query& q : queries(planner, rng, 30)) {
@@ -135,6 +140,12 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
       if (jp == &joint_multi) {
         EXPECT_LE(j.expanded, m.expanded) << "the joint bound is tighter";
       }
+    }
+    for (const Planner* lp : {&alt, &alt_multi}) {
+      const PlanResult l = lp->plan(q.start, q.target);
+      ASSERT_EQ(l.status, PlanStatus::found);
+      EXPECT_NEAR(l.cost, res.cost, 1e-6 * (1 + best));
+      EXPECT_NEAR(test::pathCost(*b.r, l.path_vertices), l.cost, 1e-9 * (1 + l.cost));
     }
     const PlanResult w = weighted.plan(q.start, q.target);
     ASSERT_EQ(w.status, PlanStatus::found);

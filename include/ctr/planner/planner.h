@@ -46,6 +46,9 @@ struct PlannerOptions {
   /// tip_distance: SPEC 4's; joint_lower_bound: the tighter admissible bound (search.h),
   /// refused (PlannerError) for a roadmap with an edge below it.
   Heuristic heuristic = Heuristic::tip_distance;
+  /// Heuristic::landmarks: landmarks chosen farthest-first in the largest component, one
+  /// Dijkstra over it each at construction (num_landmarks x 4 bytes per vertex).
+  int num_landmarks = 16;
   SearchMode mode = SearchMode::per_target;
   int threads = 0;  ///< search threads incl. the caller (0: hardware_concurrency, at most 8)
   /// Share the cheapest cost found between the parallel searches (pruning; w == 1 only).

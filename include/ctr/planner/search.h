@@ -30,6 +30,10 @@ struct GraphView {
   int num_sections = 0, num_tubes = 0;
   double w_phi = 0;        ///< [1/m]
   double w_alpha_rad = 0;  ///< w_alpha [1/deg] * 180 / pi  [1/rad]
+  /// Heuristic::landmarks only: graph distances from num_landmarks landmark vertices,
+  /// num_landmarks per vertex (0 outside the landmarks' component).
+  const float* landmarks = nullptr;
+  int num_landmarks = 0;
 };
 
 /// A* heuristics; both admissible and consistent where every edge weight is at least the
@@ -42,7 +46,11 @@ enum class Heuristic {
   /// summed along a path is at least its value between the path's ends (triangle inequality
   /// per coordinate, on the circle for the angles), so this is admissible and consistent too,
   /// and far tighter (docs/planner.md: the rotation term dominates (9) with the paper's units).
-  joint_lower_bound
+  joint_lower_bound,
+  /// max(tip distance, ALT): max over landmarks L of |d(L, goal) - d(L, v)| (Goldberg and
+  /// Harrelson 2005), graph distances precomputed once; consistent by the triangle inequality
+  /// of graph distances (float storage: shrunk by 1e-6 relative). The tightest here.
+  landmarks
 };
 
 /// One thread's search scratch: per-vertex records valid only where their stamp matches the
