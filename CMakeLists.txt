@@ -50,6 +50,10 @@ if(CTR_BUILD_TESTS)
       add_subdirectory(tests/${m})
     endif()
   endforeach()
+  # Fuzz harnesses: replayed over their corpora in every build, libFuzzer with CTR_BUILD_FUZZ.
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
 
 if(CTR_BUILD_TESTS)

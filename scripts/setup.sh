@@ -21,6 +21,7 @@ PACKAGES=(
   libboost-graph-dev       # bench_planner only: boost::astar_search as the reference timing
   libboost-iostreams-dev   # required by OpenVDB's CMake package (not a dependency of libopenvdb-dev)
   socat                    # out-of-process pseudo-terminal pairs for device tests
+  clang-14 libfuzzer-14-dev  # the fuzz stage: libFuzzer harnesses with ASan+UBSan (preset fuzz)
 )
 
 missing=()

@@ -13,3 +13,9 @@ if [ "${CTR_SKIP_SANITIZERS:-0}" != "1" ]; then
   scripts/build.sh tsan tests_threads
   ctest --preset tsan -j "$jobs"
 fi
+if [ "${CTR_SKIP_FUZZ:-0}" != "1" ]; then
+  # libFuzzer harnesses (clang-14, ASan+UBSan), each for CTR_FUZZ_SECONDS (10 s): 90 s of
+  # fuzzing plus the clang build of six modules (README "Fuzzing"). Skipped with a message when
+  # clang-14/libfuzzer-14-dev are missing.
+  scripts/fuzz.sh
+fi

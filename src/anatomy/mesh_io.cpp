@@ -31,6 +31,36 @@ std::string formatMm(double metres) {
   return os.str();
 }
 
+// PLY headers announce element counts ("element face 12"); assimp trusts them (a negative or
+// huge count makes it allocate and loop for minutes: found by the mesh fuzz harness). Every
+// count must be a plain non-negative integer that the rest of the file can hold (an element
+// takes at least one byte).
+void checkPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // assimp decides
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(0);
+  std::uint64_t total = 0;
+  for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+    if (line.rfind("end_header", 0) == 0) return;
+    if (line.rfind("element", 0) != 0) continue;
+    std::istringstream ls(line);
+    std::string word, name, count;
+    ls >> word >> name >> count;
+    const bool digits = !count.empty() && count.size() <= 19 &&
+                        count.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits) fail(path, "PLY header: element '" + name + "' has count '" + count + "'");
+    total += std::stoull(count);
+    if (total > size) {
+      fail(path, "PLY header announces " + std::to_string(total) + " elements, the file has " +
+                     std::to_string(size) + " bytes");
+    }
+  }
+  fail(path, "PLY header without end_header in its first 1000 lines");
+}
+
 // A binary STL's size is fixed by its face count: 84 + 50 n. assimp accepts some truncated
 // files silently (it reads what is there), so check it here with a precise message.
 void checkBinaryStl(const std::string& path) {
@@ -87,6 +117,7 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
   if (::stat(path.c_str(), &st) != 0) fail(path, "cannot open (no such file)");
   if (st.st_size == 0) fail(path, "empty file");
   if (endsWith(path, ".stl")) checkBinaryStl(path);
+  checkPlyHeader(path);  // whatever the extension: assimp picks the importer by content too
 
   Assimp::Importer importer;
   // No post-processing that hides defects (degenerate removal, validation fixes): we report

@@ -304,7 +304,7 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
     fail(p, "truncated or extended: header says " + std::to_string(h.file_size) +
                 " bytes, file has " + std::to_string(size_));
   }
-  if (h.header_size != sizeof(FileHeader) || h.num_sections > 64 ||
+  if (h.header_size != sizeof(FileHeader) || h.num_sections == 0 || h.num_sections > 64 ||
       sizeof(FileHeader) + h.num_sections * sizeof(SectionEntry) > size_) {
     fail(p, "section table out of bounds (corrupted)");
   }
