@@ -166,23 +166,27 @@ void report(benchmark::State& state, const std::vector<double>& t_s, const char*
 }
 
 // The whole query, per_target (arg 0) or multi_target (1), on arg 1 threads, w = arg 2 / 10,
-// heuristic tip_distance (arg 3 = 0) or joint_lower_bound (1).
+// heuristic tip_distance (arg 3 = 0), joint_lower_bound (1) or landmarks (2).
 void BM_PlannerQuery(benchmark::State& state) {
   Setup& s = setup();
   planner::PlannerOptions o;
   o.mode = state.range(0) ? planner::SearchMode::multi_target : planner::SearchMode::per_target;
   o.threads = static_cast<int>(state.range(1));
   o.heuristic_weight = static_cast<double>(state.range(2)) / 10.0;
-  o.heuristic =
-      state.range(3) ? planner::Heuristic::joint_lower_bound : planner::Heuristic::tip_distance;
+  const planner::Heuristic heuristics[] = {planner::Heuristic::tip_distance,
+                                           planner::Heuristic::joint_lower_bound,
+                                           planner::Heuristic::landmarks};
+  o.heuristic = heuristics[state.range(3)];
+  const auto t_construct = Clock::now();
   const planner::Planner p(s.r, s.problem, s.X_WB, o);
-  // For w > 1: the optimal cost of the same query (exact, multi-target, joint bound: fastest).
+  state.counters["construct_s"] = std::chrono::duration<double>(Clock::now() - t_construct).count();
+  // For w > 1: the optimal cost of the same query (exact, multi-target, landmarks).
   std::unique_ptr<planner::Planner> exact;
   if (o.heuristic_weight > 1.0) {
     planner::PlannerOptions e;
     e.mode = planner::SearchMode::multi_target;
     e.threads = 1;
-    e.heuristic = planner::Heuristic::joint_lower_bound;
+    e.heuristic = planner::Heuristic::landmarks;
     exact = std::make_unique<planner::Planner>(s.r, s.problem, s.X_WB, e);
   }
   const auto& qs = queries();
@@ -245,17 +249,15 @@ void BM_PlannerQuery(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PlannerQuery)
-    ->ArgNames({"multi", "threads", "w10", "joint"})
+    ->ArgNames({"multi", "threads", "w10", "heuristic"})
+    ->Args({0, 2, 10, 0})  // SPEC 4 as written: per target in parallel, tip distance
     ->Args({0, 1, 10, 0})
-    ->Args({0, 2, 10, 0})
     ->Args({1, 1, 10, 0})
-    ->Args({0, 2, 15, 0})
-    ->Args({0, 1, 10, 1})
-    ->Args({0, 2, 10, 1})
     ->Args({1, 1, 10, 1})
-    ->Args({1, 1, 20, 1})
-    ->Args({1, 1, 50, 1})
-    ->Args({1, 1, 200, 1})
+    ->Args({1, 1, 10, 2})
+    ->Args({0, 2, 10, 2})
+    ->Args({1, 1, 15, 2})
+    ->Args({1, 1, 30, 2})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
@@ -277,9 +279,10 @@ struct GoalVisitor : boost::default_astar_visitor {
 // The same heuristics as planner::astar (search.h), written again for BGL.
 struct TipHeuristic : boost::astar_heuristic<Bgl, double> {
   planner::GraphView g;
-  bool joint;
+  bool joint, alt;
   BVertex goal;
-  TipHeuristic(const planner::GraphView& gv, bool j, BVertex t) : g(gv), joint(j), goal(t) {}
+  TipHeuristic(const planner::GraphView& gv, bool j, bool l, BVertex t)
+      : g(gv), joint(j), alt(l), goal(t) {}
   double operator()(BVertex v) const {
     const double* a = g.tips + 3 * v;
     const double* b = g.tips + 3 * goal;
@@ -294,6 +297,15 @@ struct TipHeuristic : boost::astar_heuristic<Bgl, double> {
         const double e = g.alpha_base[nt * v + k] - g.alpha_base[nt * goal + k];
         d += g.w_alpha_rad * std::abs(e - 2 * roadmap::kPi * std::rint(e / (2 * roadmap::kPi)));
       }
+    }
+    if (alt) {
+      const std::size_t nl = static_cast<std::size_t>(g.num_landmarks);
+      float best = 0;
+      for (std::size_t k = 0; k < nl; ++k) {
+        const float x = g.landmarks[nl * v + k], y = g.landmarks[nl * goal + k];
+        best = std::max(best, std::abs(x - y) - 1e-6f * (x + y));
+      }
+      d = std::max(d, static_cast<double>(best));
     }
     return planner::kHeuristicScale * d;
   }
@@ -317,10 +329,13 @@ void BM_BglAstar(benchmark::State& state) {
   std::vector<double> dist(n), cost(n);
   std::vector<boost::default_color_type> color(n);
   // Our queries give the (source, V^T) pairs and our costs (threads 1, per target).
-  const bool joint = state.range(0) != 0;
+  // arg: 0 tip distance, 1 joint lower bound, 2 landmarks (the same formulas for both).
+  const bool joint = state.range(0) == 1, alt = state.range(0) == 2;
   planner::PlannerOptions o;
   o.threads = 1;
-  o.heuristic = joint ? planner::Heuristic::joint_lower_bound : planner::Heuristic::tip_distance;
+  o.heuristic = alt     ? planner::Heuristic::landmarks
+                : joint ? planner::Heuristic::joint_lower_bound
+                        : planner::Heuristic::tip_distance;
   const planner::Planner p(s.r, s.problem, s.X_WB, o);
   const planner::GraphView gv = p.graph();
   struct Job {
@@ -343,7 +358,7 @@ void BM_BglAstar(benchmark::State& state) {
       double best = std::numeric_limits<double>::infinity();
       for (std::uint32_t t : j.targets) {
         try {
-          boost::astar_search(g, j.source, TipHeuristic(gv, joint, t),
+          boost::astar_search(g, j.source, TipHeuristic(gv, joint, alt, t),
                               boost::visitor(GoalVisitor(t))
                                   .predecessor_map(boost::make_iterator_property_map(
                                       pred.begin(), boost::get(boost::vertex_index, g)))
@@ -370,9 +385,9 @@ void BM_BglAstar(benchmark::State& state) {
   state.counters["queries"] = static_cast<double>(jobs.size());
 }
 BENCHMARK(BM_BglAstar)
-    ->ArgName("joint")
+    ->ArgName("heuristic")
     ->Arg(0)
-    ->Arg(1)
+    ->Arg(2)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
