@@ -186,7 +186,8 @@ std::vector<StageStats> BlockLedger::stats() const {
 namespace {
 
 constexpr char kJournalMagic[8] = {'C', 'T', 'R', 'J', 'R', 'N', 'L', '\0'};
-constexpr std::uint32_t kJournalVersion = 1;
+// 2: (5) sampled as a power (SPEC 3, corrected); version-1 journals sampled it as a product.
+constexpr std::uint32_t kJournalVersion = 2;
 constexpr std::uint32_t kChunkBlock = 1, kChunkWall = 2;
 
 struct Writer {

@@ -24,7 +24,10 @@ std::mt19937 blockEngine(const RandomParams& params, std::uint32_t stage, std::u
 void drawSample(std::mt19937& engine, const SamplingProblem& problem, double gamma, double* phi,
                 double* alpha_tip) {
   for (int k = 0; k < problem.dims.num_sections; ++k) {
-    phi[k] = problem.phi_max[k] * unitFromBits(static_cast<std::uint32_t>(engine())) * gamma;
+    // (5) as a power (SPEC 3, corrected): gamma < 1 pushes samples towards phi^max, so the
+    // median extension is 0.5^gamma of it (92 % at gamma 0.12).
+    phi[k] =
+        problem.phi_max[k] * std::pow(unitFromBits(static_cast<std::uint32_t>(engine())), gamma);
   }
   for (int i = 0; i < problem.dims.num_tubes; ++i) {
     alpha_tip[i] = 2.0 * kPi * (unitFromBits(static_cast<std::uint32_t>(engine())) - 0.5);

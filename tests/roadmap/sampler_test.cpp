@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
+#include <vector>
 
 #include "ctr/roadmap/builder.h"
 #include "ctr/roadmap/synthetic.h"
@@ -27,24 +30,45 @@ TEST(Sampler, BlockStreamsAreReproducibleAndDistinct) {
 }
 
 TEST(Sampler, SamplesFollowEquations5And6) {
+  // (5) is a power (SPEC 3, corrected): phi_k = phi_k^max u^gamma, so P(phi_k <= x phi_k^max)
+  // = x^(1/gamma). Checked against that closed form by a Kolmogorov-Smirnov distance, and the
+  // median against 0.5^gamma; (6): alpha uniform on (-pi, pi).
   SamplingProblem p = syntheticProblem();
   p.phi_max = {0.01, 0.02, 0.03};
-  std::mt19937 e(test::testSeed());
-  double phi[kMaxSections], a[kMaxTubes];
-  double max_phi[3] = {0, 0, 0};
-  for (int i = 0; i < 20000; ++i) {
-    drawSample(e, p, 0.25, phi, a);
+  const auto seed = static_cast<std::uint32_t>(test::testSeed());
+  std::printf("seed %u (CTR_TEST_SEED overrides)\n", static_cast<unsigned>(seed));
+  for (const double gamma : {0.12, 0.25, 0.7, 1.0}) {
+    std::mt19937 e(seed);
+    double phi[kMaxSections], a[kMaxTubes];
+    const int n = 20000;
+    std::vector<double> x[3], al;
+    for (int i = 0; i < n; ++i) {
+      drawSample(e, p, gamma, phi, a);
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GT(phi[k], 0.0);
+        ASSERT_LE(phi[k], p.phi_max[k]);
+        x[k].push_back(phi[k] / p.phi_max[k]);
+      }
+      for (int t = 0; t < 4; ++t) {
+        ASSERT_GT(a[t], -kPi);
+        ASSERT_LT(a[t], kPi);
+        al.push_back(a[t]);
+      }
+    }
     for (int k = 0; k < 3; ++k) {
-      ASSERT_GT(phi[k], 0.0);
-      ASSERT_LT(phi[k], p.phi_max[k] * 0.25);
-      max_phi[k] = std::max(max_phi[k], phi[k]);
+      std::sort(x[k].begin(), x[k].end());
+      double ks = 0;
+      for (int i = 0; i < n; ++i) {
+        const double cdf = std::pow(x[k][i], 1.0 / gamma);
+        ks = std::max({ks, std::abs(cdf - double(i) / n), std::abs(cdf - double(i + 1) / n)});
+      }
+      // Critical value of the KS distance at alpha = 0.001: 1.95 / sqrt(n).
+      EXPECT_LT(ks, 1.95 / std::sqrt(double(n))) << "gamma " << gamma << " section " << k;
+      EXPECT_NEAR(x[k][n / 2], std::pow(0.5, gamma), 0.02) << "gamma " << gamma;
     }
-    for (int t = 0; t < 4; ++t) {
-      ASSERT_GT(a[t], -kPi);
-      ASSERT_LT(a[t], kPi);
-    }
+    std::sort(al.begin(), al.end());
+    EXPECT_NEAR(al[al.size() / 2], 0.0, 0.05);
   }
-  for (int k = 0; k < 3; ++k) EXPECT_GT(max_phi[k], 0.99 * 0.25 * p.phi_max[k]);
 }
 
 TEST(Sampler, ResamplePolyline) {
@@ -110,14 +134,14 @@ TEST(Sampling, ThreadCountDoesNotChangeSeededResult) {
   EXPECT_EQ(a.vertices.phi, b.vertices.phi);
   EXPECT_EQ(a.vertices.alpha_base, b.vertices.alpha_base);
   EXPECT_EQ(a.stats[0].evaluated, b.stats[0].evaluated);
-  // Every accepted vertex passes (7) again, and the stage's gamma bounds its phi.
+  // Every accepted vertex passes (7) again and lies within phi^max.
   auto ev = p.make_evaluator();
   for (std::size_t i = 0; i < a.vertices.size(); ++i) {
     VertexRecord v = a.vertices.record(i);
     VertexRecord again;
     ASSERT_TRUE(ev->evaluate(v.phi.data(), v.alpha_tip.data(), stages[v.stage].thresholds, again));
     EXPECT_EQ(again.tip, v.tip);
-    for (int k = 0; k < 3; ++k) EXPECT_LE(v.phi[k], p.phi_max[k] * stages[v.stage].gamma);
+    for (int k = 0; k < 3; ++k) EXPECT_LE(v.phi[k], p.phi_max[k]);
   }
   EXPECT_NE(formatSummary(a.stats).find("0.30"), std::string::npos);
 }

@@ -17,7 +17,9 @@
 
 namespace ctr::roadmap {
 
-inline constexpr std::uint32_t kFileVersion = 1;
+/// 2: vertices sampled with (5) as a power (SPEC 3, corrected). Version-1 files sampled it as
+/// a product (dense near the base, sparse where the targets are) and are refused: rebuild.
+inline constexpr std::uint32_t kFileVersion = 2;
 
 /// A file that cannot be used: message names the file and the reason.
 class RoadmapFileError : public std::runtime_error {

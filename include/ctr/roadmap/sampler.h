@@ -51,8 +51,8 @@ std::mt19937 blockEngine(const RandomParams& params, std::uint32_t stage, std::u
 /// Uniform number in (0, 1) from one 32-bit draw (portable, unlike std::uniform_real).
 inline double unitFromBits(std::uint32_t x) { return (static_cast<double>(x) + 0.5) * 0x1p-32; }
 
-/// Draws one sample: phi_k = phi_max_k u gamma (5) for every section, then
-/// alpha^T_i = 2 pi (u - 1/2) (6) for every tube, in that order.
+/// Draws one sample: phi_k = phi_max_k u^gamma (5, a power: SPEC 3 corrected) for every section,
+/// then alpha^T_i = 2 pi (u - 1/2) (6) for every tube, in that order.
 void drawSample(std::mt19937& engine, const SamplingProblem& problem, double gamma, double* phi,
                 double* alpha_tip);
 
