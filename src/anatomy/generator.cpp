@@ -83,7 +83,7 @@ struct Shape {
 // Right lateral ventricle (x > 0), millimetres, RAS. Normal: after SPL-like proportions
 // (105 mm front to back, frontal horn ~25 mm, body ~35 mm, atrium, occipital horn ~25 mm,
 // temporal horn curving down and forward ~45 mm).
-Shape shapeFor(VentriclePreset preset) {
+Shape shapeFor(VentriclePreset preset, double enlargement) {
   Shape s;
   s.main = {{7, 40, 3, 2.5, 3.5},   {9, 32, 9, 4.0, 5.5},   {11, 20, 13, 4.5, 5.0},
             {13, 6, 16, 5.0, 3.5},  {16, -8, 16, 5.5, 3.5}, {20, -20, 12, 6.5, 5.0},
@@ -96,10 +96,10 @@ Shape shapeFor(VentriclePreset preset) {
   if (preset == VentriclePreset::kHydrocephalus) {
     // Enlarged: every cross-section grows (height more than width in the body), the
     // centre lines move apart and up; the septum plane flattens the medial walls.
-    auto grow = [](std::vector<Ctrl>& v, double ka, double kb, double kx, double dz) {
+    auto grow = [enlargement](std::vector<Ctrl>& v, double ka, double kb, double kx, double dz) {
       for (Ctrl& c : v) {
-        c.a = c.a * ka + 1.5;
-        c.b = c.b * kb + 1.5;
+        c.a = (c.a * ka + 1.5) * enlargement;
+        c.b = (c.b * kb + 1.5) * enlargement;
         c.x = c.x * kx;
         c.z += dz;
       }
@@ -128,7 +128,10 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
   if (!(options.voxel_size >= 1e-4 && options.voxel_size <= 5e-3)) {
     throw std::invalid_argument("generateVentricles: voxel_size must lie in 0.1..5 mm");
   }
-  const Shape shape = shapeFor(options.preset);
+  if (!(options.enlargement >= 0.5 && options.enlargement <= 3.0)) {
+    throw std::invalid_argument("generateVentricles: enlargement must lie in 0.5..3");
+  }
+  const Shape shape = shapeFor(options.preset, options.enlargement);
   const double vs = options.voxel_size * 1e3;  // mm
   std::vector<Sample> samples = sweep(shape.main, 0.25 * vs);
   const std::size_t n_main = samples.size();

@@ -24,6 +24,7 @@ struct GenerateOptions {
   std::string preset = "hydrocephalus";
   std::string out;
   double voxel_mm = 1.0;
+  double enlargement = 1.0;
   bool right_only = false;
 };
 
@@ -86,6 +87,13 @@ void runGenerate(const GenerateOptions& o) {
   }
   if (!(o.voxel_mm >= 0.25 && o.voxel_mm <= 5)) throw UsageError{"--voxel-mm: expected 0.25..5"};
   g.voxel_size = o.voxel_mm * 1e-3;
+  if (!(o.enlargement >= 0.5 && o.enlargement <= 3)) {
+    throw UsageError{"--enlargement: expected 0.5..3"};
+  }
+  if (o.enlargement != 1.0 && g.preset != anatomy::VentriclePreset::kHydrocephalus) {
+    throw UsageError{"--enlargement: applies to --preset hydrocephalus only"};
+  }
+  g.enlargement = o.enlargement;
   g.both_sides = !o.right_only;
   const anatomy::GeneratedVentricles v = anatomy::generateVentricles(g);
   anatomy::writeStl(v.mesh, o.out, anatomy::LengthUnit::kMillimetre);
@@ -121,6 +129,10 @@ const CommandRegistrar kRegisterAnatomy("anatomy", [](CLI::App& root) {
   g->add_option("--preset", gen->preset, "normal or hydrocephalus")->capture_default_str();
   g->add_option("--out", gen->out, "output STL file")->required();
   g->add_option("--voxel-mm", gen->voxel_mm, "meshing resolution [mm]")->capture_default_str();
+  g->add_option("--enlargement", gen->enlargement,
+                "hydrocephalus: cross-sections this many times the preset's (the default scene: "
+                "2.5)")
+      ->capture_default_str();
   g->add_flag("--right-only", gen->right_only, "only the right lateral ventricle");
   g->callback([gen] { runGenerate(*gen); });
 });

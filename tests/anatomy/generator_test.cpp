@@ -2,12 +2,37 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <vector>
 
 #include "ctr/anatomy/generator.h"
 
 namespace ctr::anatomy {
 namespace {
+
+// Triangles per edge-connected component (union-find over shared vertex indices; the
+// generator's mesh is indexed and welded by the mesher).
+std::vector<int> componentTriangleCounts(const TriangleMesh& m) {
+  std::vector<int> parent(m.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& t : m.triangles) {
+    parent[find(t[1])] = find(t[0]);
+    parent[find(t[2])] = find(t[0]);
+  }
+  std::map<int, int> count;
+  for (const auto& t : m.triangles) ++count[find(t[0])];
+  std::vector<int> out;
+  for (const auto& kv : count) out.push_back(kv.second);
+  return out;
+}
 
 struct Expect {
   VentriclePreset preset;
@@ -57,6 +82,33 @@ INSTANTIATE_TEST_SUITE_P(Presets, GeneratorTest,
                          [](const ::testing::TestParamInfo<Expect>& p) {
                            return std::string(presetName(p.param.preset));
                          });
+
+TEST(Generator, EnlargementGrowsTheCrossSections) {
+  // Every half-axis grows by the factor, so the cross-sections' areas and the volume grow by
+  // about its square (less: the septum plane cuts the medial side, the length grows less).
+  GeneratorOptions o;  // 1 mm voxels, as the default scene
+  const double v1 = analyseMesh(generateVentricles(o).mesh).volume;
+  o.enlargement = 2.5;
+  const GeneratedVentricles g = generateVentricles(o);
+  const MeshReport r = analyseMesh(g.mesh);
+  std::printf("enlargement 2.5: %.1f mL (1: %.1f mL), ratio %.2f\n", r.volume * 1e6, v1 * 1e6,
+              r.volume / v1);
+  EXPECT_EQ(r.open_edges, 0);
+  EXPECT_EQ(r.non_manifold_edges, 0);
+  // Known artifact at this enlargement (docs/anatomy.md): besides the two ventricles the mesher
+  // leaves 16 closed single-voxel specks (12 triangles each) below the floor. The two largest
+  // components must hold everything else.
+  std::vector<int> size = componentTriangleCounts(g.mesh);
+  std::sort(size.begin(), size.end(), std::greater<int>());
+  ASSERT_GE(size.size(), 2u);
+  EXPECT_EQ(size[0], size[1]);  // mirror images
+  for (std::size_t i = 2; i < size.size(); ++i) EXPECT_LE(size[i], 12) << "component " << i;
+  EXPECT_LE(r.components, 18);
+  EXPECT_GT(r.volume / v1, 3.0);
+  EXPECT_LT(r.volume / v1, 2.5 * 2.5 * 1.2);
+  o.enlargement = 3.5;
+  EXPECT_THROW(generateVentricles(o), std::invalid_argument);
+}
 
 TEST(Generator, RejectsBadInput) {
   EXPECT_THROW(parseVentriclePreset("huge"), std::invalid_argument);

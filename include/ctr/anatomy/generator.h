@@ -27,6 +27,10 @@ struct GeneratorOptions {
   VentriclePreset preset = VentriclePreset::kHydrocephalus;
   double voxel_size = 1e-3;  ///< meshing resolution [m]
   bool both_sides = true;    ///< left and right ventricles (else the right one only)
+  /// Hydrocephalus only: how far beyond the preset the ventricles are dilated. Every
+  /// cross-section's half-axes grow by this factor (1: the preset; the shipped default scene's
+  /// value and why: config/scenes/README.md). Range 0.5..3.
+  double enlargement = 1.0;
 };
 
 /// Landmarks of the right lateral ventricle, world frame [m].
