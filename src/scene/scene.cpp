@@ -38,7 +38,7 @@ class Reader {
                          const std::string& why) const {
     std::string where = file_;
     if (at.IsDefined() && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
-    throw std::runtime_error(where + ": " + (key.empty() ? "" : key + ": ") + why);
+    throw SceneFileError(where + ": " + (key.empty() ? "" : key + ": ") + why);
   }
 
   void checkKeys(const YAML::Node& map, const std::string& path,
@@ -112,17 +112,19 @@ struct GeneratedEntry {
   anatomy::VentricleLandmarks landmarks;
 };
 
-GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel,
+GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel, double enlargement,
                          const anatomy::AnatomyOptions& o) {
   static std::mutex mutex;
-  static std::map<std::tuple<int, double, double, double>, GeneratedEntry> cache;
-  const auto key = std::make_tuple(static_cast<int>(preset), voxel, o.lattice_step, o.grid_step);
+  static std::map<std::tuple<int, double, double, double, double>, GeneratedEntry> cache;
+  const auto key =
+      std::make_tuple(static_cast<int>(preset), voxel, enlargement, o.lattice_step, o.grid_step);
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   anatomy::GeneratorOptions g;
   g.preset = preset;
   g.voxel_size = voxel;
+  g.enlargement = enlargement;
   anatomy::GeneratedVentricles v = anatomy::generateVentricles(g);
   std::vector<anatomy::MeshSpec> specs;
   specs.push_back({std::string("generated ") + anatomy::presetName(preset), std::move(v.mesh),
@@ -186,13 +188,13 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(name_for_errors + ":" + std::to_string(e.mark.line + 1) +
-                             ": not valid YAML: " + e.msg);
+    throw SceneFileError(name_for_errors + ":" + std::to_string(e.mark.line + 1) +
+                         ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) rd.fail(root, "", "expected a map of scene keys");
-  rd.checkKeys(
-      root, "",
-      {"name", "description", "robot", "anatomy", "base", "targets", "targets_mm", "thresholds"});
+  rd.checkKeys(root, "",
+               {"name", "description", "robot", "anatomy", "base", "targets", "targets_mm", "start",
+                "thresholds"});
   Scene s;
   s.source = name_for_errors;
   s.name = root["name"].IsDefined() ? rd.text(root["name"], "name") : name_for_errors;
@@ -244,7 +246,7 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   for (std::size_t i = 0; i < an.size(); ++i) {
     const YAML::Node m = an[i];
     const std::string key = "anatomy[" + std::to_string(i) + "]";
-    rd.checkKeys(m, key, {"file", "units", "role", "generate", "voxel_mm"});
+    rd.checkKeys(m, key, {"file", "units", "role", "generate", "voxel_mm", "enlargement"});
     anatomy::MeshRole role = anatomy::MeshRole::kCavityWall;
     const std::string rs = rd.text(m["role"], key + ".role");
     if (rs == "cavity_wall")
@@ -270,7 +272,12 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
       const double voxel = rd.positive(m, "voxel_mm", key + ".", 1.0) * 1e-3;
       if (voxel < 0.25e-3 || voxel > 5e-3)
         rd.fail(m["voxel_mm"], key + ".voxel_mm", "expected 0.25..5");
-      const GeneratedEntry e = generated(preset, voxel, ao);
+      const double enlargement = rd.positive(m, "enlargement", key + ".", 1.0);
+      if (enlargement < 0.5 || enlargement > 3.0)
+        rd.fail(m["enlargement"], key + ".enlargement", "expected 0.5..3");
+      if (enlargement != 1.0 && preset != anatomy::VentriclePreset::kHydrocephalus)
+        rd.fail(m["enlargement"], key + ".enlargement", "applies to generate: hydrocephalus only");
+      const GeneratedEntry e = generated(preset, voxel, enlargement, ao);
       gen_anatomy = e.anatomy;
       landmarks = e.landmarks;
       have_landmarks = true;
@@ -334,6 +341,38 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
     }
   }
 
+  // start configuration: phi [mm] per section and tip angles alpha^T [deg] per tube (default:
+  // retracted, phi = 0 and alpha^T = 0: the tip at the base, safe when the base is valid).
+  {
+    const int ns = s.robot->numSections(), nt = s.robot->numTubes();
+    s.start_phi = Eigen::VectorXd::Zero(ns);
+    s.start_alpha_tip = Eigen::VectorXd::Zero(nt);
+    if (root["start"].IsDefined()) {
+      const YAML::Node st = root["start"];
+      rd.checkKeys(st, "start", {"phi_mm", "alpha_tip_deg"});
+      auto list = [&](const char* key, int n, double scale, Eigen::VectorXd& out) {
+        const YAML::Node l = st[key];
+        if (!l.IsDefined()) return;
+        if (!l.IsSequence() || static_cast<int>(l.size()) != n)
+          rd.fail(l, std::string("start.") + key,
+                  "expected a list of " + std::to_string(n) + " numbers, innermost first");
+        for (int i = 0; i < n; ++i) {
+          out[i] = rd.number(l[static_cast<std::size_t>(i)],
+                             std::string("start.") + key + "[" + std::to_string(i) + "]") *
+                   scale;
+        }
+      };
+      list("phi_mm", ns, 1e-3, s.start_phi);
+      list("alpha_tip_deg", nt, kDeg, s.start_alpha_tip);
+      for (int k = 0; k < ns; ++k) {
+        if (s.start_phi[k] < 0 || s.start_phi[k] > s.robot->sections()[k].phi_max + 1e-12)
+          rd.fail(st["phi_mm"], "start.phi_mm",
+                  "section " + std::to_string(k) + " outside 0.." +
+                      fmt(s.robot->sections()[k].phi_max * 1e3) + " mm");
+      }
+    }
+  }
+
   // validation: the base inside the cavity with room for the outer tube and the threshold
   // (the d_col of the bare base point), every target inside the cavity.
   {
@@ -370,7 +409,7 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
 
 Scene loadScene(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open scene file");
+  if (!in) throw SceneFileError(path + ": cannot open scene file");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::size_t slash = path.find_last_of('/');

@@ -1,5 +1,6 @@
 #include "acceptance.h"
 
+#include <cmath>
 #include <random>
 
 #include "ctr/kinematics/stability.h"
@@ -25,7 +26,7 @@ AcceptanceStats sampleAcceptance(const Scene& scene, int n, double gamma, std::u
   Eigen::VectorXd phi(model.numSections()), tip(model.numTubes());
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < model.numSections(); ++k)
-      phi[k] = model.section(k).phi_max * u(rng) * gamma;
+      phi[k] = model.section(k).phi_max * std::pow(u(rng), gamma);  // (5): a power
     for (int k = 0; k < model.numTubes(); ++k) tip[k] = 2 * 3.14159265358979323846 * (u(rng) - 0.5);
     const Eigen::VectorXd s_end = model.tubeEndsFromPhi(phi);
     kinematics::solveTipToBase(model, s_end, tip, pass, data);

@@ -77,8 +77,10 @@ std::string writeScene(const std::string& name, const std::string& text) {
   return p;
 }
 
+// The default scene's anatomy (cached after the first generation).
 const char* kHead =
-    "name: t\nrobot: default\nanatomy:\n  - generate: hydrocephalus\n    role: cavity_wall\n";
+    "name: t\nrobot: default\nanatomy:\n  - generate: hydrocephalus\n    enlargement: 2.5\n"
+    "    role: cavity_wall\n";
 
 void expectError(const std::string& name, const std::string& text, const std::string& key,
                  const std::string& reason) {
@@ -136,11 +138,12 @@ TEST(Scene, AcceptanceRateOfRandomConfigurations) {
   const Scene s = defaultScene();
   const std::uint32_t sd = seed(2024);
   std::printf("seed %u (CTR_TEST_SEED overrides)\n", sd);
-  for (double gamma : {1.0, 0.5}) {
+  for (double gamma : {1.0, 0.7}) {
     const test::AcceptanceStats st = test::sampleAcceptance(s, 2000, gamma, sd);
     std::printf("gamma %.2f: %d samples, d_col >= thres %.1f%%, accepted (7) %.1f%%\n", gamma,
                 st.samples, 100.0 * st.collision_ok / st.samples, 100.0 * st.accepted / st.samples);
-    EXPECT_GT(st.accepted, gamma == 1.0 ? 8 : 40);  // > 0.4% / 2%: the roadmap can be built
+    // > 2 % / 1.5 % (measured 6.4 % / 3.4 %, config/scenes/README.md): the roadmap can be built.
+    EXPECT_GT(st.accepted, gamma == 1.0 ? 40 : 30);
   }
 }
 

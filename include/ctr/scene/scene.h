@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "ctr/anatomy/anatomy.h"
+#include "ctr/core/bad_input.h"
 #include "ctr/kinematics/robot_model.h"
 
 namespace ctr::scene {
@@ -33,12 +35,23 @@ struct Scene {
   std::shared_ptr<const anatomy::Anatomy> anatomy;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< robot base in world [m]
   std::vector<Eigen::Vector3d> targets_W;                  ///< ordered task targets [m]
+  /// Start configuration of the task: phi per section [m], tip angles alpha^T per tube [rad]
+  /// (`start:` in the file; default retracted: zeros). Not part of the hash (roadmaps do not
+  /// depend on it).
+  Eigen::VectorXd start_phi, start_alpha_tip;
   Thresholds thresholds;
   /// Hash of everything that changes roadmap validity (robot, anatomy, X_WB, thresholds).
   std::uint64_t hash = 0;
 };
 
-/// Loads and validates a scene file; throws std::runtime_error naming file, key and reason.
+/// A scene file that cannot be used (unknown key, wrong type, out of range, unreadable): the
+/// message names the file, the line, the key and the reason; `ctrguide` exits 2 for it.
+class SceneFileError : public std::runtime_error, public core::BadInput {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Loads and validates a scene file; throws SceneFileError naming file, key and reason.
 Scene loadScene(const std::string& path);
 /// The embedded default scene: the paper's robot in a procedurally generated hydrocephalic
 /// ventricle; needs no file outside the project.
