@@ -9,6 +9,7 @@
 #include "command_registry.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/info.h"
+#include "ctr/roadmap/prune.h"
 
 namespace {
 
@@ -87,6 +88,26 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
   build->callback([o, gamma_text]() {
     if (!gamma_text->empty()) o->gammas = ctr::app::parseList("--gamma", *gamma_text);
     runBuild(*o);
+  });
+
+  auto prune_in = std::make_shared<std::string>();
+  auto prune_out = std::make_shared<std::string>();
+  CLI::App* prune = rm->add_subcommand(
+      "prune", "Write the largest connected component of a roadmap as a roadmap of its own");
+  prune->add_option("file", *prune_in, "Roadmap file")->required();
+  prune->add_option("--out", *prune_out, "Output roadmap file")->required();
+  prune->callback([prune_in, prune_out]() {
+    if (*prune_in == *prune_out) throw ctr::app::UsageError{"--out: must differ from the input"};
+    std::shared_ptr<const Roadmap> r;
+    try {
+      r = Roadmap::open(*prune_in);
+    } catch (const RoadmapFileError& e) {
+      throw ctr::app::UsageError{e.what()};
+    }
+    const ctr::roadmap::PruneStats st = ctr::roadmap::writeLargestComponent(*r, *prune_out);
+    std::printf("kept %zu of %zu vertices, %llu of %llu edges: %s\n", st.vertices_out,
+                st.vertices_in, static_cast<unsigned long long>(st.edges_out),
+                static_cast<unsigned long long>(st.edges_in), prune_out->c_str());
   });
 
   auto file = std::make_shared<std::string>();

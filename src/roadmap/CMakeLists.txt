@@ -6,13 +6,14 @@ find_library(CTR_XXHASH_LIBRARY xxhash REQUIRED)
 find_path(CTR_NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 set(CTR_ROADMAP_SOURCES types.cpp sampler.cpp builder.cpp local_planner.cpp roadmap_file.cpp
-    build.cpp synthetic.cpp info.cpp command.cpp)
+    build.cpp synthetic.cpp info.cpp command.cpp prune.cpp)
 set(CTR_ROADMAP_SCENE_DEPS)
 if(TARGET ctr_kinematics AND TARGET ctr_anatomy)
   list(APPEND CTR_ROADMAP_SOURCES scene_evaluator.cpp)
   set(CTR_ROADMAP_SCENE_DEPS ctr_kinematics ctr_anatomy)
   if(TARGET ctr_scene)
     list(APPEND CTR_ROADMAP_SCENE_DEPS ctr_scene)
+    list(APPEND CTR_ROADMAP_SOURCES feasibility.cpp)
   endif()
 endif()
 

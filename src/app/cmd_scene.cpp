@@ -1,0 +1,192 @@
+// `ctrguide scene check`: is a scene a task the robot can do (APP.md 1)? Per target the nearest
+// roadmap vertex tip and the vertices within d^T,thres, whether consecutive targets are joined
+// by roadmap paths, and the acceptance (7) of uniform samples and per gamma_phi.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cmd_fk.h"
+#include "command_registry.h"
+#include "ctr/roadmap/feasibility.h"
+#include "ctr/roadmap/roadmap.h"
+#include "ctr/scene/scene.h"
+
+namespace ctr::app {
+namespace {
+
+struct SceneCheckOptions {
+  std::string scene, roadmap;
+  std::uint64_t samples = 20000;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double target_radius_mm = 1.0;
+  std::size_t min_candidates = 1;
+  int suggest_targets = 0;
+  double floor_max_mm = 7.0;
+  bool json = false;
+};
+
+void runSceneCheck(const SceneCheckOptions& o) {
+  if (!(o.target_radius_mm > 0 && o.target_radius_mm <= 10)) {
+    throw UsageError{"--target-radius-mm: must lie in (0, 10]"};
+  }
+  if (o.threads < 0) throw UsageError{"--threads: must be >= 0"};
+  if (o.suggest_targets > 0 && o.roadmap.empty()) {
+    throw UsageError{"--suggest-targets: needs --roadmap FILE"};
+  }
+  // A missing file is refused before the (seconds-long) scene generation.
+  if (!o.roadmap.empty() && !std::ifstream(o.roadmap)) {
+    throw UsageError{o.roadmap + ": cannot open roadmap file"};
+  }
+  scene::Scene s;
+  try {
+    s = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
+  } catch (const std::runtime_error& e) {
+    throw UsageError{e.what()};
+  }
+  std::shared_ptr<const roadmap::Roadmap> rm;
+  if (!o.roadmap.empty()) {
+    try {
+      rm = roadmap::Roadmap::open(o.roadmap, {s.robot->hash(), s.anatomy->hash(), s.hash},
+                                  {/*verify=*/false});
+    } catch (const roadmap::RoadmapFileError& e) {
+      throw UsageError{e.what()};
+    }
+  }
+  roadmap::FeasibilityOptions fo;
+  fo.samples = o.samples;
+  fo.seed = o.seed;
+  fo.threads = o.threads;
+  fo.target_radius = o.target_radius_mm * 1e-3;
+  fo.min_candidates = o.min_candidates;
+  if (o.suggest_targets > 0) {
+    if (!rm) throw UsageError{"--suggest-targets: needs --roadmap FILE"};
+    roadmap::TargetSuggestionOptions so;
+    so.count = o.suggest_targets;
+    so.radius = fo.target_radius;
+    so.min_candidates = o.min_candidates;
+    so.floor_max = o.floor_max_mm * 1e-3;
+    const auto targets = roadmap::suggestFloorTargets(s, *rm, so);
+    std::printf("# %zu targets along the floor covered by %s (paste into the scene file)\n",
+                targets.size(), o.roadmap.c_str());
+    std::printf("targets_mm:\n");
+    for (const auto& t : targets) {
+      std::printf("  - [%.2f, %.2f, %.2f]\n", t.x() * 1e3, t.y() * 1e3, t.z() * 1e3);
+    }
+    const std::int64_t v = roadmap::suggestStartVertex(*rm);
+    if (v >= 0) {
+      const auto i = static_cast<std::size_t>(v);
+      std::printf("start:  # vertex %lld: the most retracted of the largest component\n",
+                  static_cast<long long>(v));
+      std::printf("  phi_mm: [");
+      for (int k = 0; k < rm->dims().num_sections; ++k)
+        std::printf("%s%.6f", k ? ", " : "", rm->phi(i)[k] * 1e3);
+      std::printf("]\n  alpha_tip_deg: [");
+      for (int k = 0; k < rm->dims().num_tubes; ++k)
+        std::printf("%s%.6f", k ? ", " : "", rm->alphaTip(i)[k] * 180.0 / 3.14159265358979323846);
+      std::printf("]\n");
+    }
+    std::fflush(stdout);
+    exitCode() = static_cast<int>(targets.size()) == o.suggest_targets ? 0 : 1;
+    return;
+  }
+  const roadmap::FeasibilityReport r = roadmap::checkFeasibility(s, rm.get(), fo);
+  const double uniform = r.acceptance.empty() ? -1 : r.acceptance.front().rate();
+  if (o.json) {
+    std::printf("{\n  \"scene\": %s,\n  \"source\": %s,\n", jsonString(s.name).c_str(),
+                jsonString(s.source).c_str());
+    std::printf("  \"roadmap\": %s,\n  \"target_radius_mm\": %s,\n",
+                rm ? jsonString(o.roadmap).c_str() : "null",
+                jsonNumber(o.target_radius_mm).c_str());
+    std::printf("  \"targets\": [");
+    for (std::size_t k = 0; k < r.targets.size(); ++k) {
+      const auto& t = r.targets[k];
+      std::printf(
+          "%s\n    {\"index\": %d, \"target_mm\": %s, \"distance_from_base_mm\": %s, "
+          "\"nearest_mm\": %s, \"nearest_vertex\": %lld, \"candidates\": %zu}",
+          k ? "," : "", t.index, jsonArray(t.p_WT * 1e3).c_str(),
+          jsonNumber(t.distance_from_base * 1e3).c_str(),
+          rm ? jsonNumber(t.nearest * 1e3).c_str() : "null",
+          static_cast<long long>(t.nearest_vertex), t.candidates);
+    }
+    std::printf("\n  ],\n  \"samples\": %llu,\n  \"uniform_acceptance\": %s,\n",
+                static_cast<unsigned long long>(o.samples),
+                uniform >= 0 ? jsonNumber(uniform).c_str() : "null");
+    std::printf("  \"acceptance_per_gamma\": [");
+    for (std::size_t i = 1; i < r.acceptance.size(); ++i) {
+      std::printf("%s{\"gamma_phi\": %s, \"acceptance\": %s}", i > 1 ? ", " : "",
+                  jsonNumber(r.acceptance[i].gamma).c_str(),
+                  jsonNumber(r.acceptance[i].rate()).c_str());
+    }
+    std::printf("],\n  \"every_target_covered\": %s,\n  \"visitable_in_order\": %s,\n",
+                r.every_target_covered ? "true" : "false", r.visitable_in_order ? "true" : "false");
+    std::printf("  \"problems\": [");
+    for (std::size_t i = 0; i < r.problems.size(); ++i) {
+      std::printf("%s%s", i ? ", " : "", jsonString(r.problems[i]).c_str());
+    }
+    std::printf("],\n  \"feasible\": %s\n}\n", r.feasible ? "true" : "false");
+  } else {
+    std::printf("scene     %s (%s)\n", s.name.c_str(), s.source.c_str());
+    std::printf("roadmap   %s\n", rm ? o.roadmap.c_str() : "(none: give --roadmap FILE)");
+    std::printf("target  world [mm]                    from base  nearest  within %.2g mm\n",
+                o.target_radius_mm);
+    for (const auto& t : r.targets) {
+      std::printf("%6d  %7.2f %7.2f %7.2f   %8.2f mm ", t.index + 1, t.p_WT.x() * 1e3,
+                  t.p_WT.y() * 1e3, t.p_WT.z() * 1e3, t.distance_from_base * 1e3);
+      if (rm) {
+        std::printf("%6.2f mm  %8zu\n", t.nearest * 1e3, t.candidates);
+      } else {
+        std::printf("       -         -\n");
+      }
+    }
+    for (const auto& a : r.acceptance) {
+      std::printf("acceptance %s %-5.2f %8.3f %%  (%llu of %llu samples)\n",
+                  a.gamma == 1.0 ? "uniform  " : "gamma_phi", a.gamma, 100.0 * a.rate(),
+                  static_cast<unsigned long long>(a.accepted),
+                  static_cast<unsigned long long>(a.samples));
+    }
+    for (const auto& p : r.problems) std::printf("problem   %s\n", p.c_str());
+    std::printf("verdict   %s\n", r.feasible ? "feasible" : "NOT feasible");
+  }
+  std::fflush(stdout);
+  exitCode() = r.feasible ? 0 : 1;
+}
+
+const CommandRegistrar kRegisterScene("scene", [](CLI::App& root) {
+  CLI::App* scene = root.add_subcommand("scene", "Scene tools (see `scene check`)");
+  scene->require_subcommand(1);
+  auto opts = std::make_shared<SceneCheckOptions>();
+  CLI::App* sub = scene->add_subcommand(
+      "check",
+      "Is the scene a task (APP.md 1)? Per target: nearest roadmap vertex tip and vertices "
+      "within d^T,thres; targets joined in order by roadmap paths; acceptance (7) of uniform "
+      "samples and per gamma_phi. Exit 0 feasible, 1 not (or no roadmap given), 2 bad input.");
+  sub->add_option("--scene", opts->scene, "scene YAML file (default: the embedded default)");
+  sub->add_option("--roadmap", opts->roadmap, "roadmap file built for this scene");
+  sub->add_option("--samples", opts->samples,
+                  "samples per acceptance estimate (uniform and each gamma_phi; 0: none)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{100000000}));
+  sub->add_option("--seed", opts->seed, "sampling seed (default 1)");
+  sub->add_option("--threads", opts->threads, "sampling threads (0: all cores)");
+  sub->add_option("--target-radius-mm", opts->target_radius_mm, "d^T,thres [mm] (default 1)");
+  sub->add_option("--min-candidates", opts->min_candidates,
+                  "vertices within the radius a target needs (default 1)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  sub->add_option("--suggest-targets", opts->suggest_targets,
+                  "print N targets along the cavity floor that the roadmap covers (YAML) instead "
+                  "of checking; how the default scene's targets were chosen")
+      ->check(CLI::Range(1, 100));
+  sub->add_option("--floor-max-mm", opts->floor_max_mm,
+                  "--suggest-targets: tips at most this far above the cavity floor (default 7)")
+      ->check(CLI::Range(0.5, 50.0));
+  sub->add_flag("--json", opts->json,
+                "print JSON: scene, targets (index, target_mm, nearest_mm, candidates), "
+                "uniform_acceptance, feasible");
+  sub->callback([opts] { runSceneCheck(*opts); });
+});
+
+}  // namespace
+}  // namespace ctr::app
