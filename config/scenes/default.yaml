@@ -1,17 +1,40 @@
 # CTRGuide scene: the embedded default (ctr::scene::defaultScene() is this text, built in).
-# The paper's robot (Table II) in procedurally generated hydrocephalic lateral ventricles
-# (ctrguide anatomy generate --preset hydrocephalus), entering the right frontal horn along a
-# Kocher's-point-like trajectory and pointing posteriorly along the body; 13 cauterisation
-# targets along the floor of the body and atrium (choroid plexus, SPEC 7).
+# The paper's robot (Table II) in procedurally generated, severely hydrocephalic lateral
+# ventricles, the sheath entering the right lateral ventricle at the front of the body along a
+# Kocher's-point-like trajectory (down and back), 13 cauterisation targets along the lower part
+# of the body (choroid plexus, SPEC 7), anterior to posterior. How the enlargement, the base pose,
+# the targets and the start were chosen, and what was measured: config/scenes/README.md.
 # Schema: config/scenes/README.md. Millimetres and degrees, units in the key names.
 name: generated-hydrocephalus
 robot: default            # the embedded config/robots/paper-table2.yaml
 anatomy:
   - generate: hydrocephalus
     voxel_mm: 1.0
+    enlargement: 2.5      # cross-sections 2.5x the hydrocephalus preset's (README: why)
     role: cavity_wall
-base: generator           # the generator's frontal-horn entry landmark
-targets: generator        # the generator's 13 floor targets
+base:
+  position_mm: [26.0, 2.0, 0.0]
+  direction: [0.0, -0.7071, -0.7071]
+  roll_deg: 0
+# ctrguide scene check --scene <this> --roadmap R --suggest-targets 13 --min-candidates 10
+#   --floor-max-mm 12, R = roadmap build --vertices 200000 --seed 11 (README)
+targets_mm:
+  - [30.46, 6.50, 6.22]
+  - [21.27, 3.99, 1.09]
+  - [15.01, 3.03, 0.76]
+  - [18.34, 1.60, -1.69]
+  - [14.09, 0.38, -3.49]
+  - [16.00, -0.44, -0.73]
+  - [13.10, -1.77, -1.79]
+  - [16.21, -3.19, -4.32]
+  - [13.29, -4.00, -6.71]
+  - [10.02, -6.00, -7.37]
+  - [13.33, -6.71, -6.92]
+  - [11.17, -8.75, -7.69]
+  - [6.29, -10.32, -2.03]
+start:                    # roadmap vertex 22654 of that build: most retracted of its largest component
+  phi_mm: [12.609743, 56.571883, 40.741066]
+  alpha_tip_deg: [-101.127076, 82.562754, 109.516223, 78.147944]
 thresholds:
   d_col_mm: 1.0
   d_sta_deg: 5.0
