@@ -5,6 +5,8 @@
 set(CTR_CMD_NEEDS_fk config)
 set(CTR_CMD_NEEDS_demo config)
 set(CTR_CMD_NEEDS_check scene)
+set(CTR_CMD_NEEDS_scene scene roadmap)
+set(CTR_CMD_NEEDS_plan planner session ik scene)
 set(CTR_CMD_NEEDS_log haptics)
 set(CTR_CMD_NEEDS_device haptics)
 set(CTR_CMD_NEEDS_anatomy anatomy config)  # uses the JSON helpers of cmd_fk

@@ -71,6 +71,7 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
   Built b(seed);
   std::mt19937_64 rng(seed);
   PlannerOptions o;
+  o.heuristic = Heuristic::tip_distance;  // SPEC 4's; the others are compared against it
   o.threads = 3;           // more than the cores of the test machine: exercise the hand-over
   o.target_radius = 6e-3;  // several targets per query on this sparse roadmap
   Planner planner(b.r, b.problem, somePose(), o);

@@ -43,9 +43,13 @@ struct PlannerOptions {
   /// Candidates considered for (10): the nearest this many within target_radius (0: all).
   int max_target_candidates = 256;
   double heuristic_weight = 1.0;  ///< w >= 1 (weighted A*: cost <= w * optimal)
-  /// tip_distance: SPEC 4's; joint_lower_bound: the tighter admissible bound (search.h),
-  /// refused (PlannerError) for a roadmap with an edge below it.
-  Heuristic heuristic = Heuristic::tip_distance;
+  /// tip_distance: SPEC 4's (always checked admissible at construction); joint_lower_bound:
+  /// the tighter admissible bound (search.h), refused (PlannerError) for a roadmap with an edge
+  /// below it; landmarks (the default, [decision]): max(tip distance, ALT). With the paper's
+  /// units f_ee is 1-3 % of a weight (9), so the tip bound alone leaves A* a Dijkstra that closes
+  /// ~40 % of the roadmap per query; the landmark bound closes ~50x fewer, same optimal cost
+  /// (docs/planner.md).
+  Heuristic heuristic = Heuristic::landmarks;
   /// Heuristic::landmarks: landmarks chosen farthest-first in the largest component, one
   /// Dijkstra over it each at construction (num_landmarks x 4 bytes per vertex).
   int num_landmarks = 16;

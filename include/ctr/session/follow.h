@@ -1,0 +1,66 @@
+#pragma once
+// Headless path following (`ctrguide plan --follow`, the planner's end-to-end test): the
+// set-point moves along a guidance route at a constant speed, the IK follows it (J_damp every
+// tick, BOBYQA from q_opt and from the guidance warm start on a fixed schedule, arbitration
+// (14)), the robot follows q_opt within its rate limits (robot.h), then the set-point holds the
+// target until the tip has stayed within reach_error for settle_s.
+//
+// [decision] Deterministic: a simulated clock (dt per tick), a fixed schedule of optimiser runs
+// bounded by evaluation counts rather than wall-clock deadlines, one thread. The same inputs
+// give the same trajectory on any machine and under sanitizers; it runs faster than real time
+// on this machine (docs/benchmarks.md). The real-time pool (ik::IkPool) is the session's.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctr/ik/cost.h"
+#include "ctr/session/robot.h"
+
+namespace ctr::session {
+
+/// The route: set-point positions (world [m]) in order, and per position the guidance warm
+/// start (joint values [phi, alpha^T] of the nearest path vertex; may be empty: no guidance).
+struct GuidanceRoute {
+  std::vector<Eigen::Vector3d> p_W;
+  std::vector<Eigen::VectorXd> q_warm;
+};
+
+struct FollowOptions {
+  double speed = 5e-3;          ///< set-point speed along the route [m/s]
+  double dt = 1e-3;             ///< tick [s] (1 kHz)
+  double reach_error = 0.1e-3;  ///< tip within this of the target ... [m]
+  double settle_s = 0.3;        ///< ... for this long: reached
+  double hold_max_s = 5.0;      ///< give up this long after the set-point reached the end [s]
+  int nlopt_period = 50;        ///< ticks between BOBYQA runs
+  long nlopt_evaluations = 40;  ///< evaluations per BOBYQA run
+  RateLimits limits;
+  bool record_trace = false;  ///< fill FollowResult::trace (one entry per tick)
+};
+
+struct FollowTick {
+  double t = 0;
+  Eigen::Vector3d p_WD = Eigen::Vector3d::Zero();    ///< set-point
+  Eigen::Vector3d p_WTip = Eigen::Vector3d::Zero();  ///< robot tip
+  double d_col = 0, d_sta = 0;                       ///< robot configuration [m], [rad]
+  bool safe = false;
+};
+
+struct FollowResult {
+  bool reached = false;
+  double final_error = 0;  ///< |target - robot tip| at the end [m]
+  double min_d_col = 0;    ///< over every tick's robot configuration [m]
+  double min_d_sta = 0;    ///< [rad]
+  bool safe_every_tick = true;
+  double follow_s = 0;  ///< simulated time [s]
+  long ticks = 0, held_ticks = 0, improvements = 0;
+  Eigen::VectorXd q_final;  ///< robot configuration at the end
+  std::vector<FollowTick> trace;
+};
+
+/// Follows `route` (the last point is the target) from the robot configuration q_start.
+FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const GuidanceRoute& route,
+                         const Eigen::VectorXd& q_start, const FollowOptions& options = {});
+
+}  // namespace ctr::session

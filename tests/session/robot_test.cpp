@@ -1,0 +1,97 @@
+// The robot of record: rate limits respected every step (phi directly, alpha^B through each
+// reached configuration's own tip-to-base pass), arrival, holding on an unsafe order, and never
+// a step into an unsafe configuration (re-evaluated independently by the reference sweep).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../ik/test_problem.h"
+#include "ctr/session/robot.h"
+
+namespace ctr::session {
+namespace {
+
+using ik::testing::makeSphereProblem;
+using ik::testing::randomSafeQ;
+
+double wrap(double a) { return std::remainder(a, 2.0 * ik::kPi); }
+
+TEST(Robot, FollowsWithinItsRateLimitsAndArrives) {
+  auto problem = makeSphereProblem();
+  const unsigned seed = ik::testing::testSeed(7);
+  std::mt19937 rng(seed);
+  ik::CostData data(*problem);
+  const Eigen::VectorXd a = randomSafeQ(*problem, rng, data);
+  ASSERT_GT(a.size(), 0);
+  // A nearby safe goal: a random direction, 3 mm / 20 deg away, accepted if safe.
+  Eigen::VectorXd b;
+  for (int t = 0; t < 200 && b.size() == 0; ++t) {
+    Eigen::VectorXd c = a;
+    std::normal_distribution<double> n(0, 1);
+    for (int k = 0; k < 3; ++k) c[k] = std::max(0.0, c[k] + 3e-3 * n(rng));
+    for (int i = 3; i < 7; ++i) c[i] += 0.35 * n(rng);
+    if (ik::evaluateReference(*problem, Eigen::Vector3d::Zero(), c, data).safe) b = c;
+  }
+  ASSERT_GT(b.size(), 0);
+  RateLimits lim;
+  lim.translation = 20e-3;
+  lim.rotation = ik::kPi;
+  Robot robot(problem, a, lim);
+  const double dt = 1e-3;
+  int steps = 0, moving = 0;
+  for (; steps < 5000; ++steps) {
+    const Eigen::VectorXd before = robot.q();
+    const Eigen::VectorXd ab_before = robot.alphaBase();
+    const RobotStep st = robot.step(b, true, dt);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(std::abs(robot.q()[k] - before[k]), lim.translation * dt * (1 + 1e-9));
+    }
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_LE(std::abs(wrap(robot.alphaBase()[i] - ab_before[i])),
+                1.5 * lim.rotation * dt + 1e-9);
+    }
+    // Every configuration the robot stands in is safe.
+    EXPECT_TRUE(robot.evaluation().safe);
+    if (st == RobotStep::kMoving) ++moving;
+    if (st == RobotStep::kArrived) break;
+    ASSERT_NE(st, RobotStep::kHeldOrder);
+  }
+  EXPECT_LT(steps, 5000);
+  EXPECT_GT(moving, 10);  // 3 mm at 20 mm/s is >= 150 steps, unless the angles were far less
+  EXPECT_LT((robot.q() - b).norm(), 1e-12);
+  const ik::Evaluation ref =
+      ik::evaluateReference(*problem, Eigen::Vector3d::Zero(), robot.q(), data);
+  EXPECT_TRUE(ref.safe);
+}
+
+TEST(Robot, HoldsOnAnUnsafeOrderAndRefusesAnUnsafeStart) {
+  auto problem = makeSphereProblem();
+  std::mt19937 rng(ik::testing::testSeed(11));
+  ik::CostData data(*problem);
+  const Eigen::VectorXd a = randomSafeQ(*problem, rng, data);
+  ASSERT_GT(a.size(), 0);
+  Robot robot(problem, a);
+  Eigen::VectorXd far = a;
+  far[0] += 2e-3;
+  EXPECT_EQ(robot.step(far, false, 1e-3), RobotStep::kHeldOrder);
+  EXPECT_EQ(robot.q(), a);
+  // An unsafe configuration (random draws until one evaluates unsafe: most do): the constructor
+  // refuses it as a start, and ordered towards it the robot stops before the first unsafe one.
+  Eigen::VectorXd bad;
+  for (int t = 0; t < 1000 && bad.size() == 0; ++t) {
+    Eigen::VectorXd c = ik::testing::randomQ(*problem->robot, rng);
+    if (!ik::evaluate(*problem, Eigen::Vector3d::Zero(), c, data).safe) bad = c;
+  }
+  ASSERT_GT(bad.size(), 0);
+  EXPECT_THROW(Robot(problem, bad), std::invalid_argument);
+  int held = 0;
+  for (int s = 0; s < 20000 && held == 0; ++s) {
+    if (robot.step(bad, true, 1e-3) == RobotStep::kHeldUnsafe) ++held;
+    ASSERT_TRUE(robot.evaluation().safe);
+  }
+  EXPECT_EQ(held, 1);
+}
+
+}  // namespace
+}  // namespace ctr::session

@@ -1,0 +1,141 @@
+// The default task end to end (issue: "the task works"): on the shipped fixture roadmap (the
+// largest component of the default scene's 200k-vertex seed-11 roadmap,
+// scripts/make_test_roadmap.sh), every target is covered; from the scene's start configuration,
+// for each of the 13 targets in order, the planner finds a path whose vertices pass (7) again,
+// and the IK and the rate-limited robot follow it to within 0.1 mm of the target, safe at every
+// tick (d_col > 0, d_sta >= 0), the final configuration stable by the reference sweep too.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "ctr/ik/scene_collision.h"
+#include "ctr/planner/planner.h"
+#include "ctr/roadmap/feasibility.h"
+#include "ctr/roadmap/scene_evaluator.h"
+#include "ctr/scene/scene.h"
+#include "ctr/session/follow.h"
+#include "ctr/session/guidance.h"
+
+namespace ctr::session {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::string fixturePath() {
+  const char* src = std::getenv("CTR_SOURCE_DIR");
+  return std::string(src ? src : CTR_SOURCE_DIR) + "/tests/data/default-core.rmap";
+}
+
+std::shared_ptr<const roadmap::Roadmap> openFixture(const scene::Scene& s) {
+  try {
+    return roadmap::Roadmap::open(fixturePath(), {s.robot->hash(), s.anatomy->hash(), s.hash});
+  } catch (const roadmap::RoadmapFileError& e) {
+    ADD_FAILURE() << e.what()
+                  << "\nThe default scene changed: regenerate the fixture with "
+                     "scripts/make_test_roadmap.sh (and re-check config/scenes/README.md).";
+    return nullptr;
+  }
+}
+
+TEST(DefaultTask, EveryTargetIsCoveredAndVisitableInOrder) {
+  const scene::Scene s = scene::defaultScene();
+  ASSERT_EQ(s.targets_W.size(), 13u);
+  auto rm = openFixture(s);
+  ASSERT_TRUE(rm);
+  roadmap::FeasibilityOptions fo;
+  fo.samples = 0;
+  fo.target_radius = 1.5e-3;  // the smaller roadmap's criterion
+  const roadmap::FeasibilityReport r = roadmap::checkFeasibility(s, rm.get(), fo);
+  for (const auto& t : r.targets) {
+    EXPECT_GE(t.nearest, 0.0);
+    EXPECT_LE(t.nearest, 1.5e-3) << "target " << t.index + 1;
+    EXPECT_GE(t.candidates, 1u) << "target " << t.index + 1;
+  }
+  EXPECT_TRUE(r.visitable_in_order);
+  EXPECT_TRUE(r.feasible);
+}
+
+TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
+  const scene::Scene s = scene::defaultScene();
+  auto rm = openFixture(s);
+  ASSERT_TRUE(rm);
+  const roadmap::SamplingProblem problem = roadmap::sceneProblem(s);
+  planner::Planner planner(rm, problem, s.X_WB);
+  auto ik_problem = ik::makeSceneProblem(s);
+  auto evaluator = problem.make_evaluator();
+  const roadmap::AcceptThresholds thr = roadmap::sceneThresholds(s);
+  const int ns = s.robot->numSections(), nt = s.robot->numTubes();
+
+  Eigen::VectorXd q(ns + nt);
+  q << s.start_phi, s.start_alpha_tip;
+  ik::CostData cost_data(*ik_problem);
+  FollowOptions fo;
+  fo.speed = 10e-3;  // twice --follow's default: the same algorithm, half the test's time
+  double total_s = 0;
+  for (std::size_t k = 0; k < s.targets_W.size(); ++k) {
+    SCOPED_TRACE("target " + std::to_string(k + 1));
+    // The robot's configuration as the planner's start.
+    const ik::Evaluation e = ik::evaluate(*ik_problem, s.targets_W[k], q, cost_data);
+    planner::Configuration c;
+    c.phi = q.head(ns);
+    c.alpha_tip = q.tail(nt);
+    c.alpha_base = cost_data.kin.alpha_base;
+    c.p_WTip = e.p_WTip;
+    const planner::PlanResult plan = planner.plan(c, s.targets_W[k]);
+    ASSERT_EQ(plan.status, planner::PlanStatus::found) << planner::toString(plan.status);
+    // Every path vertex passes (7) when re-evaluated.
+    for (std::uint32_t v : plan.path_vertices) {
+      roadmap::VertexRecord again;
+      Eigen::VectorXd phi = rm->phi(v), alpha = rm->alphaTip(v);
+      ASSERT_TRUE(evaluator->evaluate(phi.data(), alpha.data(), thr, again)) << "vertex " << v;
+    }
+    // The same plan as the IK pool's guidance and the loop's snapshot.
+    const auto ikg = ikGuidance(plan, planner);
+    ASSERT_TRUE(ikg);
+    ASSERT_EQ(ikg->q.size(), plan.path_vertices.size());
+    EXPECT_LT((ikg->p_WTip.back() - plan.samples.back().p_W).norm(), 1e-9);
+    auto hg = std::make_unique<haptics::GuidancePath>();
+    hapticsGuidance(plan, k + 1, 0.0, true, *hg);
+    ASSERT_EQ(hg->n, static_cast<int>(
+                         std::min<std::size_t>(plan.samples.size(), haptics::kMaxPathSamples)));
+    EXPECT_EQ(hg->p_W[0][0], plan.samples[0].p_W.x());
+    GuidanceRoute route;
+    route.p_W.push_back(e.p_WTip);
+    route.q_warm.push_back(q);
+    for (const auto& p : plan.samples) {
+      Eigen::VectorXd qv(ns + nt);
+      for (int i = 0; i < ns; ++i) qv[i] = p.phi[i];
+      for (int i = 0; i < nt; ++i) qv[ns + i] = p.alpha_tip[i];
+      route.p_W.push_back(p.p_W);
+      route.q_warm.push_back(qv);
+    }
+    route.p_W.push_back(s.targets_W[k]);
+    route.q_warm.push_back(route.q_warm.back());
+    const FollowResult f = followRoute(ik_problem, route, q, fo);
+    std::printf(
+        "target %2zu: path %5.1f mm, %3zu vertices, reached %d, error %.4f mm, "
+        "min d_col %.3f mm, min d_sta %.2f deg, %.2f s simulated\n",
+        k + 1, plan.path_length * 1e3, plan.path_vertices.size(), f.reached, f.final_error * 1e3,
+        f.min_d_col * 1e3, f.min_d_sta / kDeg, f.follow_s);
+    EXPECT_TRUE(f.reached);
+    EXPECT_LE(f.final_error, 0.1e-3);
+    EXPECT_TRUE(f.safe_every_tick);
+    EXPECT_GT(f.min_d_col, 0.0);
+    EXPECT_GE(f.min_d_sta, 0.0);
+    // The final configuration is stable by the reference sweep as well.
+    const ik::Evaluation ref =
+        ik::evaluateReference(*ik_problem, s.targets_W[k], f.q_final, cost_data);
+    EXPECT_GE(ref.d_sta, 0.0);
+    EXPECT_GT(ref.d_col, 0.0);
+    q = f.q_final;
+    total_s += f.follow_s;
+  }
+  std::printf("13 targets in %.1f s simulated\n", total_s);
+}
+
+}  // namespace
+}  // namespace ctr::session
