@@ -583,15 +583,27 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector
       options.progress(p);
     }
   };
-  while (true) {
-    bool finished;
+  // The supervisor's own failures (journal write, progress callback) stop the workers and are
+  // rethrown once they are joined: destroying a running std::thread would std::terminate.
+  try {
+    while (true) {
+      bool finished;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        finished = ledger.done() || failed || (options.stop && options.stop->load());
+      }
+      if (finished) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (since(last_tick) >= options.progress_interval_s) account(false);
+    }
+  } catch (const std::exception& e) {
     {
       std::lock_guard<std::mutex> lock(mu);
-      finished = ledger.done() || failed || (options.stop && options.stop->load());
+      if (!failed) error = e.what();
+      failed = true;
     }
-    if (finished) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (since(last_tick) >= options.progress_interval_s) account(false);
+    for (auto& t : pool) t.join();
+    throw std::runtime_error("sampling failed: " + error);
   }
   for (auto& t : pool) t.join();
   account(true);

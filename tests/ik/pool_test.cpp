@@ -224,14 +224,22 @@ TEST(IkPool, EveryRunRespectsItsTimeBound) {
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   pool.stop();
   const PoolStatistics st = pool.statistics();
+  // Counts, not this machine's clock (docs/ik.md): the pool stopped (stop() joined every run),
+  // the runs of each configuration were counted and each made evaluations. That a run stops at
+  // its deadline (at most one evaluation starts after it) is tested by counting evaluation
+  // start times in optimizer_test (IkOptimizer.EveryRunStopsWithinItsTimeBound); the longest runs
+  // are printed for the record.
+  long runs = 0;
   for (std::size_t k = 0; k < st.optimizers.size(); ++k) {
     const OptimizerStats& s = st.optimizers[k];
     if (s.runs == 0) continue;
+    runs += s.runs;
     std::printf("%-16s runs %3ld evals/run %6.1f longest %.2f ms\n", s.name.c_str(), s.runs,
                 double(s.evaluations) / s.runs, s.max_run_s * 1e3);
-    // 20 ms plus one evaluation and the final report; generous margin for a loaded machine.
-    EXPECT_LT(s.max_run_s, po.configs[k].time_limit_s + 0.25) << s.name;
+    EXPECT_GT(s.evaluations, 0) << s.name;
   }
+  EXPECT_GT(runs, 0);
+  EXPECT_FALSE(pool.running());
 }
 
 }  // namespace

@@ -13,8 +13,16 @@
 namespace ctr::roadmap {
 namespace {
 
+// A dense synthetic roadmap: short sections (15 mm), so that 3000 samples of (5) (a power:
+// most near phi^max at these gammas) lie close enough to give many edges.
+SyntheticOptions denseOptions() {
+  SyntheticOptions o;
+  o.phi_max = 0.015;
+  return o;
+}
+
 struct Fixture {
-  SamplingProblem problem = syntheticProblem();
+  SamplingProblem problem = syntheticProblem(denseOptions());
   VertexSet v;
   Centrelines c;
   EdgeParams params;

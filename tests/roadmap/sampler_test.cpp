@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ctr/roadmap/builder.h"
@@ -144,6 +146,38 @@ TEST(Sampling, ThreadCountDoesNotChangeSeededResult) {
     for (int k = 0; k < 3; ++k) EXPECT_LE(v.phi[k], p.phi_max[k]);
   }
   EXPECT_NE(formatSummary(a.stats).find("0.30"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ctr::roadmap
+
+namespace ctr::roadmap {
+namespace {
+
+TEST(Sampler, ASupervisorFailureStopsTheWorkersAndIsRethrown) {
+  // The progress callback (the supervising thread's own work) throws: the workers are stopped
+  // and joined and the error reaches the caller; no std::terminate from a running std::thread.
+  SyntheticOptions so;
+  so.eval_cost_us = 50;  // slow enough that the callback fires mid-run
+  const SamplingProblem p = syntheticProblem(so);
+  RandomParams r;
+  r.seeded = true;
+  r.seed = 3;
+  r.block_size = 64;
+  SamplingOptions o;
+  o.threads = 2;
+  o.progress_interval_s = 0.0;
+  int calls = 0;
+  o.progress = [&](const Progress&) {
+    if (++calls == 2) throw std::runtime_error("progress sink gone");
+  };
+  try {
+    sampleVertices(p, makeSchedule({1.0}, 200000, {}), r, o);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("progress sink gone"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(calls, 2);
 }
 
 }  // namespace
