@@ -35,7 +35,11 @@ function(ctr_add_test name)
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ctr_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}"
+  # One label string: gtest_discover_tests splits a list of labels into property names (only
+  # the first label reached CTest). The presets select by regex (ctest -L sanitize / threads),
+  # which a joined "sanitize+threads" matches both ways.
+  string(REPLACE ";" "+" labels "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}"
                        ENVIRONMENT "CTR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # Sanitizer presets build only the tests that run under them (tests_sanitize, tests_threads).
   foreach(label IN LISTS T_LABELS)

@@ -53,8 +53,7 @@ expect2 "fk --beta-mm -100,-90,-80,-70 --phi-mm 1,2,3 --alpha-deg 0,0,0,0"
 expect2 "fk --phi-mm 10,10,10 --alpha-deg 0,0,0,0 --arc-step-mm -1"
 expect2 "fk --phi-mm 10,10,10 --alpha-deg 0,0,0,0 --robot $tmp/missing.yaml"
 # --- check
-# (a missing or invalid scene file exits 1 until src/scene/scene.cpp throws config::ConfigError,
-# see docs/safety.md H10)
+expect2 "check --scene $tmp/missing.yaml --phi-mm 10,10,10 --alpha-deg 0,0,0,0"
 expect2 "check --phi-mm ten --alpha-deg 0,0,0,0"
 expect2 "check --beta-mm -100,-90,-80,-70 --phi-mm 1,2,3 --alpha-deg 0,0,0,0"
 # --- anatomy
@@ -64,6 +63,26 @@ expect2 "anatomy info $tmp/empty.stl --units furlong"
 expect2 "anatomy generate --preset giant --out $tmp/out.stl" "$tmp/out.stl"
 expect2 "anatomy generate --voxel-mm -1 --out $tmp/out.stl" "$tmp/out.stl"
 expect2 "anatomy generate --voxel-mm abc --out $tmp/out.stl" "$tmp/out.stl"
+expect2 "anatomy generate --enlargement 9 --out $tmp/out.stl" "$tmp/out.stl"
+expect2 "anatomy generate --preset normal --enlargement 2 --out $tmp/out.stl" "$tmp/out.stl"
+# --- scene check
+expect2 "scene"
+expect2 "scene check --scene $tmp/missing.yaml --samples 0"
+expect2 "scene check --roadmap $tmp/missing.rmap --samples 0"
+expect2 "scene check --target-radius-mm -1 --samples 0"
+expect2 "scene check --samples -5"
+expect2 "scene check --suggest-targets 13 --samples 0"
+# --- plan
+expect2 "plan --target-index 1"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 1" "$tmp/out.csv"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --target-mm 1,2,3"
+expect2 "plan --roadmap $tmp/missing.rmap"
+expect2 "plan --roadmap $tmp/missing.rmap --target-mm 1,2"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 99 --csv $tmp/out.csv" "$tmp/out.csv"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --weight 0.5"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --heuristic magic"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --from-phi-mm 1,2,3"
+expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --speed-mm-s 0 --follow"
 # --- ik
 expect2 "ik --target-mm 1,2"
 expect2 "ik --target-mm 1,2,3 --target-index 0"
