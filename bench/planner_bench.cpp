@@ -25,6 +25,7 @@
 
 #include "ctr/planner/planner.h"
 #include "ctr/roadmap/build.h"
+#include "ctr/roadmap/local_planner.h"
 #include "ctr/roadmap/synthetic.h"
 #if defined(CTR_ROADMAP_WITH_KINEMATICS) && defined(CTR_ROADMAP_WITH_SCENE)
 #include "ctr/roadmap/scene_evaluator.h"
@@ -125,8 +126,25 @@ const std::vector<Query>& queries() {
   static const std::vector<Query> qs = [] {
     const Setup& s = setup();
     std::mt19937_64 rng(42);
-    std::uniform_int_distribution<std::uint32_t> pick(
-        0, static_cast<std::uint32_t>(s.r->numVertices() - 1));
+    // Starts and targets in the largest connected component (a sparse roadmap's isolated
+    // vertices would make most queries instant not_connected answers and flatter the times);
+    // CTR_PLANNER_BENCH_ANY=1 draws from every vertex instead.
+    std::vector<std::uint32_t> ids;
+    {
+      std::uint32_t nc = 0;
+      const auto label = ctr::roadmap::componentLabels(s.r->numVertices(), s.r->csrOffsets(),
+                                                       s.r->csrNeighbours(), &nc);
+      std::vector<std::size_t> size(nc, 0);
+      for (auto l : label) ++size[l];
+      const auto big =
+          static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+      const bool any = std::getenv("CTR_PLANNER_BENCH_ANY") != nullptr;
+      for (std::uint32_t i = 0; i < label.size(); ++i) {
+        if (any || label[i] == big) ids.push_back(i);
+      }
+    }
+    std::uniform_int_distribution<std::size_t> pick_index(0, ids.size() - 1);
+    auto pick = [&](std::mt19937_64& r) { return ids[pick_index(r)]; };
     std::normal_distribution<double> g(0, 1);
     std::uniform_real_distribution<double> u(0, 1);
     std::vector<Query> out;

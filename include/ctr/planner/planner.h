@@ -53,7 +53,10 @@ struct PlannerOptions {
   /// Heuristic::landmarks: landmarks chosen farthest-first in the largest component, one
   /// Dijkstra over it each at construction (num_landmarks x 4 bytes per vertex).
   int num_landmarks = 16;
-  SearchMode mode = SearchMode::per_target;
+  /// [decision] multi_target by default: one A* towards all of V^T (h = min over targets)
+  /// returns the same cheapest path as SPEC 4's one search per target in parallel, and on
+  /// 2 cores it is 2.3x faster at the median on the default 1M roadmap (docs/benchmarks.md).
+  SearchMode mode = SearchMode::multi_target;
   int threads = 0;  ///< search threads incl. the caller (0: hardware_concurrency, at most 8)
   /// Share the cheapest cost found between the parallel searches (pruning; w == 1 only).
   bool share_bound = true;
