@@ -10,7 +10,10 @@ if(TARGET ctrguide)
   add_test(NAME app_cli_table
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(app_fk_cli app_demo_cli app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  set_tests_properties(app_fk_cli app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  # The table runs ~80 commands, several of which generate the default scene before they find
+  # the bad argument (24 s each under ASan, 3 s in release): 27 s in release, minutes under ASan.
+  set_tests_properties(app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 900)
   # The asan preset builds only target tests_sanitize (ctr_label_test_targets): make it build
   # the executable these tests run.
   set_property(GLOBAL APPEND PROPERTY CTR_TESTS_sanitize ctrguide)
