@@ -121,6 +121,11 @@ TEST(Build, JournalOfOtherParametersIsRefused) {
 }
 
 TEST(Build, KilledChildProcessResumesToAValidFile) {
+#if defined(__SANITIZE_THREAD__)
+  // The child forks from a process that has run threads and starts its own: ThreadSanitizer
+  // does not support that (the child dies at once). Runs in the release and ASan suites.
+  GTEST_SKIP() << "fork of a multi-threaded process is not supported under ThreadSanitizer";
+#endif
   const std::string dir = test::tempDir("kill");
   const std::string out = dir + "/k.rmap";
   const auto seed = test::testSeed();
