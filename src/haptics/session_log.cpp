@@ -216,6 +216,19 @@ SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
     throw std::runtime_error("session log " + path + ": not a regular file");
   }
   file_size_ = static_cast<std::uint64_t>(st.st_size);
+  // A constructor that throws runs no destructor: close the file on every refusal below (the
+  // fuzzer found the leak: one descriptor per refused file, until fopen failed).
+  try {
+    readHeader();
+  } catch (...) {
+    std::fclose(f_);
+    f_ = nullptr;
+    throw;
+  }
+}
+
+void SessionLogReader::readHeader() {
+  const std::string& path = path_;
   std::uint8_t fixed[28];
   if (std::fread(fixed, 1, sizeof(fixed), f_) != sizeof(fixed) || std::memcmp(fixed, kMagic, 8)) {
     throw std::runtime_error("session log " + path + ": not a CTRGuide haptic session log");

@@ -129,3 +129,37 @@ TEST(SessionLogHardening, FileSizeLimitLeavesAValidLogUpToItsLastBlock) {
   EXPECT_EQ(info.records, 30u);  // three complete blocks of ten
   EXPECT_EQ(info.blocks, 3u);
 }
+
+#include <dirent.h>
+
+namespace ctr::haptics {
+namespace {
+
+int openDescriptors() {
+  int n = 0;
+  if (DIR* d = ::opendir("/proc/self/fd")) {
+    while (::readdir(d)) ++n;
+    ::closedir(d);
+  }
+  return n;
+}
+
+TEST(SessionLogHardening, RefusedFilesLeaveNoDescriptorOpen) {
+  // Found by the session_log fuzzer: the reader's constructor threw after fopen, so no
+  // destructor closed the file; after ~30,000 refused inputs fopen itself failed (EMFILE).
+  char tmpl[] = "/tmp/ctr_log_fd_XXXXXX";
+  const int fd = ::mkstemp(tmpl);
+  ASSERT_GE(fd, 0);
+  const char junk[64] = "CTRHLOG\0 not a real header, long enough to be read";
+  ASSERT_EQ(::write(fd, junk, sizeof junk), static_cast<ssize_t>(sizeof junk));
+  ::close(fd);
+  const int before = openDescriptors();
+  for (int i = 0; i < 200; ++i) {
+    EXPECT_THROW(SessionLogReader r(tmpl), std::runtime_error);
+  }
+  EXPECT_EQ(openDescriptors(), before);
+  ::unlink(tmpl);
+}
+
+}  // namespace
+}  // namespace ctr::haptics

@@ -104,6 +104,7 @@ class SessionLogReader {
 
  private:
   bool loadBlock();
+  void readHeader();  // the constructor's checks (it closes the file when they throw)
   std::FILE* f_ = nullptr;
   std::string path_;
   LogInfo info_;
