@@ -16,6 +16,7 @@
 #include "ctr/roadmap/scene_evaluator.h"
 #include "ctr/scene/scene.h"
 #include "ctr/session/follow.h"
+#include "scene_roadmap.h"
 
 namespace ctr::app {
 namespace {
@@ -88,16 +89,7 @@ void runPlan(const PlanOptions& o) {
     throw UsageError{"--target-radius-mm: must lie in (0, 10]"};
   if (!(o.speed_mm_s > 0 && o.speed_mm_s <= 100))
     throw UsageError{"--speed-mm-s: must lie in (0, 100]"};
-  // A missing file is refused before the (seconds-long) scene generation.
-  if (!o.roadmap.empty() && !std::ifstream(o.roadmap)) {
-    throw UsageError{o.roadmap + ": cannot open roadmap file"};
-  }
-  scene::Scene s;
-  try {
-    s = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
-  } catch (const std::runtime_error& e) {
-    throw UsageError{e.what()};
-  }
+  const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
   Eigen::Vector3d p_WT;
   if (o.target_index > 0) {
     if (o.target_index > static_cast<int>(s.targets_W.size())) {
@@ -110,13 +102,7 @@ void runPlan(const PlanOptions& o) {
   }
   const planner::Configuration start = startConfiguration(s, o);
 
-  std::shared_ptr<const roadmap::Roadmap> rm;
-  try {
-    rm = roadmap::Roadmap::open(o.roadmap, {s.robot->hash(), s.anatomy->hash(), s.hash},
-                                {/*verify=*/false});
-  } catch (const roadmap::RoadmapFileError& e) {
-    throw UsageError{e.what()};
-  }
+  const std::shared_ptr<const roadmap::Roadmap> rm = openRoadmapFor(s, o.roadmap);
   planner::PlannerOptions po;
   po.target_radius = o.target_radius_mm * 1e-3;
   po.max_targets = o.targets_max;

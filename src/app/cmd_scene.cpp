@@ -2,7 +2,6 @@
 // roadmap vertex tip and the vertices within d^T,thres, whether consecutive targets are joined
 // by roadmap paths, and the acceptance (7) of uniform samples and per gamma_phi.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -13,6 +12,7 @@
 #include "ctr/roadmap/feasibility.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/scene/scene.h"
+#include "scene_roadmap.h"
 
 namespace ctr::app {
 namespace {
@@ -37,25 +37,9 @@ void runSceneCheck(const SceneCheckOptions& o) {
   if (o.suggest_targets > 0 && o.roadmap.empty()) {
     throw UsageError{"--suggest-targets: needs --roadmap FILE"};
   }
-  // A missing file is refused before the (seconds-long) scene generation.
-  if (!o.roadmap.empty() && !std::ifstream(o.roadmap)) {
-    throw UsageError{o.roadmap + ": cannot open roadmap file"};
-  }
-  scene::Scene s;
-  try {
-    s = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
-  } catch (const std::runtime_error& e) {
-    throw UsageError{e.what()};
-  }
+  const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
   std::shared_ptr<const roadmap::Roadmap> rm;
-  if (!o.roadmap.empty()) {
-    try {
-      rm = roadmap::Roadmap::open(o.roadmap, {s.robot->hash(), s.anatomy->hash(), s.hash},
-                                  {/*verify=*/false});
-    } catch (const roadmap::RoadmapFileError& e) {
-      throw UsageError{e.what()};
-    }
-  }
+  if (!o.roadmap.empty()) rm = openRoadmapFor(s, o.roadmap);
   roadmap::FeasibilityOptions fo;
   fo.samples = o.samples;
   fo.seed = o.seed;

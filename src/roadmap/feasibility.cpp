@@ -13,6 +13,19 @@
 #include "ctr/roadmap/scene_evaluator.h"
 
 namespace ctr::roadmap {
+namespace {
+
+/// Component labels of the roadmap and the label of its largest component.
+std::uint32_t largestComponent(const Roadmap& roadmap, std::vector<std::uint32_t>& label) {
+  std::uint32_t num_comp = 0;
+  label = componentLabels(roadmap.numVertices(), roadmap.csrOffsets(), roadmap.csrNeighbours(),
+                          &num_comp);
+  std::vector<std::size_t> size(num_comp, 0);
+  for (std::uint32_t l : label) ++size[l];
+  return static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+}
+
+}  // namespace
 
 AcceptanceEstimate estimateAcceptance(const scene::Scene& scene, double gamma,
                                       std::uint64_t samples, std::uint64_t seed, int threads) {
@@ -147,12 +160,8 @@ FeasibilityReport checkFeasibility(const scene::Scene& scene, const Roadmap* roa
 std::int64_t suggestStartVertex(const Roadmap& roadmap) {
   const std::size_t n = roadmap.numVertices();
   if (n == 0) return -1;
-  std::uint32_t num_comp = 0;
-  const auto label = componentLabels(n, roadmap.csrOffsets(), roadmap.csrNeighbours(), &num_comp);
-  std::vector<std::size_t> size(num_comp, 0);
-  for (std::uint32_t l : label) ++size[l];
-  const auto largest =
-      static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<std::uint32_t> label;
+  const std::uint32_t largest = largestComponent(roadmap, label);
   std::int64_t best = -1;
   double best_sum = INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
@@ -168,12 +177,8 @@ std::vector<Eigen::Vector3d> suggestFloorTargets(const scene::Scene& scene, cons
   const std::size_t n = roadmap.numVertices();
   std::vector<Eigen::Vector3d> out;
   if (n == 0 || o.count <= 0) return out;
-  std::uint32_t num_comp = 0;
-  const auto label = componentLabels(n, roadmap.csrOffsets(), roadmap.csrNeighbours(), &num_comp);
-  std::vector<std::size_t> size(num_comp, 0);
-  for (std::uint32_t l : label) ++size[l];
-  const auto largest =
-      static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<std::uint32_t> label;
+  const std::uint32_t largest = largestComponent(roadmap, label);
   const VertexSet vs = roadmap.vertexSet();
   const TipIndex index(vs);
   const Eigen::Vector3d along = o.along_W.normalized();
