@@ -1,7 +1,6 @@
 // Haptics sub-commands:
 //   device-sim  the simulated haptic device on a pseudo-terminal (its own process)
 //   haptics     the 1 kHz loop against a device (serial port, in-process simulator, keyboard)
-//   log info / log export   session logs
 #include <csignal>
 #include <cstdio>
 #include <functional>
@@ -277,37 +276,6 @@ const CommandRegistrar kRegisterHaptics("haptics", [](CLI::App& root) {
   sub->add_flag("--no-fifo", c->no_fifo, "do not ask for SCHED_FIFO");
   sub->add_option("--fault", c->simcli.faults, "with --sim: faults, as device-sim --fault");
   sub->callback([c] { runHaptics(*c); });
-});
-
-const CommandRegistrar kRegisterLog("log", [](CLI::App& root) {
-  CLI::App* log = root.add_subcommand("log", "Haptic session logs (.ctrlog)");
-  log->require_subcommand(1);
-  auto info_file = std::make_shared<std::string>();
-  CLI::App* info = log->add_subcommand("info",
-                                       "Version, header, records, duration, summary, "
-                                       "and whether the log ends cleanly");
-  info->add_option("FILE", *info_file, "session log")->required();
-  info->callback([info_file] {
-    haptics::SessionLogReader r(*info_file);
-    const haptics::LogInfo i = r.readAll();
-    std::printf("file: %s\nformat version: %u\nrecord bytes: %u\nstarted (unix): %.3f\n",
-                info_file->c_str(), i.version, i.record_bytes, i.start_unix_s);
-    std::printf("%s", i.header_text.c_str());
-    std::printf("blocks: %llu\nrecords: %llu\nduration: %.3f s\n",
-                static_cast<unsigned long long>(i.blocks),
-                static_cast<unsigned long long>(i.records), i.last_t_s - i.first_t_s);
-    std::printf("end: %s\n", i.clean_end ? "clean" : i.end_detail.c_str());
-    if (!i.summary.empty()) std::printf("summary:\n%s", i.summary.c_str());
-    exitCode() = i.clean_end ? 0 : 1;
-  });
-  auto ex_file = std::make_shared<std::string>(), ex_csv = std::make_shared<std::string>();
-  CLI::App* ex = log->add_subcommand("export", "Writes every record as CSV (SI units)");
-  ex->add_option("FILE", *ex_file, "session log")->required();
-  ex->add_option("--csv", *ex_csv, "output CSV file")->required();
-  ex->callback([ex_file, ex_csv] {
-    const auto rows = haptics::exportCsv(*ex_file, *ex_csv);
-    std::printf("%llu rows -> %s\n", static_cast<unsigned long long>(rows), ex_csv->c_str());
-  });
 });
 
 }  // namespace
