@@ -5,13 +5,14 @@
 
 #include <Eigen/Dense>
 
+#include "ctr/core/limits.h"
 #include "ctr/ik/optimizer.h"
 
 namespace ctr::ik {
 
 namespace kin = ctr::kinematics;
 
-constexpr int kMaxJointsForJdamp = 16;
+constexpr int kMaxJointsForJdamp = core::kMaxJoints;
 
 JdampData::JdampData(const IkProblem& problem)
     : kin(*problem.robot, std::min(problem.params.arc_step_fk, 1e-3)),

@@ -19,7 +19,7 @@ endif()
 
 ctr_add_module(roadmap
   SOURCES ${CTR_ROADMAP_SOURCES}
-  PUBLIC_DEPS Eigen3::Eigen Threads::Threads ${CTR_ROADMAP_SCENE_DEPS}
+  PUBLIC_DEPS ctr_core Eigen3::Eigen Threads::Threads ${CTR_ROADMAP_SCENE_DEPS}
   PRIVATE_DEPS ${CTR_XXHASH_LIBRARY})
 target_include_directories(ctr_roadmap PRIVATE ${CTR_XXHASH_INCLUDE_DIR}
                                                ${CTR_NANOFLANN_INCLUDE_DIR})

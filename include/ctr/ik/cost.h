@@ -18,14 +18,15 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/robot_model.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 
 namespace ctr::ik {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+using core::kDegToRad;
+using core::kPi;
 
 /// How d_sta is evaluated inside the cost.
 enum class StabilityMode {

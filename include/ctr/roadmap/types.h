@@ -8,12 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "ctr/core/limits.h"
+#include "ctr/core/units.h"
+
 namespace ctr::roadmap {
 
-/// Largest number of sections / tubes a roadmap supports (fixed-size records).
-inline constexpr int kMaxSections = 8;
-inline constexpr int kMaxTubes = 8;
-inline constexpr double kPi = 3.14159265358979323846;
+/// Largest number of sections / tubes a roadmap supports (fixed-size records): the core limits.
+using core::kMaxSections;
+using core::kMaxTubes;
+using core::kPi;
 
 /// Joint-space dimensions of the robot a roadmap is built for.
 struct Dims {
