@@ -355,8 +355,8 @@ int runTrajectory(const Args& a) {
       const double t = static_cast<double>(k) * 1e-3;
       const Eigen::Vector3d p = setpointAt(t);
       pool.setSetpoint(p);
-      const ik::IkOutput out = pool.output();
-      err[k] = (Eigen::Vector3d(out.p_WTip[0], out.p_WTip[1], out.p_WTip[2]) - p).norm();
+      const ik::IkSnapshot out = pool.output();
+      err[k] = (Eigen::Vector3d(out.p_W_tip[0], out.p_W_tip[1], out.p_W_tip[2]) - p).norm();
       safe[k] = out.safe;
       next.tv_nsec += 1000000;
       if (next.tv_nsec >= 1000000000) {

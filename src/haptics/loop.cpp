@@ -16,12 +16,6 @@
 
 namespace ctr::haptics {
 
-double monotonicSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
-}
-
 namespace {
 std::int64_t nowNs() {
   timespec ts;

@@ -19,7 +19,7 @@ std::int64_t nowNs() {
       .count();
 }
 
-Eigen::Vector3d toVec(const double* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
+Eigen::Vector3d toVec(const core::Vec3& p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
 }  // namespace
 
 double PoolStatistics::meanTimeBetweenImprovements() const {
@@ -67,10 +67,10 @@ IkPool::IkPool(std::shared_ptr<const IkProblem> problem, const Eigen::VectorXd& 
   const Evaluation e0 = evaluate(*problem_, Eigen::Vector3d::Zero(), q_opt_, *arb_data_);
   setSetpoint(e0.p_WTip);
   std::uint64_t v = 0;
-  const SetpointSnapshot sp = setpoint_.load(&v);
-  q_opt_eval_ = evaluate(*problem_, toVec(sp.p_WD), q_opt_, *arb_data_);
+  const SetPointSnapshot sp = setpoint_.load(&v);
+  q_opt_eval_ = evaluate(*problem_, toVec(sp.p_W), q_opt_, *arb_data_);
   q_opt_version_ = v;
-  q_opt_p_WD_ = toVec(sp.p_WD);
+  q_opt_p_WD_ = toVec(sp.p_W);
   for (int i = 0; i < model.numTubes(); ++i) q_opt_alpha_base_[i] = arb_data_->kin.alpha_base[i];
   publish(q_opt_eval_, -1, v);
 }
@@ -110,9 +110,12 @@ void IkPool::stop() {
   threads_.clear();
 }
 
+void IkPool::setSetpoint(const SetPointSnapshot& set_point) { setpoint_.store(set_point); }
+
 void IkPool::setSetpoint(const Eigen::Vector3d& p_WD) {
-  SetpointSnapshot s;
-  for (int i = 0; i < 3; ++i) s.p_WD[i] = p_WD[i];
+  SetPointSnapshot s;
+  s.t_s = core::monotonicSeconds();
+  s.p_W = {p_WD.x(), p_WD.y(), p_WD.z()};
   setpoint_.store(s);
 }
 
@@ -133,17 +136,17 @@ PoolStatistics IkPool::statistics() const {
 void IkPool::publish(const Evaluation& e, int winner, std::uint64_t version) {
   // Caller holds arb_mutex_ (or is the constructor): one writer at a time.
   const kinematics::RobotModel& model = *problem_->robot;
-  IkOutput out;
-  out.num_sections = model.numSections();
-  out.num_tubes = model.numTubes();
-  for (int k = 0; k < out.num_sections; ++k) out.phi[k] = q_opt_[k];
-  for (int i = 0; i < out.num_tubes; ++i) {
-    out.alpha_tip[i] = q_opt_[out.num_sections + i];
-    out.alpha_base[i] = q_opt_alpha_base_[i];
-  }
+  IkSnapshot out;
+  out.seq = ++publications_;
+  out.t_s = core::monotonicSeconds();
+  out.n_sections = model.numSections();
+  out.n_tubes = model.numTubes();
+  out.n_q = out.n_sections + out.n_tubes;
+  for (int k = 0; k < out.n_q; ++k) out.q_opt[k] = q_opt_[k];
+  for (int i = 0; i < out.n_tubes; ++i) out.alpha_base[i] = q_opt_alpha_base_[i];
   for (int i = 0; i < 3; ++i) {
-    out.p_WTip[i] = e.p_WTip[i];
-    out.p_WD[i] = q_opt_p_WD_[i];
+    out.p_W_tip[i] = e.p_WTip[i];
+    out.p_W_setpoint[i] = q_opt_p_WD_[i];
   }
   out.cost = e.cost;
   out.cost_pos = e.cost_pos;
@@ -156,7 +159,6 @@ void IkPool::publish(const Evaluation& e, int winner, std::uint64_t version) {
   out.winner = winner;
   out.improvements = static_cast<std::uint64_t>(stats_.improvements);
   out.setpoint_version = version;
-  out.time_s = now();
   output_.store(out);
 }
 
@@ -164,8 +166,8 @@ bool IkPool::report(int config_index, const Eigen::Ref<const Eigen::VectorXd>& q
   const kinematics::RobotModel& model = *problem_->robot;
   const int nt = model.numTubes();
   std::uint64_t v = 0;
-  const SetpointSnapshot sp = setpoint_.load(&v);
-  const Eigen::Vector3d p_WD = toVec(sp.p_WD);
+  const SetPointSnapshot sp = setpoint_.load(&v);
+  const Eigen::Vector3d p_WD = toVec(sp.p_W);
   Evaluation ec = evaluate(*problem_, p_WD, q, data);  // outside the lock
   std::array<double, kMaxTubes> ab{};
   for (int i = 0; i < nt; ++i) ab[i] = data.kin.alpha_base[i];
@@ -210,26 +212,28 @@ bool IkPool::report(int config_index, const Eigen::Ref<const Eigen::VectorXd>& q
 }
 
 void IkPool::warmStart(Eigen::VectorXd& q) const {
-  const IkOutput out = output_.load();
+  const IkSnapshot out = output_.load();
   const std::shared_ptr<const GuidancePath> path = std::atomic_load(&guidance_);
-  if (path && !path->q.empty() && path->q.size() == path->p_WTip.size()) {
-    const Eigen::Vector3d tip = toVec(out.p_WTip);
-    std::size_t best = 0;
+  const int nq = static_cast<int>(q.size());
+  if (path && path->n_q == nq && path->n >= 1) {
+    // The sample nearest the current tip (of q_opt).
+    const int n = std::min(path->n, core::kMaxPathSamples);
+    int best = 0;
     double bd = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < path->p_WTip.size(); ++i) {
-      const double d = (path->p_WTip[i] - tip).squaredNorm();
+    for (int i = 0; i < n; ++i) {
+      const core::Vec3& p = path->p_W[i];
+      const double dx = p[0] - out.p_W_tip[0], dy = p[1] - out.p_W_tip[1],
+                   dz = p[2] - out.p_W_tip[2];
+      const double d = dx * dx + dy * dy + dz * dz;
       if (d < bd) {
         bd = d;
         best = i;
       }
     }
-    if (path->q[best].size() == q.size()) {
-      q = path->q[best];
-      return;
-    }
+    for (int k = 0; k < nq; ++k) q[k] = path->q[best][k];
+    return;
   }
-  for (int k = 0; k < out.num_sections; ++k) q[k] = out.phi[k];
-  for (int i = 0; i < out.num_tubes; ++i) q[out.num_sections + i] = out.alpha_tip[i];
+  for (int k = 0; k < out.n_q; ++k) q[k] = out.q_opt[k];
 }
 
 void IkPool::runConfig(int k, CostData& data, JdampData& jd, Eigen::VectorXd& q_start,
@@ -252,8 +256,8 @@ void IkPool::runConfig(int k, CostData& data, JdampData& jd, Eigen::VectorXd& q_
       const Clock::time_point t = Clock::now();
       if (t >= deadline || stop_.load(std::memory_order_relaxed) || steps >= config.max_evaluations)
         break;
-      const SetpointSnapshot sp = setpoint_.load();  // J_damp tracks the moving set-point
-      jdampStep(*problem_, config, toVec(sp.p_WD), q_best, jd);
+      const SetPointSnapshot sp = setpoint_.load();  // J_damp tracks the moving set-point
+      jdampStep(*problem_, config, toVec(sp.p_W), q_best, jd);
       ++steps;
       if (Clock::now() >= next_report) {
         report(k, q_best, data);
@@ -263,8 +267,8 @@ void IkPool::runConfig(int k, CostData& data, JdampData& jd, Eigen::VectorXd& q_
     report(k, q_best, data);
     rs.evaluations = steps;
   } else {
-    const SetpointSnapshot sp = setpoint_.load();
-    rs = runOnCost(*problem_, config, toVec(sp.p_WD), q_start, data, q_best);
+    const SetPointSnapshot sp = setpoint_.load();
+    rs = runOnCost(*problem_, config, toVec(sp.p_W), q_start, data, q_best);
     report(k, q_best, data);
   }
   const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -321,7 +325,7 @@ SolveResult solveOnce(std::shared_ptr<const IkProblem> problem, const Eigen::Vec
   for (;;) {
     std::this_thread::sleep_for(std::chrono::microseconds(500));
     const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-    const IkOutput out = pool.output();
+    const IkSnapshot out = pool.output();
     const bool done = out.setpoint_version == pool.setpointVersion() && out.safe &&
                       out.error < options.converged_error && out.c_col == 0 && out.c_sta == 0;
     if (done || el >= options.time_s || pool.failed()) break;

@@ -1,6 +1,7 @@
 // The pool: seqlock snapshots, arbitration (14), one-shot solves on seeded reachable targets,
 // safety, guidance warm starts, a haptic-rate reader/writer against running solver threads
 // (label `threads`: run under TSan).
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <random>
@@ -67,7 +68,7 @@ TEST(IkPool, ArbitrationKeepsTheCheaperResult) {
   Eigen::VectorXd worse = q0;
   worse[0] -= 2e-3;
   EXPECT_FALSE(pool.report(0, worse, data));
-  IkOutput out = pool.output();
+  IkSnapshot out = pool.output();
   EXPECT_EQ(out.setpoint_version, pool.setpointVersion());
   EXPECT_NEAR(out.error, (p1 - e0.p_WTip).norm(), 1e-9)
       << "q_opt re-evaluated at the new set-point";
@@ -144,6 +145,14 @@ TEST(IkPool, NeverLeavesTheSafeSetForAnUnreachableTarget) {
   EXPECT_GT(r.eval.d_col, 0);
 }
 
+/// Sample i of a guidance path: tip p, joint values q.
+void setSample(GuidancePath& path, int i, const Eigen::Vector3d& p, const Eigen::VectorXd& q) {
+  path.p_W[i] = {p.x(), p.y(), p.z()};
+  for (int k = 0; k < q.size(); ++k) path.q[i][k] = q[k];
+  path.n = std::max(path.n, i + 1);
+  path.n_q = static_cast<std::int32_t>(q.size());
+}
+
 TEST(IkPool, GuidanceWarmStartsFromTheNearestVertex) {
   auto prob = testing::makeSphereProblem();
   CostData data(*prob);
@@ -151,13 +160,9 @@ TEST(IkPool, GuidanceWarmStartsFromTheNearestVertex) {
   const Eigen::VectorXd qt = testing::randomSafeQ(*prob, rng, data);
   const Eigen::Vector3d p = evaluate(*prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
   const Eigen::VectorXd q0 = safeStart(*prob);
+  // A path of qt alone: the pool jumps there.
   auto path = std::make_shared<GuidancePath>();
-  path->q = {q0, qt};
-  path->p_WTip = {evaluate(*prob, Eigen::Vector3d::Zero(), q0, data).p_WTip, p};
-  // The nearest vertex to the current tip (q0's) is q0 itself: with a path holding only qt near
-  // the tip, the pool jumps there. Use a path of qt alone.
-  path->q = {qt};
-  path->p_WTip = {p};
+  setSample(*path, 0, p, qt);
   PoolOptions po;
   po.num_threads = 1;
   IkPool pool(prob, q0, po);
@@ -172,6 +177,53 @@ TEST(IkPool, GuidanceWarmStartsFromTheNearestVertex) {
   EXPECT_LT(pool.output().error, 1e-6);
 }
 
+// The warm start itself, with a probe optimiser that reports its start unchanged (J_damp with
+// no steps): the pool starts each run from the q of the path sample nearest the current tip,
+// not from another sample and not from q_opt; without usable joint values, from q_opt.
+TEST(IkPool, WarmStartsFromTheGuidancePathSampleNearestTheTip) {
+  auto prob = testing::makeSphereProblem();
+  CostData data(*prob);
+  std::mt19937 rng(testing::testSeed(37));
+  const Eigen::VectorXd qt = testing::randomSafeQ(*prob, rng, data);
+  const Eigen::VectorXd qo = testing::randomSafeQ(*prob, rng, data);
+  ASSERT_GT(qt.size(), 0);
+  ASSERT_GT(qo.size(), 0);
+  const Eigen::Vector3d p_t = evaluate(*prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
+  const Eigen::VectorXd q0 = safeStart(*prob);
+  const Eigen::Vector3d p_0 = evaluate(*prob, Eigen::Vector3d::Zero(), q0, data).p_WTip;
+  PoolOptions po;
+  po.num_threads = 1;
+  OptimizerConfig probe;
+  probe.algorithm = Algorithm::kJdamp;
+  probe.name = "probe";
+  probe.max_evaluations = 0;  // reports the warm start as it is
+  po.configs = {probe};
+  auto run = [&](std::shared_ptr<const GuidancePath> path) {
+    IkPool pool(prob, q0, po);
+    pool.setSetpoint(p_t);
+    pool.setGuidance(std::move(path));
+    pool.start();
+    const auto t0 = std::chrono::steady_clock::now();
+    while (pool.statistics().reports < 20 &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    pool.stop();
+    EXPECT_GE(pool.statistics().reports, 20);
+    return pool.qOpt();
+  };
+  // The nearest sample to the start's tip carries qt; the others (farther) carry qo.
+  auto path = std::make_shared<GuidancePath>();
+  setSample(*path, 0, p_0 + Eigen::Vector3d(0.02, 0, 0), qo);
+  setSample(*path, 1, p_0 + Eigen::Vector3d(0, 1e-4, 0), qt);
+  setSample(*path, 2, p_0 + Eigen::Vector3d(0, 0, -0.02), qo);
+  EXPECT_EQ((run(path) - qt).norm(), 0) << "q_opt: the nearest sample's q";
+  // Joint values of another robot (n_q differs) are not used: q_opt stays the start.
+  auto other = std::make_shared<GuidancePath>(*path);
+  other->n_q = 3;
+  EXPECT_EQ((run(other) - q0).norm(), 0);
+  EXPECT_EQ((run(nullptr) - q0).norm(), 0);
+}
+
 TEST(IkPool, HapticThreadTracksAMovingSetpointWithoutLocks) {
   auto prob = testing::makeSphereProblem();
   CostData data(*prob);
@@ -180,9 +232,8 @@ TEST(IkPool, HapticThreadTracksAMovingSetpointWithoutLocks) {
   po.num_threads = 2;
   for (OptimizerConfig& c : po.configs) c.time_limit_s = 0.005;  // short runs under TSan
   IkPool pool(prob, q0, po);
-  const Eigen::Vector3d p0 = pool.output().p_WTip[0] * Eigen::Vector3d::UnitX() +
-                             pool.output().p_WTip[1] * Eigen::Vector3d::UnitY() +
-                             pool.output().p_WTip[2] * Eigen::Vector3d::UnitZ();
+  const IkSnapshot first = pool.output();
+  const Eigen::Vector3d p0(first.p_W_tip[0], first.p_W_tip[1], first.p_W_tip[2]);
   pool.start();
   std::atomic<long> bad{0}, reads{0};
   std::thread haptic([&] {
@@ -191,8 +242,8 @@ TEST(IkPool, HapticThreadTracksAMovingSetpointWithoutLocks) {
     for (int tick = 0; tick < 300; ++tick) {
       const double s = tick < 150 ? tick : 300 - tick;
       pool.setSetpoint(p0 + Eigen::Vector3d(2e-6 * s, 0, 0));
-      const IkOutput out = pool.output();
-      if (out.num_tubes != 4 || out.num_sections != 3 || !std::isfinite(out.cost)) ++bad;
+      const IkSnapshot out = pool.output();
+      if (out.n_tubes != 4 || out.n_sections != 3 || !std::isfinite(out.cost)) ++bad;
       ++reads;
       next += std::chrono::milliseconds(1);
       std::this_thread::sleep_until(next);

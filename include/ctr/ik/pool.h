@@ -21,47 +21,21 @@
 #include <Eigen/Core>
 
 #include "ctr/core/seqlock.h"
+#include "ctr/core/snapshots.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/ik/cost.h"
 #include "ctr/ik/optimizer.h"
 
 namespace ctr::ik {
 
-constexpr int kMaxSections = 8;
-constexpr int kMaxTubes = 8;
-constexpr int kMaxJoints = kMaxSections + kMaxTubes;
-
-/// What the haptic thread writes.
-struct SetpointSnapshot {
-  double p_WD[3] = {0, 0, 0};  ///< desired tip position, world frame [m]
-};
-
-/// What the pool publishes after every arbitration (q_opt and its evaluation).
-struct IkOutput {
-  int num_sections = 0;
-  int num_tubes = 0;
-  double phi[kMaxSections] = {};      ///< q_opt: section extensions [m]
-  double alpha_tip[kMaxTubes] = {};   ///< q_opt: tip angles [rad]
-  double alpha_base[kMaxTubes] = {};  ///< q_opt: actuator command alpha^B [rad]
-  double p_WTip[3] = {0, 0, 0};       ///< tip of q_opt, world [m]
-  double p_WD[3] = {0, 0, 0};         ///< set-point the costs refer to, world [m]
-  double cost = 0;                    ///< (11) (+ unsafe penalty)
-  double cost_pos = 0, c_col = 0, c_sta = 0;
-  double error = 0;  ///< ||p^D - p^O|| [m]
-  double d_col = 0;  ///< [m]
-  double d_sta = 0;  ///< [rad]
-  bool safe = false;
-  int winner = -1;                     ///< config index of the last improvement (-1: start)
-  std::uint64_t improvements = 0;      ///< cost improvements so far (metric vi)
-  std::uint64_t setpoint_version = 0;  ///< set-point snapshot version the costs refer to
-  double time_s = 0;                   ///< pool clock at publication [s since start()]
-};
-
-/// A guidance path: joint values and tips of the planner's path vertices.
-struct GuidancePath {
-  std::vector<Eigen::Vector3d> p_WTip;  ///< vertex tips, world [m]
-  std::vector<Eigen::VectorXd> q;       ///< vertex joint values [phi, alpha^T]
-};
+// The snapshots are the core contract shared with the haptic loop and the planner
+// (include/ctr/core/snapshots.h); named here where the IK's own code and tests use them.
+using core::GuidancePath;
+using core::IkSnapshot;
+using core::kMaxJoints;
+using core::kMaxSections;
+using core::kMaxTubes;
+using core::SetPointSnapshot;
 
 struct PoolOptions {
   int num_threads = 0;  ///< 0: hardware_concurrency - 1, at least 1
@@ -114,15 +88,19 @@ class IkPool {
   int numThreads() const { return num_threads_; }
 
   // --- haptic thread: lock free, allocation free ---
-  /// Writes the set-point (single writer).
+  /// Writes the set-point (single writer): the loop's snapshot as it is (only p_W is used).
+  void setSetpoint(const SetPointSnapshot& set_point);
+  /// Writes the set-point p^D (world [m]; the other fields default, t_s now).
   void setSetpoint(const Eigen::Vector3d& p_WD);
   /// Reads the latest published output (never blocks the writer; retries while one writes).
-  IkOutput output() const { return output_.load(); }
+  IkSnapshot output() const { return output_.load(); }
   /// Set-point snapshot version (increments by one per setSetpoint).
   std::uint64_t setpointVersion() const { return setpoint_.version(); }
 
   // --- planner / UI side ---
-  /// With a path, runs warm-start from the vertex nearest the current tip; null: from q_opt.
+  /// With a path whose samples carry joint values (n_q = the robot's joints, n >= 1), runs
+  /// warm-start from the q of the sample nearest the current tip; null (or a path without
+  /// joint values): from q_opt.
   void setGuidance(std::shared_ptr<const GuidancePath> path);
 
   /// Arbitration (14) of one report (the optimisers call this; public for tests). Re-evaluates
@@ -150,8 +128,8 @@ class IkPool {
   std::vector<std::thread> threads_;
   std::atomic<bool> stop_{false};
   core::WorkerError error_;
-  core::Seqlock<SetpointSnapshot> setpoint_;
-  core::Seqlock<IkOutput> output_;
+  core::Seqlock<SetPointSnapshot> setpoint_;
+  core::Seqlock<IkSnapshot> output_;
   std::shared_ptr<const GuidancePath> guidance_;  // std::atomic_load / atomic_store
 
   mutable std::mutex arb_mutex_;  // solver threads only
@@ -163,6 +141,7 @@ class IkPool {
   int last_winner_ = -1;
   PoolStatistics stats_;
   long improvements_ = 0;
+  std::uint64_t publications_ = 0;      // IkSnapshot::seq
   std::unique_ptr<CostData> arb_data_;  // for calls with a foreign set-up (constructor)
   std::int64_t t0_ns_ = 0;
 };

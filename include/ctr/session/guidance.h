@@ -13,14 +13,15 @@
 
 namespace ctr::session {
 
-/// The IK pool's guidance: per path vertex its tip (world) and q = [phi, alpha^T]. Null when
-/// the plan found nothing.
-std::shared_ptr<const ik::GuidancePath> ikGuidance(const planner::PlanResult& plan,
-                                                   const planner::Planner& planner);
+/// The IK pool's guidance: per path vertex (the first core::kMaxPathSamples) its tip (world)
+/// and q = [phi, alpha^T] (n_q = the robot's joints). Null when the plan found nothing.
+std::shared_ptr<const core::GuidancePath> ikGuidance(const planner::PlanResult& plan,
+                                                     const planner::Planner& planner);
 
 /// The loop's snapshot: the smoothed samples (resampled evenly when there are more than
-/// haptics::kMaxPathSamples), with the given id and flags. n = 0 when the plan found nothing.
+/// core::kMaxPathSamples), with the given id and flags; no joint values (n_q = 0). n = 0 when
+/// the plan found nothing.
 void hapticsGuidance(const planner::PlanResult& plan, std::uint64_t id, double t_s, bool follow,
-                     haptics::GuidancePath& out);
+                     core::GuidancePath& out);
 
 }  // namespace ctr::session
