@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,8 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
+#include "ctr/core/units.h"
+#include "ctr/ik/cold_start.h"
 #include "ctr/ik/cost.h"
 #include "ctr/ik/pool.h"
 #include "ctr/kinematics/tip_to_base.h"
@@ -27,7 +28,7 @@
 namespace ctr::app {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = core::kDegToRad;
 
 struct IkOptions {
   std::string scene;
@@ -78,10 +79,8 @@ void runIk(const IkOptions& o) {
   if (!(o.time_ms > 0) || o.time_ms > 600000)
     throw UsageError{"--time-ms: expected a budget in (0, 600000] ms"};
 
-  // Start: --from-phi-mm / --from-alpha-deg, else every section at 35% of phi_max, angles 0.
-  Eigen::VectorXd q0(ns + nt);
-  for (int k = 0; k < ns; ++k) q0[k] = 0.35 * model.section(k).phi_max;
-  q0.tail(nt).setZero();
+  // Start: --from-phi-mm / --from-alpha-deg, else the cold-start search from the default start.
+  Eigen::VectorXd q0 = ik::defaultStart(model);
   if (!o.from_phi_mm.empty()) {
     q0.head(ns) =
         parseVector("--from-phi-mm", o.from_phi_mm, ns, "one per section, innermost first", 1e-3);
@@ -108,25 +107,8 @@ void runIk(const IkOptions& o) {
   } else if (o.from_tip_angles) {
     throw UsageError{"--from-tip-angles needs --from-alpha-deg"};
   }
-  if (o.from_phi_mm.empty() && o.from_alpha_deg.empty()) {
-    // Cold start: the default start may be unsafe in a scene; take the cheapest of 2000 seeded
-    // configurations with nearly aligned tubes (cost (11) at the target, so safe ones first).
-    ik::CostData cd(*problem);
-    ik::Evaluation best = ik::evaluate(*problem, target, q0, cd);
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<double> u(0, 1);
-    Eigen::VectorXd q(ns + nt);
-    for (int t = 0; t < 2000; ++t) {
-      for (int k = 0; k < ns; ++k) q[k] = u(rng) * model.section(k).phi_max;
-      const double base = (2 * u(rng) - 1) * ik::kPi;
-      for (int i = 0; i < nt; ++i) q[ns + i] = base + (2 * u(rng) - 1) * 0.3;
-      const ik::Evaluation e = ik::evaluate(*problem, target, q, cd);
-      if (e.cost < best.cost) {
-        best = e;
-        q0 = q;
-      }
-    }
-  }
+  // The default start may be unsafe in a scene: without a given start, the cold-start search.
+  if (o.from_phi_mm.empty() && o.from_alpha_deg.empty()) q0 = ik::coldStart(*problem, target, q0).q;
 
   ik::SolveOptions so;
   so.time_s = o.time_ms * 1e-3;

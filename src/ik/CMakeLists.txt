@@ -2,7 +2,7 @@
 # The scene adapter (scene_collision.cpp) is built when ctr_scene exists; CTR_IK_HAS_SCENE tells
 # users (the app, the bench) whether it is there.
 find_package(NLopt REQUIRED)
-set(CTR_IK_SOURCES cost.cpp optimizer.cpp jdamp.cpp pool.cpp)
+set(CTR_IK_SOURCES cost.cpp optimizer.cpp jdamp.cpp pool.cpp cold_start.cpp)
 set(CTR_IK_PUBLIC_DEPS ctr_core ctr_kinematics Threads::Threads)
 if(TARGET ctr_scene AND TARGET ctr_anatomy)
   list(APPEND CTR_IK_SOURCES scene_collision.cpp)
