@@ -7,9 +7,11 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.h"
+#include "ctr/core/stop.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/info.h"
 #include "ctr/roadmap/prune.h"
+#include "ctr/roadmap/terminal.h"
 
 namespace {
 
@@ -31,7 +33,8 @@ void runBuild(const BuildCliOptions& o) {
   AcceptThresholds defaults;
   const SamplingProblem problem = problemForScene(o.scene, &defaults);
   BuildRequest q = makeBuildRequest(o, defaults);
-  q.stop = installStopHandler();
+  printBuildProgress(q, o.quiet);
+  q.stop = ctr::core::stopOnSignals();
   const auto t0 = std::chrono::steady_clock::now();
   const BuildReport rep = buildRoadmap(problem, q);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

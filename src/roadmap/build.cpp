@@ -4,9 +4,10 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <thread>
+
+#include "ctr/core/stop.h"
 
 namespace ctr::roadmap {
 namespace {
@@ -56,8 +57,16 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   };
   BuildReport rep;
   auto t0 = Clock::now();
+  // Stopped (request.stop) in either phase: nothing written, the journal kept (complete=false);
+  // a re-run resumes from the journal, whose blocks are all there, and redoes these phases.
+  const auto stopped = [&]() {
+    if (!core::stopRequested(request.stop)) return false;
+    rep.stats = stats;
+    return true;
+  };
   log("centre lines of " + std::to_string(vertices.size()) + " vertices ...");
-  const Centrelines c = computeCentrelines(problem, vertices, request.threads);
+  const Centrelines c = computeCentrelines(problem, vertices, request.threads, request.stop);
+  if (stopped()) return rep;
   info.centreline_s = since(t0);
   t0 = Clock::now();
   log("local planning ...");
@@ -91,7 +100,7 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   }
   CsrGraph g;
   try {
-    g = planEdges(vertices, c, request.edges, request.threads, &ps, &done);
+    g = planEdges(vertices, c, request.edges, request.threads, &ps, &done, request.stop);
   } catch (...) {
     planning = false;
     if (reporter.joinable()) reporter.join();
@@ -99,6 +108,7 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   }
   planning = false;
   if (reporter.joinable()) reporter.join();
+  if (stopped()) return rep;
   info.edges_s = since(t0);
   info.planner = ps;
   info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
@@ -155,12 +165,6 @@ BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
     rep.stats = out.stats;
     rep.blocks_resumed = out.blocks_resumed;
     return rep;
-  }
-  // Everything sampled is in the journal now: let Ctrl-C interrupt the (not interruptible)
-  // local planning at once; a re-run resumes from the complete journal.
-  if (request.stop) {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
   }
   BuildReport rep = finishRoadmap(problem, request, out.vertices, out.stats, info);
   rep.blocks_resumed = out.blocks_resumed;

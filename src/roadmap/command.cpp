@@ -1,10 +1,5 @@
 #include "ctr/roadmap/command.h"
 
-#include <unistd.h>
-
-#include <chrono>
-#include <csignal>
-#include <cstdio>
 #include <stdexcept>
 
 #include "ctr/roadmap/synthetic.h"
@@ -51,37 +46,7 @@ BuildRequest makeBuildRequest(const BuildCliOptions& o, const AcceptThresholds& 
   q.edges.max_candidates = o.max_candidates;
   q.threads = o.threads;
   q.force = o.force;
-  if (!o.quiet) {
-    q.progress = stderrProgress();
-    q.log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
-  }
   return q;
-}
-
-ProgressFn stderrProgress() {
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  auto last = std::make_shared<double>(-1e9);
-  return [tty, last](const Progress& p) {
-    const std::string line = formatProgress(p);
-    if (tty) {
-      std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), p.final ? "\n" : "");
-    } else if (p.final || p.elapsed_s - *last >= 10.0) {
-      *last = p.elapsed_s;
-      std::fprintf(stderr, "%s\n", line.c_str());
-    }
-    std::fflush(stderr);
-  };
-}
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void onSignal(int) { g_stop.store(true); }
-}  // namespace
-
-const std::atomic<bool>* installStopHandler() {
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  return &g_stop;
 }
 
 }  // namespace ctr::roadmap

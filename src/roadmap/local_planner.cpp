@@ -1,5 +1,6 @@
 #include "ctr/roadmap/local_planner.h"
 
+#include "ctr/core/stop.h"
 #include "ctr/core/worker_error.h"
 
 #include <algorithm>
@@ -29,13 +30,15 @@ int threadCount(int threads) {
                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-/// Runs f(begin, end) over [first, last) in dynamically handed-out chunks on `threads` threads.
+/// Runs f(begin, end) over [first, last) in dynamically handed-out chunks on `threads` threads;
+/// a raised stop token (null: none) ends it at the next chunk.
 template <class F>
-void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_t chunk, F f) {
+void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_t chunk,
+                    const std::atomic<bool>* stop, F f) {
   std::atomic<std::size_t> next{first};
   core::WorkerError error;  // the first exception of any thread, rethrown here after the join
   auto run = [&]() {
-    while (!error.failed()) {
+    while (!error.failed() && !core::stopRequested(stop)) {
       const std::size_t b = next.fetch_add(chunk);
       if (b >= last) return;
       core::failPoint("roadmap.local_planner");
@@ -55,7 +58,8 @@ Eigen::Vector3d Centrelines::point(std::size_t i, int j) const {
   return {p[0] * scale, p[1] * scale, p[2] * scale};
 }
 
-Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& v, int threads) {
+Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& v, int threads,
+                               const std::atomic<bool>* stop) {
   Centrelines c;
   c.step = problem.centreline_step;
   c.scale = problem.max_reach / 32767.0;
@@ -72,7 +76,7 @@ Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& 
   auto run = [&]() {
     auto ev = problem.make_evaluator();
     std::vector<Eigen::Vector3d> pts;
-    while (!error.failed()) {
+    while (!error.failed() && !core::stopRequested(stop)) {
       const std::size_t ci = next.fetch_add(1);
       if (ci >= num_chunks) return;
       core::failPoint("roadmap.centrelines");
@@ -91,6 +95,7 @@ Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& 
     }
   };
   core::runOnThreads(threadCount(threads), error, run);
+  if (core::stopRequested(stop)) return Centrelines{};
   c.offsets.resize(n + 1);
   c.offsets[0] = 0;
   std::size_t i = 0;
@@ -549,7 +554,8 @@ class OctantSelector final : public CandidateIndex::Visitor {
 
 Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const CandidateIndex& index,
                            const EdgeParams& prm, std::size_t first, std::size_t last, int threads,
-                           PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done) {
+                           PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done,
+                           const std::atomic<bool>* stop) {
   const auto t0 = Clock::now();
   Selection sel;
   sel.k_e = prm.k_e;
@@ -565,7 +571,7 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const Candi
   for (std::uint32_t j : index.leafOrder()) {
     if (j >= first && j < last) todo.push_back(j);
   }
-  parallelChunks(0, todo.size(), threads, 256, [&](std::size_t b, std::size_t e) {
+  parallelChunks(0, todo.size(), threads, 256, stop, [&](std::size_t b, std::size_t e) {
     std::vector<std::uint32_t> near;
     std::uint64_t n_cand = 0, n_pass = 0, n_sel = 0;
     for (std::size_t t = b; t < e; ++t) {
@@ -621,7 +627,7 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
   CsrGraph g;
   g.offsets.assign(n + 1, 0);
   std::vector<std::uint8_t> degree(n, 0);
-  parallelChunks(0, n, 0, 4096, [&](std::size_t b, std::size_t e) {
+  parallelChunks(0, n, 0, 4096, nullptr, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j) {
       const std::uint32_t* ids = &sel.ids[(j - sel.first) * slots];
       int d = 0;
@@ -634,7 +640,7 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
   for (std::size_t j = 0; j < n; ++j) g.offsets[j + 1] = g.offsets[j] + degree[j];
   g.neighbours.resize(g.offsets[n]);
   g.weights.resize(g.offsets[n]);
-  parallelChunks(0, n, 0, 4096, [&](std::size_t b, std::size_t e) {
+  parallelChunks(0, n, 0, 4096, nullptr, [&](std::size_t b, std::size_t e) {
     std::vector<std::pair<std::uint32_t, float>> row;
     for (std::size_t j = b; j < e; ++j) {
       const std::uint32_t* ids = &sel.ids[(j - sel.first) * slots];
@@ -660,12 +666,14 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
 }
 
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
-                   PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done) {
+                   PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done,
+                   const std::atomic<bool>* stop) {
   if (v.size() >= Selection::kNoVertex) throw std::invalid_argument("too many vertices");
   if (params.k_e < 1 || params.k_e > 16) throw std::invalid_argument("k_E must be in 1..16");
   const CandidateIndex index(v, params);
   const Selection sel =
-      selectNeighbours(v, c, index, params, 0, v.size(), threads, stats, vertices_done);
+      selectNeighbours(v, c, index, params, 0, v.size(), threads, stats, vertices_done, stop);
+  if (core::stopRequested(stop)) return CsrGraph{};
   return mutualGraph(sel, v.size(), stats);
 }
 

@@ -22,7 +22,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ctr/core/stop.h"
 #include "ctr/roadmap/command.h"
+#include "ctr/roadmap/terminal.h"
 
 namespace {
 
@@ -103,7 +105,9 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   BuildRequest q = makeBuildRequest(o, defaults);
   q.ranks = world;
   q.threads = o.threads;
-  const std::atomic<bool>* stop = installStopHandler();
+  printBuildProgress(q, o.quiet);
+  const std::atomic<bool>* stop = ctr::core::stopOnSignals();
+  q.stop = stop;
   std::vector<unsigned char> cfg;
   int go = 1;
   if (!o.force && alreadyBuilt(problem, q)) {
@@ -163,7 +167,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
                      live[ledger.currentStage()].thresholds.d_sta * 180 / kPi);
       }
       BlockLedger::Assignment a;
-      if (!(stop && stop->load())) a = ledger.next();
+      if (!ctr::core::stopRequested(stop)) a = ledger.next();
       if (a.valid) {
         const StageSpec& s = live[a.stage];
         AssignMsg m{a.stage, 0, a.block, s.gamma, s.thresholds.d_col, s.thresholds.d_sta};
@@ -230,6 +234,11 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   MPI_Bcast(&distributed, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!distributed) {
     const BuildReport rep = finishRoadmap(problem, q, v, stats, info);
+    if (!rep.complete) {
+      std::fprintf(stderr, "interrupted: saved in %s; re-run the same command to resume\n",
+                   journal.path().c_str());
+      return 130;
+    }
     std::printf("vertices %llu, edges %llu on %d ranks; wrote %s\n",
                 static_cast<unsigned long long>(rep.vertices),
                 static_cast<unsigned long long>(rep.edges), world, o.out.c_str());

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -101,6 +102,52 @@ TEST(Build, StoppedBuildResumesToTheSameRoadmap) {
     ASSERT_EQ(a->phi(i), b->phi(i)) << i;
     ASSERT_EQ(a->alphaTip(i), b->alphaTip(i)) << i;
   }
+  EXPECT_EQ(a->numEdges(), b->numEdges());
+}
+
+TEST(Build, StopAfterSamplingKeepsTheJournalAndResumes) {
+  // The stop token raised by the first centre line (sampling done, local planning not): the
+  // build stops without writing OUT and keeps the complete journal; a re-run finishes it.
+  const auto problem = syntheticProblem();
+  const std::string dir = test::tempDir("stop-finish");
+  const auto seed = test::testSeed();
+  ASSERT_TRUE(buildRoadmap(problem, request(dir + "/ref.rmap", seed, 1500)).complete);
+  std::atomic<bool> stop{false};
+  struct StopOnCentreline : SampleEvaluator {
+    std::unique_ptr<SampleEvaluator> inner;
+    std::atomic<bool>* stop = nullptr;
+    bool evaluate(const double* phi, const double* a, const AcceptThresholds& t,
+                  VertexRecord& out) override {
+      return inner->evaluate(phi, a, t, out);
+    }
+    void centreline(const double* phi, const double* a, double step,
+                    std::vector<Eigen::Vector3d>& out) override {
+      *stop = true;
+      inner->centreline(phi, a, step, out);
+    }
+  };
+  auto stopping = problem;
+  stopping.make_evaluator = [&]() -> std::unique_ptr<SampleEvaluator> {
+    auto e = std::make_unique<StopOnCentreline>();
+    e->inner = problem.make_evaluator();
+    e->stop = &stop;
+    return e;
+  };
+  auto q = request(dir + "/r.rmap", seed, 1500);
+  q.stop = &stop;
+  const BuildReport first = buildRoadmap(stopping, q);
+  EXPECT_FALSE(first.complete);
+  EXPECT_TRUE(stop.load());
+  EXPECT_EQ(fileSize(q.out_path), -1) << "nothing written when stopped";
+  ASSERT_GT(fileSize(journalPath(q.out_path)), 0);
+  ASSERT_EQ(first.stats.size(), 3u);
+  for (const StageStats& st : first.stats) EXPECT_GE(st.accepted, st.target) << "sampling done";
+  q.stop = nullptr;
+  const BuildReport second = buildRoadmap(problem, q);
+  ASSERT_TRUE(second.complete);
+  EXPECT_GT(second.blocks_resumed, 0u);
+  auto a = Roadmap::open(dir + "/ref.rmap"), b = Roadmap::open(q.out_path);
+  ASSERT_EQ(a->numVertices(), b->numVertices());
   EXPECT_EQ(a->numEdges(), b->numEdges());
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <random>
 #include <set>
@@ -78,6 +79,23 @@ TEST(Planner, TipIndexMatchesBruteForce) {
     }
     for (auto k : b) EXPECT_TRUE(a.count(k)) << j << " " << k;
   }
+}
+
+TEST(Planner, StopTokenEndsCentrelinesAndLocalPlanningEarly) {
+  Fixture f(test::testSeed(), 3000);
+  // Raised before the start: no vertex is selected, the graph and centre lines are empty.
+  const std::atomic<bool> stop{true};
+  std::atomic<std::uint64_t> done{0};
+  const CsrGraph g = planEdges(f.v, f.c, f.params, 2, nullptr, &done, &stop);
+  EXPECT_EQ(g.numEdges(), 0u);
+  EXPECT_TRUE(g.offsets.empty());
+  EXPECT_EQ(done.load(), 0u);
+  EXPECT_EQ(computeCentrelines(f.problem, f.v, 2, &stop).size(), 0u);
+  // Lowered: the same calls do all the work.
+  const std::atomic<bool> go{false};
+  EXPECT_EQ(computeCentrelines(f.problem, f.v, 2, &go).size(), f.v.size());
+  EXPECT_EQ(planEdges(f.v, f.c, f.params, 2, nullptr, &done, &go).offsets.size(), f.v.size() + 1);
+  EXPECT_EQ(done.load(), f.v.size());
 }
 
 TEST(Planner, EdgesMeetCriteriaCarryWeightsAndRespectOctants) {

@@ -19,15 +19,17 @@ struct BuildRequest {
   EdgeParams edges;
   int threads = 0;  ///< 0: all cores
   double sync_interval_s = 1.0;
-  ProgressFn progress;
+  ProgressFn progress;                          ///< sampling progress (may be empty)
   std::function<void(const std::string&)> log;  ///< phase messages (may be empty)
+  /// Stop token (core/stop.h), set by the caller (e.g. on SIGINT): sampling, centre lines and
+  /// local planning stop at their next unit of work; the journal keeps what was sampled.
   const std::atomic<bool>* stop = nullptr;
   bool force = false;  ///< rebuild even if OUT already holds this build
   int ranks = 1;       ///< recorded in the file
 };
 
 struct BuildReport {
-  bool complete = false;      ///< OUT written (or already there)
+  bool complete = false;      ///< OUT written (or already there); false: stopped, resumable
   bool already_done = false;  ///< OUT already held this build; nothing done
   std::uint64_t blocks_resumed = 0;
   std::vector<StageStats> stats;
@@ -42,7 +44,8 @@ bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request);
 
 BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request);
 
-/// Centre lines, edges, file, journal removal, given the sampled vertices.
+/// Centre lines, edges, file, journal removal, given the sampled vertices. A raised
+/// request.stop returns complete = false with nothing written (the journal stays).
 BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& request,
                           const VertexSet& vertices, const std::vector<StageStats>& stats,
                           BuildInfo info);

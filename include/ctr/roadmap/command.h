@@ -1,8 +1,9 @@
 #pragma once
 // Helpers shared by `ctrguide roadmap build` and `ctrguide-mpi`: the build options in the
-// command line's units, the problem a --scene names, the progress printer.
+// command line's units, the problem a --scene names. Nothing here prints or installs signal
+// handlers: the programs do (ctr/roadmap/terminal.h, core/stop.h) and pass the request a
+// progress callback, a log callback and a stop token.
 
-#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,19 +27,14 @@ struct BuildCliOptions {
   int max_candidates = 0;
   std::uint32_t block_size = 4096;
   bool force = false;
-  bool quiet = false;
+  bool quiet = false;  ///< the program prints no progress (makeBuildRequest sets no callbacks)
 };
 
 /// The sampling problem of --scene (throws std::runtime_error for a bad scene).
 SamplingProblem problemForScene(const std::string& scene, AcceptThresholds* defaults);
 
-/// Build request from options (draws entropy when unseeded).
+/// Build request from options (draws entropy when unseeded), without progress, log or stop:
+/// the caller adds those.
 BuildRequest makeBuildRequest(const BuildCliOptions& options, const AcceptThresholds& defaults);
-
-/// Progress printer for stderr: a redrawn line on a terminal, a line every 10 s otherwise.
-ProgressFn stderrProgress();
-
-/// SIGINT/SIGTERM set this flag (installed by installStopHandler).
-const std::atomic<bool>* installStopHandler();
 
 }  // namespace ctr::roadmap

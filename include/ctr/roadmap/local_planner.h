@@ -33,8 +33,10 @@ struct Centrelines {
 };
 
 /// Computes the centre lines of every vertex with per-thread evaluators (threads 0: all cores).
+/// A raised stop token (core/stop.h) ends the work at the next chunk of vertices and returns
+/// empty centre lines.
 Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& vertices,
-                               int threads);
+                               int threads, const std::atomic<bool>* stop = nullptr);
 
 /// Octant of d = p_k - p_j: bit 0 x >= 0, bit 1 y >= 0, bit 2 z >= 0.
 inline int octantOf(const double* d) {
@@ -143,18 +145,21 @@ class CandidateIndex {
 
 /// Selects the k_E cheapest per octant for vertices [first, last) (threads 0: all cores).
 /// `vertices_done`, when given, counts the vertices selected so far (for a progress display
-/// on another thread).
+/// on another thread). A raised stop token ends the work at the next chunk of vertices (the
+/// selection is then incomplete: the caller checks the token).
 Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const CandidateIndex& index,
                            const EdgeParams& params, std::size_t first, std::size_t last,
                            int threads, PlannerStats* stats = nullptr,
-                           std::atomic<std::uint64_t>* vertices_done = nullptr);
+                           std::atomic<std::uint64_t>* vertices_done = nullptr,
+                           const std::atomic<bool>* stop = nullptr);
 /// Mutual selections -> CSR (needs the selection of every vertex).
 CsrGraph mutualGraph(const Selection& selection, std::size_t num_vertices,
                      PlannerStats* stats = nullptr);
-/// Everything: index, selection, CSR.
+/// Everything: index, selection, CSR. Stopped by the token: an empty graph.
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
                    PlannerStats* stats = nullptr,
-                   std::atomic<std::uint64_t>* vertices_done = nullptr);
+                   std::atomic<std::uint64_t>* vertices_done = nullptr,
+                   const std::atomic<bool>* stop = nullptr);
 
 /// Connected components (labels 0..count-1) of a CSR graph given by raw arrays.
 std::vector<std::uint32_t> componentLabels(std::size_t n, const std::uint64_t* offsets,
