@@ -2,8 +2,17 @@
 # Links Eigen and (for the forbidden region) the anatomy; never IK, planner or renderer.
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# The default haptics file is embedded at build time (an installed ctrguide needs no source tree).
+set(CTR_DEFAULT_HAPTICS_YAML ${PROJECT_SOURCE_DIR}/config/haptics/default.yaml)
+file(READ ${CTR_DEFAULT_HAPTICS_YAML} CTR_DEFAULT_HAPTICS_TEXT)
+string(FIND "${CTR_DEFAULT_HAPTICS_TEXT}" ")ctr_haptics_yaml\"" CTR_HAPTICS_DELIMITER_AT)
+if(NOT CTR_HAPTICS_DELIMITER_AT EQUAL -1)
+  message(FATAL_ERROR "${CTR_DEFAULT_HAPTICS_YAML} contains the raw-string delimiter used to embed it")
+endif()
+configure_file(default_haptics.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_haptics.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CTR_DEFAULT_HAPTICS_YAML})
 set(CTR_HAPTICS_SOURCES
-  crc32c.cpp cobs.cpp protocol.cpp friction.cpp constraints.cpp tick.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_haptics.cpp crc32c.cpp cobs.cpp protocol.cpp friction.cpp constraints.cpp tick.cpp
   serial_device.cpp sim_device.cpp keyboard_device.cpp session_log.cpp loop.cpp config.cpp)
 set(CTR_HAPTICS_PUBLIC_DEPS ctr_core Eigen3::Eigen Threads::Threads)
 if(TARGET ctr_anatomy AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anatomy_surface.cpp)

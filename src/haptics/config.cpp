@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -121,11 +123,26 @@ std::string defaultHapticsConfigPath() {
 }
 
 HapticsConfig loadHapticsConfig(const std::string& path) {
+  return loadHapticsConfigText(readHapticsConfigFile(path), path);
+}
+
+std::string readHapticsConfigFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw HapticsConfigError(path, 0, "", "cannot read the file");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw HapticsConfigError(path, 0, "", "cannot read the file");
+  return text;
+}
+
+HapticsConfig defaultHapticsConfig() {
+  return loadHapticsConfigText(std::string(defaultHapticsConfigText()),
+                               "<embedded haptics default>");
+}
+
+HapticsConfig loadHapticsConfigText(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw HapticsConfigError(path, 0, "", "cannot read the file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw HapticsConfigError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                              "not valid YAML: " + e.msg);

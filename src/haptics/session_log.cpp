@@ -107,20 +107,35 @@ std::size_t logRecordBytes() {
 SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
                                    std::uint32_t records_per_block)
     : path_(path), per_block_(records_per_block ? records_per_block : 100) {
+  buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
+  writeHeader(header_text, LogContainer{});
+}
+
+SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
+                                   const LogContainer& container)
+    : path_(path), per_block_(0) {
+  writeHeader(header_text, container);
+}
+
+void SessionLogWriter::writeHeader(const std::string& header_text, const LogContainer& cont) {
+  const std::string& path = path_;
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     throw std::runtime_error("session log " + path + ": cannot create: " + std::strerror(errno));
   }
-  buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
   std::vector<std::uint8_t> h(8 + 4 + 4 + 8 + 4 + header_text.size() + 4);
   std::uint8_t* p = h.data();
   std::memcpy(p, kMagic, 8);
   p += 8;
-  putLe(p, kLogVersion);
-  putLe(p, static_cast<std::uint32_t>(logRecordBytes()));
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  putLe(p, ts.tv_sec + ts.tv_nsec * 1e-9);
+  putLe(p, cont.version);
+  putLe(p, static_cast<std::uint32_t>(cont.record_bytes ? cont.record_bytes : logRecordBytes()));
+  double start = cont.start_unix_s;
+  if (start < 0) {
+    timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    start = ts.tv_sec + ts.tv_nsec * 1e-9;
+  }
+  putLe(p, start);
   putLe(p, static_cast<std::uint32_t>(header_text.size()));
   std::memcpy(p, header_text.data(), header_text.size());
   p += header_text.size();
@@ -153,7 +168,7 @@ void SessionLogWriter::append(const LogRecord& r) {
 
 void SessionLogWriter::flush() {
   if (in_buf_ == 0 || fd_ < 0) return;
-  writeBlock(kBlockRecords, in_buf_, nullptr, in_buf_ * logRecordBytes());
+  writeBuffered(kBlockRecords, in_buf_, in_buf_ * logRecordBytes());
   in_buf_ = 0;
 }
 
@@ -163,13 +178,28 @@ void SessionLogWriter::writeSummary(const std::string& text) {
   std::vector<std::uint8_t> b(kBlockHeader + text.size() + 4);
   std::memcpy(b.data() + kBlockHeader, text.data(), text.size());
   std::swap(b, buf_);
-  writeBlock(kBlockSummary, 1, nullptr, text.size());
+  writeBuffered(kBlockSummary, 1, text.size());
+  std::swap(b, buf_);
+}
+
+void SessionLogWriter::writeBlock(std::uint16_t type, std::uint32_t count,
+                                  const std::uint8_t* payload, std::size_t n) {
+  flush();
+  if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
+  std::vector<std::uint8_t> b(kBlockHeader + n + 4);
+  if (n > 0) std::memcpy(b.data() + kBlockHeader, payload, n);
+  std::swap(b, buf_);
+  try {
+    writeBuffered(type, count, n);
+  } catch (...) {
+    std::swap(b, buf_);
+    throw;
+  }
   std::swap(b, buf_);
 }
 
 // The payload is already in buf_ after the header.
-void SessionLogWriter::writeBlock(std::uint16_t type, std::uint32_t count, const std::uint8_t*,
-                                  std::size_t n) {
+void SessionLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n) {
   std::uint8_t* p = buf_.data();
   putLe(p, kBlockMagic);
   putLe(p, type);
@@ -205,7 +235,15 @@ void SessionLogWriter::close() {
   fd_ = -1;
 }
 
-SessionLogReader::SessionLogReader(const std::string& path) : path_(path) {
+SessionLogReader::SessionLogReader(const std::string& path) : path_(path) { open(); }
+
+SessionLogReader::SessionLogReader(const std::string& path, std::uint32_t max_version)
+    : path_(path), max_version_(max_version), raw_(true) {
+  open();
+}
+
+void SessionLogReader::open() {
+  const std::string& path = path_;
   f_ = std::fopen(path.c_str(), "rb");
   if (!f_)
     throw std::runtime_error("session log " + path + ": cannot open: " + std::strerror(errno));
@@ -239,11 +277,17 @@ void SessionLogReader::readHeader() {
   getLe(p, info_.start_unix_s);
   std::uint32_t text_len = 0;
   getLe(p, text_len);
-  if (info_.version != kLogVersion) {
-    throw std::runtime_error("session log " + path + ": version " + std::to_string(info_.version) +
-                             ", this program reads " + std::to_string(kLogVersion));
+  if (!raw_ && info_.version != kLogVersion) {
+    throw std::runtime_error(
+        "session log " + path + ": version " + std::to_string(info_.version) +
+        ", this reader takes version " + std::to_string(kLogVersion) +
+        (info_.version == 2 ? " (a session log v2: `ctrguide log` reads it)" : ""));
   }
-  if (info_.record_bytes != logRecordBytes()) {
+  if (raw_ && (info_.version < 1 || info_.version > max_version_)) {
+    throw std::runtime_error("session log " + path + ": version " + std::to_string(info_.version) +
+                             ", this program reads versions 1 to " + std::to_string(max_version_));
+  }
+  if (!raw_ && info_.record_bytes != logRecordBytes()) {
     throw std::runtime_error("session log " + path + ": bad header (record size " +
                              std::to_string(info_.record_bytes) + ", expected " +
                              std::to_string(logRecordBytes()) + ")");
@@ -273,58 +317,73 @@ SessionLogReader::~SessionLogReader() {
   if (f_) std::fclose(f_);
 }
 
+// One block into block_ (header, payload, CRC checked); false at the end or a bad block.
+bool SessionLogReader::readBlock(std::uint16_t& type, std::uint32_t& count, std::uint32_t& bytes) {
+  std::uint8_t h[kBlockHeader];
+  const std::size_t got = std::fread(h, 1, sizeof(h), f_);
+  if (got == 0) return false;
+  if (got != sizeof(h)) {
+    info_.clean_end = false;
+    info_.end_detail = "truncated block header after block " + std::to_string(info_.blocks);
+    return false;
+  }
+  pos_ += sizeof(h);
+  const std::uint8_t* p = h;
+  std::uint32_t magic, index;
+  std::uint16_t reserved;
+  getLe(p, magic);
+  getLe(p, type);
+  getLe(p, reserved);
+  getLe(p, index);
+  getLe(p, count);
+  getLe(p, bytes);
+  if (magic != kBlockMagic || bytes > (64u << 20)) {
+    info_.clean_end = false;
+    info_.end_detail = "bad block header after block " + std::to_string(info_.blocks);
+    return false;
+  }
+  // The payload must fit in what is left of the file (no allocation the file cannot back).
+  if (std::uint64_t{bytes} + 4 > file_size_ - std::min(pos_, file_size_)) {
+    info_.clean_end = false;
+    info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
+    return false;
+  }
+  block_.resize(kBlockHeader + bytes + 4);
+  std::memcpy(block_.data(), h, kBlockHeader);
+  if (std::fread(block_.data() + kBlockHeader, 1, bytes + 4, f_) != bytes + 4) {
+    info_.clean_end = false;
+    info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
+    return false;
+  }
+  pos_ += std::uint64_t{bytes} + 4;
+  const std::uint8_t* c = block_.data() + kBlockHeader + bytes;
+  std::uint32_t crc;
+  getLe(c, crc);
+  if (crc != crc32c(block_.data(), kBlockHeader + bytes)) {
+    info_.clean_end = false;
+    info_.end_detail = "CRC mismatch in block " + std::to_string(index);
+    return false;
+  }
+  ++info_.blocks;
+  if (type == kBlockSummary) {
+    info_.summary.assign(reinterpret_cast<const char*>(block_.data() + kBlockHeader), bytes);
+  }
+  return true;
+}
+
+bool SessionLogReader::nextBlock(std::uint16_t& type, std::uint32_t& count,
+                                 const std::uint8_t*& payload, std::uint32_t& bytes) {
+  if (!readBlock(type, count, bytes)) return false;
+  payload = block_.data() + kBlockHeader;
+  return true;
+}
+
 bool SessionLogReader::loadBlock() {
+  if (raw_) return false;
   for (;;) {
-    std::uint8_t h[kBlockHeader];
-    const std::size_t got = std::fread(h, 1, sizeof(h), f_);
-    if (got == 0) return false;
-    if (got != sizeof(h)) {
-      info_.clean_end = false;
-      info_.end_detail = "truncated block header after block " + std::to_string(info_.blocks);
-      return false;
-    }
-    pos_ += sizeof(h);
-    const std::uint8_t* p = h;
-    std::uint32_t magic, index, count, bytes;
-    std::uint16_t type, reserved;
-    getLe(p, magic);
-    getLe(p, type);
-    getLe(p, reserved);
-    getLe(p, index);
-    getLe(p, count);
-    getLe(p, bytes);
-    if (magic != kBlockMagic || bytes > (64u << 20)) {
-      info_.clean_end = false;
-      info_.end_detail = "bad block header after block " + std::to_string(info_.blocks);
-      return false;
-    }
-    // The payload must fit in what is left of the file (no allocation the file cannot back).
-    if (std::uint64_t{bytes} + 4 > file_size_ - std::min(pos_, file_size_)) {
-      info_.clean_end = false;
-      info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
-      return false;
-    }
-    block_.resize(kBlockHeader + bytes + 4);
-    std::memcpy(block_.data(), h, kBlockHeader);
-    if (std::fread(block_.data() + kBlockHeader, 1, bytes + 4, f_) != bytes + 4) {
-      info_.clean_end = false;
-      info_.end_detail = "truncated block " + std::to_string(index) + " (lost at most that block)";
-      return false;
-    }
-    pos_ += std::uint64_t{bytes} + 4;
-    const std::uint8_t* c = block_.data() + kBlockHeader + bytes;
-    std::uint32_t crc;
-    getLe(c, crc);
-    if (crc != crc32c(block_.data(), kBlockHeader + bytes)) {
-      info_.clean_end = false;
-      info_.end_detail = "CRC mismatch in block " + std::to_string(index);
-      return false;
-    }
-    ++info_.blocks;
-    if (type == kBlockSummary) {
-      info_.summary.assign(reinterpret_cast<const char*>(block_.data() + kBlockHeader), bytes);
-      continue;
-    }
+    std::uint16_t type;
+    std::uint32_t count, bytes;
+    if (!readBlock(type, count, bytes)) return false;
     // 64-bit product: a 32-bit count * record_bytes can wrap around to `bytes` (a crafted log
     // would then have next() read far past the block).
     if (type != kBlockRecords || std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes)
@@ -349,6 +408,13 @@ bool SessionLogReader::next(LogRecord& r) {
 }
 
 LogInfo SessionLogReader::readAll() {
+  if (raw_) {
+    std::uint16_t type;
+    std::uint32_t count, bytes;
+    while (readBlock(type, count, bytes)) {
+    }
+    return info_;
+  }
   LogRecord r;
   while (next(r)) {
   }

@@ -454,10 +454,10 @@ struct SimulatedDevice::Impl {
     const double t = k * dt;
     const HandModel& h = opt.hand;
     const Eigen::Vector3d xi = intent(t), vi = (intent(t + dt) - xi) / dt;
-    const Eigen::Vector3d f_total =
-        h.grip_stiffness * (xi - x) + h.grip_damping * (vi - v) - h.damping * v + applied;
-    v += dt * f_total / h.mass;
-    x += dt * v;
+    HandState hs{x, v};
+    stepHand(h, hs, xi, vi, applied, dt);
+    x = hs.x;
+    v = hs.v;
 
     // Transmit.
     if (!stall && !disconnected) {

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "ctr/core/bad_input.h"
 #include "ctr/haptics/device.h"
@@ -38,6 +39,14 @@ class HapticsConfigError : public std::runtime_error, public core::BadInput {
 /// Loads a haptics YAML file; every key is optional (defaults as in HapticsConfig), unknown
 /// keys are refused. Throws HapticsConfigError naming the file, line, key and expectation.
 HapticsConfig loadHapticsConfig(const std::string& path);
+/// The same from YAML text; `name` stands for the file in messages.
+HapticsConfig loadHapticsConfigText(const std::string& text, const std::string& name);
+/// A file's text (what a session log keeps); HapticsConfigError when unreadable.
+std::string readHapticsConfigFile(const std::string& path);
+/// config/haptics/default.yaml as it was when this library was built (embedded, so an installed
+/// ctrguide needs no source tree), and its parsed form.
+std::string_view defaultHapticsConfigText();
+HapticsConfig defaultHapticsConfig();
 /// The project's default file: <source>/config/haptics/default.yaml (CTR_SOURCE_DIR).
 std::string defaultHapticsConfigPath();
 

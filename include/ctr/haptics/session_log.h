@@ -23,6 +23,20 @@ namespace ctr::haptics {
 
 constexpr std::uint32_t kLogVersion = 1;
 
+/// The container under every version of the log (header + typed, checksummed blocks), for
+/// formats built on it (session logs v2, include/ctr/session/session_log.h).
+struct LogContainer {
+  std::uint32_t version = kLogVersion;
+  std::uint32_t record_bytes = 0;  ///< 0: the v1 LogRecord's size
+  double start_unix_s = -1;        ///< < 0: now (CLOCK_REALTIME); deterministic logs give 0
+};
+/// Block types of the container (v1 uses 1 and 2; v2 adds 3).
+enum LogBlockType : std::uint16_t {
+  kLogBlockRecords = 1,
+  kLogBlockSummary = 2,
+  kLogBlockEvents = 3
+};
+
 /// One tick, as logged. Plain and fixed-size (it crosses the spsc queue out of the loop).
 struct LogRecord {
   std::uint64_t tick = 0;
@@ -52,6 +66,9 @@ class SessionLogWriter {
   /// Creates the file (throws std::runtime_error naming it). records_per_block: 100 = 0.1 s.
   SessionLogWriter(const std::string& path, const std::string& header_text,
                    std::uint32_t records_per_block = 100);
+  /// A writer of another format on the same container: blocks come only through writeBlock().
+  SessionLogWriter(const std::string& path, const std::string& header_text,
+                   const LogContainer& container);
   ~SessionLogWriter();
   /// Buffers a record; writes a block when full.
   void append(const LogRecord& r);
@@ -62,12 +79,17 @@ class SessionLogWriter {
   /// the reason, after cutting the torn block: the file stays valid up to its last complete
   /// block and is closed; later appends throw again, writeSummary() and close() do nothing.
   void writeSummary(const std::string& text);
+  /// Writes one block of the given type holding `count` items in payload[0, n) (after the
+  /// buffered v1 records, if any). Throws as writeSummary().
+  void writeBlock(std::uint16_t type, std::uint32_t count, const std::uint8_t* payload,
+                  std::size_t n);
   void close();
   std::uint64_t records() const { return records_; }
   std::uint64_t blocks() const { return index_; }
 
  private:
-  void writeBlock(std::uint16_t type, std::uint32_t count, const std::uint8_t* p, std::size_t n);
+  void writeHeader(const std::string& header_text, const LogContainer& container);
+  void writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n);
   std::string path_;
   int fd_ = -1;
   std::uint32_t per_block_;
@@ -95,6 +117,13 @@ struct LogInfo {
 class SessionLogReader {
  public:
   explicit SessionLogReader(const std::string& path);
+  /// Reads any container version in [1, max_version] block by block (nextBlock(); next() then
+  /// returns nothing). For formats built on the container.
+  SessionLogReader(const std::string& path, std::uint32_t max_version);
+  /// The next block of any type; false at the end or at a bad block (info() says which).
+  /// payload stays valid until the next call.
+  bool nextBlock(std::uint16_t& type, std::uint32_t& count, const std::uint8_t*& payload,
+                 std::uint32_t& bytes);
   ~SessionLogReader();
   /// The next record; false at the end (or at a bad block: see info()).
   bool next(LogRecord& r);
@@ -104,12 +133,16 @@ class SessionLogReader {
 
  private:
   bool loadBlock();
+  bool readBlock(std::uint16_t& type, std::uint32_t& count, std::uint32_t& bytes);
+  void open();
   void readHeader();  // the constructor's checks (it closes the file when they throw)
   std::FILE* f_ = nullptr;
   std::string path_;
   LogInfo info_;
   std::vector<std::uint8_t> block_;
   std::uint32_t block_count_ = 0, block_pos_ = 0;
+  std::uint32_t max_version_ = kLogVersion;
+  bool raw_ = false;
   std::uint64_t file_size_ = 0, pos_ = 0;  ///< every size read is checked against these
 };
 

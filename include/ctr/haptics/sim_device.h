@@ -18,20 +18,10 @@
 
 #include <Eigen/Core>
 
+#include "ctr/haptics/hand.h"
 #include "ctr/haptics/protocol.h"
 
 namespace ctr::haptics {
-
-/// The simulated user's hand (device frame D, SI).
-struct HandModel {
-  double mass = 0.15;             ///< hand + handle [kg]
-  double damping = 2.0;           ///< device and arm damping [N s/m]
-  double grip_stiffness = 40.0;   ///< spring pulling the hand to the intent [N/m]
-  double grip_damping = 4.0;      ///< [N s/m]
-  std::string intent = "circle";  ///< circle | line | hold | random
-  double amplitude = 0.02;        ///< [m]
-  double frequency_hz = 0.25;
-};
 
 enum class FaultKind : std::uint8_t {
   kDrop,
