@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "ctr/ik/optimizer.h"
+#include "ctr/session/det_ik.h"
 
 namespace ctr::session {
 namespace {
@@ -29,19 +29,9 @@ FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const Gui
     throw std::invalid_argument("followRoute: one warm start per route point, or none");
   }
   if (!(o.speed > 0) || !(o.dt > 0)) throw std::invalid_argument("followRoute: speed, dt > 0");
-  const ik::IkProblem& pb = *problem;
   Robot robot(problem, q_start, o.limits);
-  ik::CostData data(pb);
-  ik::JdampData jd(pb);
-  ik::OptimizerConfig jcfg;
-  jcfg.algorithm = ik::Algorithm::kJdamp;
-  ik::OptimizerConfig bcfg;
-  bcfg.algorithm = ik::Algorithm::kBobyqa;
-  bcfg.time_limit_s = 1e9;  // bounded by evaluations only: deterministic
-  bcfg.max_evaluations = o.nlopt_evaluations;
-  bcfg.initial_step = 0.02;
-  bcfg.box_phi = 0.005;
-  bcfg.box_alpha = 0.5;
+  DeterministicIk ik(problem, q_start, route.p_W.front(),
+                     DetIkOptions{o.nlopt_period, o.nlopt_evaluations});
 
   std::vector<double> cum(route.p_W.size(), 0.0);
   for (std::size_t i = 1; i < route.p_W.size(); ++i) {
@@ -49,29 +39,6 @@ FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const Gui
   }
   const double length = cum.back();
   const Eigen::Vector3d target = route.p_W.back();
-
-  Eigen::VectorXd q_opt = q_start, q_try = q_start, q_best = q_start;
-  Eigen::VectorXd alpha_base_opt(pb.robot->numTubes());
-  ik::Evaluation e_opt = ik::evaluate(pb, route.p_W.front(), q_opt, data);
-  for (int i = 0; i < alpha_base_opt.size(); ++i) alpha_base_opt[i] = data.kin.alpha_base[i];
-  const double g_pos_per_m = pb.params.g_pos_per_mm * 1e3;
-  // q_opt's cost against a moving set-point: only the position term changes.
-  auto reprice = [&](ik::Evaluation& e, const Eigen::Vector3d& p_WD) {
-    const double rest = e.cost - e.cost_pos;
-    e.error = (p_WD - e.p_WTip).norm();
-    e.cost_pos = g_pos_per_m * e.error;
-    e.cost = rest + e.cost_pos;
-  };
-  auto offer = [&](const Eigen::VectorXd& q, const Eigen::Vector3d& p_WD) {
-    const ik::Evaluation e = ik::evaluate(pb, p_WD, q, data);
-    if (e.cost < e_opt.cost) {
-      q_opt = q;
-      e_opt = e;
-      for (int i = 0; i < alpha_base_opt.size(); ++i) alpha_base_opt[i] = data.kin.alpha_base[i];
-      return true;
-    }
-    return false;
-  };
 
   FollowResult r;
   r.min_d_col = robot.evaluation().d_col;
@@ -82,32 +49,20 @@ FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const Gui
   for (long tick = 0;; ++tick) {
     t = tick * o.dt;
     const Eigen::Vector3d p_WD = along(route.p_W, cum, std::min(o.speed * t, length), seg);
-    reprice(e_opt, p_WD);
-    // J_damp every tick, from q_opt.
-    q_try = q_opt;
-    ik::jdampStep(pb, jcfg, p_WD, q_try, jd);
-    if (offer(q_try, p_WD)) {
-      ++r.improvements;
-    } else {
-      ik::jdampReset(jd);
-    }
-    // BOBYQA on a fixed schedule: from q_opt, and from the guidance warm start of the route
-    // point nearest the robot's tip (scanned forward from the last one: the tip advances).
-    if (tick % o.nlopt_period == 0) {
-      ik::runOnCost(pb, bcfg, p_WD, q_opt, data, q_best);
-      if (offer(q_best, p_WD)) ++r.improvements, ik::jdampReset(jd);
-      if (!route.q_warm.empty()) {
-        const Eigen::Vector3d tip = robot.tipW();
-        double best = (route.p_W[warm_seg] - tip).squaredNorm();
-        for (std::size_t i = warm_seg + 1; i < route.p_W.size(); ++i) {
-          const double d = (route.p_W[i] - tip).squaredNorm();
-          if (d < best) best = d, warm_seg = i;
-        }
-        ik::runOnCost(pb, bcfg, p_WD, route.q_warm[warm_seg], data, q_best);
-        if (offer(q_best, p_WD)) ++r.improvements, ik::jdampReset(jd);
+    // BOBYQA's guidance warm start: the route point nearest the robot's tip (scanned forward
+    // from the last one: the tip advances).
+    const Eigen::VectorXd* q_warm = nullptr;
+    if (ik.scheduled(tick) && !route.q_warm.empty()) {
+      const Eigen::Vector3d tip = robot.tipW();
+      double best = (route.p_W[warm_seg] - tip).squaredNorm();
+      for (std::size_t i = warm_seg + 1; i < route.p_W.size(); ++i) {
+        const double d = (route.p_W[i] - tip).squaredNorm();
+        if (d < best) best = d, warm_seg = i;
       }
+      q_warm = &route.q_warm[warm_seg];
     }
-    const RobotStep step = robot.step(q_opt, alpha_base_opt, e_opt.safe, o.dt);
+    r.improvements += ik.step(tick, p_WD, q_warm);
+    const RobotStep step = robot.step(ik.qOpt(), ik.alphaBaseOpt(), ik.evaluation().safe, o.dt);
     if (step == RobotStep::kHeldUnsafe || step == RobotStep::kHeldOrder) ++r.held_ticks;
     const ik::Evaluation& re = robot.evaluation();
     r.min_d_col = std::min(r.min_d_col, re.d_col);

@@ -7,3 +7,10 @@ ctr_add_test(session_robot_test
   SOURCES robot_test.cpp
   DEPS ctr_session ctr_ik
   LABELS "sanitize")
+ctr_add_test(session_log_test
+  SOURCES session_log_test.cpp
+  DEPS ctr_session ctr_haptics
+  LABELS "sanitize")
+ctr_add_test(session_e2e_test
+  SOURCES session_e2e_test.cpp
+  DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik ctr_haptics)
