@@ -1,0 +1,167 @@
+// ctrguide session: one process that runs it all (APP.md 2): device, 1 kHz loop, IK, robot,
+// planner on request, GVF and FRVF forces, targets, supervisor, session log v2.
+//   --sim --deterministic   the simulated hand in process on a simulated clock (byte-identical
+//                           logs for the same seeds); --operator drives it
+//   --sim | --port | --keyboard   real time: the loop, the IK pool and the session on threads
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cmd_fk.h"
+#include "command_registry.h"
+#include "ctr/session/metrics.h"
+#include "ctr/session/session.h"
+#include "progress.h"
+#if __has_include("ctr/session/realtime.h")
+#include "ctr/session/realtime.h"
+#define CTR_HAVE_REALTIME 1
+#endif
+
+namespace ctr::app {
+namespace {
+
+struct SessionCli {
+  std::string scene, roadmap, haptics, port, log, mode = "free", op = "none";
+  bool sim = false, keyboard = false, deterministic = false, json = false, quiet = false;
+  std::uint64_t seed = 1;
+  int operator_index = 0;
+  double seconds = 600;
+  std::string faults;  // real-time --sim: device-sim faults
+};
+
+session::Mode parseMode(const std::string& m) {
+  if (m == "free") return session::Mode::kFree;
+  if (m == "guided") return session::Mode::kGuided;
+  throw UsageError{"--mode: expected free or guided, got '" + m + "'"};
+}
+session::OperatorKind parseOperator(const std::string& o) {
+  if (o == "none") return session::OperatorKind::kNone;
+  if (o == "free") return session::OperatorKind::kFree;
+  if (o == "guided") return session::OperatorKind::kGuided;
+  throw UsageError{"--operator: expected free, guided or none, got '" + o + "'"};
+}
+
+void printSummary(const session::RunResult& r, const std::string& log, bool json) {
+  session::SessionMetrics m;
+  bool have = false;
+  if (!log.empty()) {
+    m = session::computeMetrics(session::readSessionLog(log));
+    have = true;
+  }
+  if (json) {
+    std::printf(
+        "{\n  \"targets\": %d,\n  \"targets_reached\": %d,\n  \"targets_given_up\": %d,\n"
+        "  \"duration_s\": %.6f,\n  \"faults\": %d,\n  \"completed\": %s,\n"
+        "  \"log\": %s",
+        r.targets, r.targets_reached, r.targets_given_up, r.duration_s, r.faults,
+        r.completed ? "true" : "false", jsonString(log).c_str());
+    if (have) {
+      std::printf(
+          ",\n  \"tip_travel_m\": %.9f,\n  \"setpoint_travel_m\": %.9f,\n"
+          "  \"error_integral_m_min\": %.9g,\n  \"dp_ik_mm\": %.6f,\n"
+          "  \"dt_opt_ms\": %.6f,\n  \"time_per_target_s\": %.6f,\n"
+          "  \"metrics\": {\n%s\n  }",
+          m.tip_travel_m, m.setpoint_travel_m, m.error_integral_m_min, m.dp_ik_mm, m.dt_opt_ms,
+          m.time_per_target_s, session::metricsJson(m, "    ").c_str());
+    }
+    std::printf("\n}\n");
+    return;
+  }
+  std::printf("targets reached: %d of %d (%d given up) in %.1f s; faults: %d\n", r.targets_reached,
+              r.targets, r.targets_given_up, r.duration_s, r.faults);
+  if (have) {
+    std::printf(
+        "tip travel %.1f mm, set-point travel %.1f mm, error integral %.3g m min, "
+        "dP_IK %.3f mm, dt_opt %.2f ms\n",
+        m.tip_travel_m * 1e3, m.setpoint_travel_m * 1e3, m.error_integral_m_min, m.dp_ik_mm,
+        m.dt_opt_ms);
+    std::printf("session log: %s\n", log.c_str());
+  }
+}
+
+void runSession(const SessionCli& c) {
+  const int devices = (c.sim ? 1 : 0) + (c.keyboard ? 1 : 0) + (c.port.empty() ? 0 : 1);
+  if (devices != 1) throw UsageError{"give exactly one of --port DEV, --sim, --keyboard"};
+  if (c.deterministic && !c.sim) throw UsageError{"--deterministic needs --sim"};
+  if (!(c.seconds > 0 && c.seconds <= 24 * 3600)) {
+    throw UsageError{"--seconds: must lie in (0, 86400]"};
+  }
+  session::SessionConfig cfg;
+  cfg.scene_path = c.scene;
+  cfg.roadmap_path = c.roadmap;
+  cfg.haptics_path = c.haptics;
+  cfg.mode = parseMode(c.mode);
+  cfg.op = parseOperator(c.op);
+  cfg.seed = c.seed;
+  cfg.operator_index = c.operator_index;
+  cfg.seconds = c.seconds;
+  cfg.deterministic = c.deterministic;
+  cfg.device = c.sim ? "sim" : c.keyboard ? "keyboard" : "port:" + c.port;
+  if (cfg.op == session::OperatorKind::kGuided && cfg.mode != session::Mode::kGuided) {
+    throw UsageError{"--operator guided needs --mode guided"};
+  }
+  if (cfg.op != session::OperatorKind::kNone && !c.sim) {
+    throw UsageError{"--operator drives the simulated device: give --sim"};
+  }
+  std::string log = c.log;
+  if (log.empty()) {  // nothing lost: a session always leaves its log
+    std::filesystem::create_directories("out/sessions");
+    log = "out/sessions/session-" + std::string(c.deterministic ? "det-" : "rt-") + c.mode + "-" +
+          c.op + "-seed" + std::to_string(c.seed) + ".ctrlog";
+  }
+  session::SessionSetup setup = session::buildSetup(cfg);
+  if (!c.deterministic) {
+#if defined(CTR_HAVE_REALTIME)
+    const session::RunResult r = session::runRealtime(setup, log, c.faults);
+    printSummary(r, log, c.json);
+    exitCode() = r.faults > 0 && !r.completed ? 1 : 0;
+    return;
+#else
+    throw UsageError{"real-time sessions are not in this build: give --sim --deterministic"};
+#endif
+  }
+  ProgressLine progress("session", !c.quiet && !c.json);
+  const session::RunResult r =
+      session::runDeterministic(setup, log, [&](double done, double total) {
+        progress.update(done, total);
+        return true;
+      });
+  progress.finish();
+  printSummary(r, log, c.json);
+}
+
+const CommandRegistrar kRegisterSession("session", [](CLI::App& root) {
+  auto c = std::make_shared<SessionCli>();
+  CLI::App* sub = root.add_subcommand(
+      "session",
+      "Runs a teleoperation session: device, 1 kHz haptic loop, IK, robot, planner on request, "
+      "guidance and forbidden-region forces, the task's targets, and the session log");
+  sub->add_option("--scene", c->scene, "scene file (default: the embedded default scene)");
+  sub->add_option("--roadmap", c->roadmap, "roadmap of the scene (needed for --mode guided)");
+  sub->add_option("--haptics", c->haptics, "haptics file (default: the embedded default)");
+  sub->add_option("--port", c->port, "serial port of a haptic device");
+  sub->add_flag("--sim", c->sim, "simulated device");
+  sub->add_flag("--keyboard", c->keyboard, "keyboard as the device (a terminal)");
+  sub->add_option("--mode", c->mode, "free | guided (active constraints)")->capture_default_str();
+  sub->add_option("--operator", c->op, "simulated operator: free | guided | none")
+      ->capture_default_str();
+  sub->add_option("--seed", c->seed, "operator seed")->capture_default_str();
+  sub->add_option("--operator-index", c->operator_index,
+                  "which operator of the seed's population (the study's index)")
+      ->capture_default_str();
+  sub->add_flag("--deterministic", c->deterministic,
+                "with --sim: simulated clock, fixed IK schedule; byte-identical logs");
+  sub->add_option("--seconds", c->seconds, "session time limit [s]")->capture_default_str();
+  sub->add_option("--log", c->log,
+                  "session log to write (default: out/sessions/session-<...>.ctrlog)");
+  sub->add_option("--fault", c->faults, "real-time --sim: device faults, as device-sim --fault");
+  sub->add_flag("--json", c->json, "print the summary as JSON");
+  sub->add_flag("--quiet", c->quiet, "no progress line");
+  sub->callback([c] { runSession(*c); });
+});
+
+}  // namespace
+}  // namespace ctr::app
