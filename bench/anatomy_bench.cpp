@@ -17,6 +17,7 @@
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/anatomy/generator.h"
+#include "ctr/core/units.h"
 #include "ctr/kinematics/tip_to_base.h"
 #include "ctr/scene/scene.h"
 
@@ -126,7 +127,7 @@ const Shapes& shapes(bool clear) {
   Eigen::VectorXd phi(model.numSections()), tip(model.numTubes());
   while (s.points.size() < 256) {
     for (int k = 0; k < model.numSections(); ++k) phi[k] = model.section(k).phi_max * u(rng);
-    for (int k = 0; k < model.numTubes(); ++k) tip[k] = 2 * 3.14159265358979323846 * (u(rng) - 0.5);
+    for (int k = 0; k < model.numTubes(); ++k) tip[k] = 2 * core::kPi * (u(rng) - 0.5);
     kinematics::solveTipToBase(model, model.tubeEndsFromPhi(phi), tip, pass, data);
     const double d = anatomy::collisionDistance(*s.scene.anatomy, s.scene.X_WB, data,
                                                 scene::collisionOptions(s.scene.thresholds, false));

@@ -17,6 +17,7 @@
 #include <benchmark/benchmark.h>
 
 #include "ctr/config/robot_file.h"
+#include "ctr/core/units.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 
@@ -44,7 +45,7 @@ const std::vector<Sample>& samples() {
     for (int i = 0; i < 1024; ++i) {
       Eigen::VectorXd phi(3), tip(4);
       for (int k = 0; k < 3; ++k) phi[k] = u(rng) * robot().section(k).phi_max;
-      for (int j = 0; j < 4; ++j) tip[j] = 2 * M_PI * (u(rng) - 0.5);
+      for (int j = 0; j < 4; ++j) tip[j] = 2 * core::kPi * (u(rng) - 0.5);
       Sample smp{robot().tubeEndsFromPhi(phi), tip, {}};
       solveTipToBase(robot(), smp.s_end, smp.tip, o, d);
       if (d.S <= 0) continue;  // base-to-tip benchmarks need a stable root to come back to
@@ -203,7 +204,7 @@ void runTable3(long max_n) {
       const auto a = std::chrono::steady_clock::now();
       for (long i = 0; i < n; ++i) {
         for (int j = 0; j < 3; ++j) phi[j] = u(rng) * robot().section(j).phi_max;
-        for (int j = 0; j < 4; ++j) tip[j] = 2 * M_PI * (u(rng) - 0.5);
+        for (int j = 0; j < 4; ++j) tip[j] = 2 * core::kPi * (u(rng) - 0.5);
         solveTipToBase(robot(), robot().tubeEndsFromPhi(phi), tip, o, d);
         benchmark::DoNotOptimize(d.p_BTip);
       }

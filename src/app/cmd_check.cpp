@@ -15,8 +15,6 @@
 namespace ctr::app {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 struct CheckOptions {
   std::string scene;
   std::string beta_mm, phi_mm, alpha_deg;

@@ -21,8 +21,6 @@
 namespace ctr::app {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 /// A demo configuration: every section at the same fraction of its phi_max, base angles per
 /// tube innermost first (missing tubes 0). Angles are chosen for the default robot (tubes zc,
 /// fc, vc_inner, vc_outer).

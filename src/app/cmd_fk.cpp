@@ -16,8 +16,6 @@
 namespace ctr::app {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 struct FkOptions {
   std::string robot;
   std::string beta_mm, phi_mm, alpha_deg;

@@ -6,11 +6,16 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/robot_model.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 
 namespace ctr::app {
+
+/// Degrees to radians (the command line speaks degrees): core's constant.
+using core::kDegToRad;
+inline constexpr double kDeg = core::kDegToRad;
 
 /// One configuration to solve: tube placement and angles.
 struct FkRequest {

@@ -13,7 +13,6 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
-#include "ctr/core/units.h"
 #include "ctr/ik/cold_start.h"
 #include "ctr/ik/cost.h"
 #include "ctr/ik/pool.h"
@@ -27,8 +26,6 @@
 
 namespace ctr::app {
 namespace {
-
-constexpr double kDeg = core::kDegToRad;
 
 struct IkOptions {
   std::string scene;

@@ -21,8 +21,6 @@
 namespace ctr::app {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 struct PlanOptions {
   std::string roadmap, scene;
   int target_index = 0;  // 1-based; 0: not given

@@ -70,7 +70,7 @@ void runSceneCheck(const SceneCheckOptions& o) {
         std::printf("%s%.6f", k ? ", " : "", rm->phi(i)[k] * 1e3);
       std::printf("]\n  alpha_tip_deg: [");
       for (int k = 0; k < rm->dims().num_tubes; ++k)
-        std::printf("%s%.6f", k ? ", " : "", rm->alphaTip(i)[k] * 180.0 / 3.14159265358979323846);
+        std::printf("%s%.6f", k ? ", " : "", rm->alphaTip(i)[k] * 180.0 / core::kPi);
       std::printf("]\n");
     }
     std::fflush(stdout);

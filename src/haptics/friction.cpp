@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ctr/core/units.h"
+
 namespace ctr::haptics {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 constexpr double kRestMotion = 1e-9;  // [m] per tick: below this the hand is at rest
 }  // namespace
 

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ctr/core/units.h"
+
 namespace ctr::haptics {
 
 double rangeGain(double d, const ConstraintRange& r) {
   if (d <= r.d_full) return 1.0;
   if (d >= r.d_max) return 0.0;
   const double u = (d - r.d_full) / (r.d_max - r.d_full);
-  return 0.5 + 0.5 * std::cos(3.14159265358979323846 * u);
+  return 0.5 + 0.5 * std::cos(core::kPi * u);
 }
 
 HapticTick::HapticTick(const TickConfig& config, std::shared_ptr<const NearestSurface> anatomy)

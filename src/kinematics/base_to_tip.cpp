@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/tip_to_base.h"
 #include "pass_core.h"
 
@@ -83,7 +84,7 @@ NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
     // Limit the step to half a turn per tube so Newton does not jump between branches blindly.
     double big = 0;
     for (int i = 0; i < n; ++i) big = std::max(big, std::abs(step[i]));
-    const double scale = big > M_PI / 2 ? (M_PI / 2) / big : 1.0;
+    const double scale = big > core::kPi / 2 ? (core::kPi / 2) / big : 1.0;
     double lambda = scale;
     double new_norm = norm;
     for (int ls = 0; ls < 12; ++ls) {
@@ -114,7 +115,7 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
   BvpResult result;
   // Starts: the warm start (or alpha^T = alpha^B), then alpha^B itself, then each curved
   // tube's tip offset by +pi/2, -pi/2, pi relative to the others.
-  const double offsets[3] = {M_PI / 2, -M_PI / 2, M_PI};
+  const double offsets[3] = {core::kPi / 2, -core::kPi / 2, core::kPi};
   const bool warm = warm_tip.size() == n;
   int num_curved = 0;
   std::array<int, kMax> curved{};
@@ -136,7 +137,7 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
   bool have_chosen = false, have_fallback = false;
   int chosen_start = -1, fallback_start = -1;
   double chosen_res = 0, fallback_res = 0;
-  const double all_offsets[4] = {0, M_PI / 2, -M_PI / 2, M_PI};
+  const double all_offsets[4] = {0, core::kPi / 2, -core::kPi / 2, core::kPi};
   for (int kk = 0; kk < num_starts; ++kk) {
     const bool wrap = kk >= num_plain;
     const int k = wrap ? kk - num_plain : kk;
@@ -210,7 +211,8 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
       at_root = true;
     }
     for (int i = 0; i < n; ++i) {
-      const double turns = 2 * M_PI * std::round((data.alpha_base[i] - alpha_base[i]) / (2 * M_PI));
+      const double turns =
+          2 * core::kPi * std::round((data.alpha_base[i] - alpha_base[i]) / (2 * core::kPi));
       tip[i] -= turns;
       data.alpha_tip[i] = tip[i];
       data.alpha_base[i] -= turns;

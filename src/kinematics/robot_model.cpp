@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ctr/core/fnv1a.h"
+#include "ctr/core/units.h"
 
 namespace ctr::kinematics {
 namespace {
@@ -18,7 +19,7 @@ bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 
 double bendingStiffness(double youngs_modulus, double outer_radius, double inner_radius) {
   const double r4o = std::pow(outer_radius, 4), r4i = std::pow(inner_radius, 4);
-  return youngs_modulus * M_PI / 4.0 * (r4o - r4i);
+  return youngs_modulus * core::kPi / 4.0 * (r4o - r4i);
 }
 
 RobotModel::RobotModel(std::vector<TubeParams> tubes, std::vector<SectionParams> sections,

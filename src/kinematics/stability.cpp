@@ -5,9 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "ctr/core/units.h"
+
 namespace ctr::kinematics {
 
-double dStaFromSigma(double sigma) { return M_PI / 2 - std::atan2(1.0, sigma); }
+double dStaFromSigma(double sigma) { return core::kPi / 2 - std::atan2(1.0, sigma); }
 
 StabilityData::StabilityData(const RobotModel& model, double min_arc_step)
     : kin(model, min_arc_step), tip(Eigen::VectorXd::Zero(model.numTubes())) {}
@@ -25,12 +27,12 @@ struct Sweep {
 
 Sweep makeSweep(double theta, double angle_step) {
   Sweep s;
-  if (theta <= M_PI) {
+  if (theta <= core::kPi) {
     s.start = 0;
     s.end = theta;
   } else {
     s.start = theta;
-    s.end = 2 * M_PI;
+    s.end = 2 * core::kPi;
   }
   s.step = angle_step;
   const double span = s.end - s.start;
@@ -147,7 +149,7 @@ StabilityResult stabilityFast(const RobotModel& model,
     } else {
       // Sweep direction: the end nearer pi is where the slope usually falls. For theta <= pi
       // that is the far end (index K); for theta > pi it is the start (index 0).
-      const bool towards_end = theta <= M_PI;
+      const bool towards_end = theta <= core::kPi;
       pass.jacobian = true;
       int best_k = -1;
       double best = std::numeric_limits<double>::infinity(), prev_g = 0;

@@ -3,19 +3,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ctr/core/units.h"
 #include "pass_core.h"
 
 namespace ctr::kinematics {
 
 double wrapPi(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
+  a = std::remainder(a, 2.0 * core::kPi);  // [-pi, pi]
+  return a <= -core::kPi ? a + 2.0 * core::kPi : a;
 }
 
 double wrapTwoPi(double a) {
-  a = std::fmod(a, 2.0 * M_PI);
-  if (a < 0) a += 2.0 * M_PI;
-  return a >= 2.0 * M_PI ? 0.0 : a;
+  a = std::fmod(a, 2.0 * core::kPi);
+  if (a < 0) a += 2.0 * core::kPi;
+  return a >= 2.0 * core::kPi ? 0.0 : a;
 }
 
 KinematicsData::KinematicsData(const RobotModel& model, double min_arc_step_in) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "ctr/core/units.h"
+
 namespace ctr::planner {
 
 void SearchData::begin(std::size_t n) {
@@ -27,8 +29,6 @@ struct Later {
     return a.v > b.v;
   }
 };
-
-constexpr double kPiD = 3.14159265358979323846;
 
 inline double dist(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
@@ -66,7 +66,7 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
       b = g.alpha_base + nt * goal;
       for (std::size_t k = 0; k < nt; ++k) {
         const double e = a[k] - b[k];
-        sa += std::abs(e - 2.0 * kPiD * std::rint(e * (0.5 / kPiD)));
+        sa += std::abs(e - 2.0 * core::kPi * std::rint(e * (0.5 / core::kPi)));
       }
       d += g.w_phi * sp + g.w_alpha_rad * sa;
     }

@@ -27,7 +27,7 @@ extern const std::string_view kDefaultSceneText;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = core::kDegToRad;
 
 class Reader {
  public:

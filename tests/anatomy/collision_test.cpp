@@ -18,12 +18,13 @@
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/anatomy/generator.h"
+#include "ctr/core/units.h"
 #include "test_meshes.h"
 
 namespace ctr::anatomy {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 // A robot-like centre line in the base frame: three tangent-continuous circular arcs (VC pair,
 // FC tube, straight ZC tube) sampled every `step` of arc length (and at the arc junctions).

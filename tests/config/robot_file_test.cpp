@@ -1,6 +1,7 @@
 // Robot files: both shipped files against SPEC 1.1 / 1.5 D numbers, and a table of broken files
 // that must each fail with a ConfigError naming the key and what was expected.
 #include "ctr/config/robot_file.h"
+#include "ctr/core/units.h"
 
 #include <cmath>
 #include <filesystem>
@@ -27,7 +28,7 @@ std::string readFile(const std::string& path) {
   return os.str();
 }
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 constexpr double kTol = 1e-12;
 
 TEST(ConfigRobotFile, PaperTable2MatchesSpec) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "ctr/core/units.h"
 #include "ctr/haptics/friction.h"
 #include "test_seed.h"
 
@@ -137,13 +138,13 @@ TEST(Friction, NeverReturnsMoreThanThePreslidingBound) {
 
 TEST(Friction, ConeRuleFreeInsideResistedOutside) {
   FrictionParams p = params();
-  p.theta_apex = 60.0 * M_PI / 180.0;
+  p.theta_apex = 60.0 * ctr::core::kPi / 180.0;
   const Vector3d n = Vector3d::UnitX();  // permitted direction
   const double step = 0.02 * kDt;        // 20 mm/s
   // Inside the cone (25 degrees off): no force at all.
   {
     ElastoPlasticFriction fr(p);
-    const Vector3d dir(std::cos(25 * M_PI / 180), std::sin(25 * M_PI / 180), 0);
+    const Vector3d dir(std::cos(25 * ctr::core::kPi / 180), std::sin(25 * ctr::core::kPi / 180), 0);
     for (int i = 0; i < 500; ++i) {
       const Vector3d f = fr.constrain(dir * step, kDt, n, 1.0);
       ASSERT_EQ(f.norm(), 0.0);
@@ -152,7 +153,8 @@ TEST(Friction, ConeRuleFreeInsideResistedOutside) {
   // At 90 degrees and beyond: full sliding friction, opposing the motion.
   for (double deg : {90.0, 135.0, 180.0}) {
     ElastoPlasticFriction fr(p);
-    const Vector3d dir(std::cos(deg * M_PI / 180), std::sin(deg * M_PI / 180), 0);
+    const Vector3d dir(std::cos(deg * ctr::core::kPi / 180), std::sin(deg * ctr::core::kPi / 180),
+                       0);
     Vector3d f;
     for (int i = 0; i < 2000; ++i) f = fr.constrain(dir * step, kDt, n, 1.0);
     EXPECT_NEAR(f.dot(dir), -(fr.fSs(0.02) + p.sigma2 * 0.02), 1e-6) << deg;
@@ -161,7 +163,8 @@ TEST(Friction, ConeRuleFreeInsideResistedOutside) {
   double prev = 0;
   for (double deg : {35.0, 50.0, 65.0, 80.0}) {
     ElastoPlasticFriction fr(p);
-    const Vector3d dir(std::cos(deg * M_PI / 180), std::sin(deg * M_PI / 180), 0);
+    const Vector3d dir(std::cos(deg * ctr::core::kPi / 180), std::sin(deg * ctr::core::kPi / 180),
+                       0);
     Vector3d f;
     for (int i = 0; i < 4000; ++i) f = fr.constrain(dir * step, kDt, n, 1.0);
     const double resist = -f.dot(dir);

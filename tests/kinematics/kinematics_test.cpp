@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/jacobian.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
@@ -69,7 +70,7 @@ TEST(TipToBase, CentreLinePointsLieOnTheArcWithUnitSpacing) {
 double sAtPi(double kappa, double lt, double h = 1e-4) {
   const RobotModel m = twoTubes(kappa, lt);
   KinematicsData d(m, h);
-  solveTipToBase(m, vec({0.1, 0.1}), vec({M_PI, 0.0}), passAt(h), d);
+  solveTipToBase(m, vec({0.1, 0.1}), vec({core::kPi, 0.0}), passAt(h), d);
   return d.S;
 }
 
@@ -87,9 +88,9 @@ double criticalKappaClosedForm(double lt) {
   const double lc = 0.1;
   double mu;
   if (lt == 0) {
-    mu = M_PI / 2;
+    mu = core::kPi / 2;
   } else {
-    double lo = 0, hi = M_PI / 2 - 1e-15;
+    double lo = 0, hi = core::kPi / 2 - 1e-15;
     for (int it = 0; it < 200; ++it) {
       const double mid = 0.5 * (lo + hi);
       (mid * std::tan(mid) < lc / lt ? lo : hi) = mid;
@@ -117,14 +118,14 @@ TEST(TipToBase, TwoTubeSCurvePoints) {
   {
     const RobotModel m = twoTubes(kc, 0);
     KinematicsData d(m, 1e-4);
-    solveTipToBase(m, vec({0.1, 0.1}), vec({M_PI / 2, 0.0}), passAt(1e-4), d);
+    solveTipToBase(m, vec({0.1, 0.1}), vec({core::kPi / 2, 0.0}), passAt(1e-4), d);
     EXPECT_NEAR(d.alpha_base[0] - d.alpha_base[1], 2.746270, 1e-5);
     EXPECT_NEAR(d.S / 0.773207, 1.0, 1e-3);
   }
   {
     const RobotModel m = twoTubes(1.1 * kc, 0);
     KinematicsData d(m, 1e-4);
-    solveTipToBase(m, vec({0.1, 0.1}), vec({M_PI - 0.05, 0.0}), passAt(1e-4), d);
+    solveTipToBase(m, vec({0.1, 0.1}), vec({core::kPi - 0.05, 0.0}), passAt(1e-4), d);
     EXPECT_NEAR(d.alpha_base[0] - d.alpha_base[1], 3.149401, 1e-5);
     EXPECT_NEAR(d.S / -0.155657, 1.0, 1e-3);
   }
@@ -159,8 +160,8 @@ TEST(BaseToTip, ThreeTubeUnstableEquilibrium) {
   const RobotModel m = threeTubes();
   KinematicsData d(m);
   const Eigen::VectorXd s_end = m.tubeEndsFromBeta(vec({-.15, -.10, -.05}));
-  solveTipToBase(m, s_end, vec({0, M_PI, 0}), passAt(1e-3), d);
-  EXPECT_NEAR(d.alpha_base[1], M_PI, 1e-12);
+  solveTipToBase(m, s_end, vec({0, core::kPi, 0}), passAt(1e-3), d);
+  EXPECT_NEAR(d.alpha_base[1], core::kPi, 1e-12);
   EXPECT_NEAR(d.p_BTip.x(), 0, 1e-6);
   EXPECT_NEAR(d.p_BTip.y(), -0.0138780459, 1e-6);
   EXPECT_NEAR(d.p_BTip.z(), 0.0987630887, 1e-6);
@@ -168,7 +169,7 @@ TEST(BaseToTip, ThreeTubeUnstableEquilibrium) {
   // The base-to-tip solve must not settle for it: it finds other roots and reports them.
   BvpOptions o;
   o.explore_all_roots = true;
-  const BvpResult res = solveBaseToTip(m, s_end, vec({0, M_PI, 0}), Eigen::VectorXd(), o, d);
+  const BvpResult res = solveBaseToTip(m, s_end, vec({0, core::kPi, 0}), Eigen::VectorXd(), o, d);
   ASSERT_TRUE(res.converged);
   EXPECT_GT(res.roots_found, 1);
   EXPECT_FALSE(res.unique);
@@ -215,7 +216,7 @@ TEST(BaseToTip, RoundTripOnStableRoots) {
   for (int trial = 0; trial < 500; ++trial) {
     Eigen::VectorXd phi(3), tip(4);
     for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * M_PI * (u(rng) - 0.5);
+    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
     const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
     solveTipToBase(m, s_end, tip, passAt(1e-3), d);
     // Stable by the paper's measure (S > 0 alone is necessary, not sufficient, beyond two
@@ -301,7 +302,7 @@ TEST(TipToBase, StableRootsMinimiseTheDiscreteEnergy) {
   for (int trial = 0; trial < 40 && checked < 10; ++trial) {
     Eigen::VectorXd phi(3), tip(4);
     for (int k = 0; k < 3; ++k) phi[k] = (0.3 + 0.7 * u(rng)) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * M_PI * (u(rng) - 0.5);
+    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
     const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
     if (stabilityReference(m, s_end, tip, so, sd).sigma < 0.05) continue;
     solveTipToBase(m, s_end, tip, o, d);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/stability.h"
 #include "test_robots.h"
 
@@ -13,10 +14,10 @@ namespace ctr::kinematics {
 namespace {
 
 TEST(Stability, DstaIsTheSignedAngleOfTheSlope) {
-  EXPECT_NEAR(dStaFromSigma(1.0), M_PI / 4, 1e-15);
+  EXPECT_NEAR(dStaFromSigma(1.0), core::kPi / 4, 1e-15);
   EXPECT_NEAR(dStaFromSigma(0.0), 0.0, 1e-15);
-  EXPECT_NEAR(dStaFromSigma(-1.0), -M_PI / 4, 1e-15);
-  EXPECT_NEAR(dStaFromSigma(std::tan(5 * M_PI / 180)), 5 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(dStaFromSigma(-1.0), -core::kPi / 4, 1e-15);
+  EXPECT_NEAR(dStaFromSigma(std::tan(5 * core::kPi / 180)), 5 * core::kPi / 180, 1e-15);
 }
 
 TEST(Stability, TwoTubeSweepFollowsTheSnappingThreshold) {
@@ -39,7 +40,7 @@ TEST(Stability, TwoTubeSweepFollowsTheSnappingThreshold) {
   StabilityData d(above);
   Eigen::VectorXd s_end(2), tip(2);
   s_end << 0.1, 0.1;
-  tip << M_PI - 0.05, 0.0;
+  tip << core::kPi - 0.05, 0.0;
   const StabilityResult r = stabilityReference(above, s_end, tip, o, d);
   EXPECT_FALSE(r.stable);
   EXPECT_LT(r.d_sta, 0);
@@ -56,7 +57,7 @@ TEST(Stability, FastAgreesWithReference) {
   const RobotModel m = test::paperRobot();
   StabilityData d(m);
   const StabilityOptions o;  // eps_Arc,Sta 2 mm, eps_alpha,Sta 1 deg
-  const double thres = 5 * M_PI / 180;
+  const double thres = 5 * core::kPi / 180;
   const int n = 3000;
   int same_decision = 0, within = 0;
   double worst = 0;
@@ -64,14 +65,14 @@ TEST(Stability, FastAgreesWithReference) {
   for (int s = 0; s < n; ++s) {
     Eigen::VectorXd phi(3), tip(4);
     for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * M_PI * (u(rng) - 0.5);
+    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
     const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
     const StabilityResult ref = stabilityReference(m, s_end, tip, o, d);
     const StabilityResult fast = stabilityFast(m, s_end, tip, o, d);
     passes_ref += ref.passes;
     passes_fast += fast.passes;
     same_decision += (ref.d_sta >= thres) == (fast.d_sta >= thres);
-    const double diff = std::abs(ref.d_sta - fast.d_sta) * 180 / M_PI;
+    const double diff = std::abs(ref.d_sta - fast.d_sta) * 180 / core::kPi;
     worst = std::max(worst, diff);
     within += diff <= 0.1;
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 
@@ -27,7 +28,7 @@ AcceptanceStats sampleAcceptance(const Scene& scene, int n, double gamma, std::u
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < model.numSections(); ++k)
       phi[k] = model.section(k).phi_max * std::pow(u(rng), gamma);  // (5): a power
-    for (int k = 0; k < model.numTubes(); ++k) tip[k] = 2 * 3.14159265358979323846 * (u(rng) - 0.5);
+    for (int k = 0; k < model.numTubes(); ++k) tip[k] = 2 * core::kPi * (u(rng) - 0.5);
     const Eigen::VectorXd s_end = model.tubeEndsFromPhi(phi);
     kinematics::solveTipToBase(model, s_end, tip, pass, data);
     ++st.samples;

@@ -20,6 +20,8 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/units.h"
+
 namespace ctr::haptics {
 
 /// Parameters of one frictional constraint (Table I of the paper, SI units).
@@ -46,7 +48,7 @@ struct FrictionParams {
     p.sigma0 = 2000.0;
     p.sigma1 = 10.0;
     p.sigma2 = 2.0;
-    p.theta_apex = 150.0 * 3.14159265358979323846 / 180.0;
+    p.theta_apex = 150.0 * core::kPi / 180.0;
     return p;
   }
   /// Upper bound of the energy the element can store and give back [J].
