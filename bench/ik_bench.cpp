@@ -33,43 +33,14 @@
 #ifdef CTR_IK_HAS_SCENE
 #include "ctr/ik/scene_collision.h"
 #include "ctr/scene/scene.h"
+#else
+#include "../tests/ik/test_problem.h"  // the paper's robot in the tests' sphere cavity
 #endif
 
 namespace {
 
 using namespace ctr;
 using ik::kPi;
-
-#ifndef CTR_IK_HAS_SCENE
-std::shared_ptr<const kinematics::RobotModel> table2Robot() {
-  using kinematics::SectionKind;
-  using kinematics::SectionParams;
-  using kinematics::TubeParams;
-  const double nu = 0.33, E = 50e9;
-  auto tube = [&](const char* name, double length_mm, double curved_mm, double kappa_per_mm,
-                  double rel_k, double od_mm, double id_mm) {
-    TubeParams t;
-    t.name = name;
-    t.length = length_mm * 1e-3;
-    t.curved_length = curved_mm * 1e-3;
-    t.kappa = kappa_per_mm * 1e3;
-    t.bending_stiffness = rel_k * kinematics::bendingStiffness(E, 0.7e-3, 0.5e-3);
-    t.torsional_stiffness = t.bending_stiffness / (1 + nu);
-    t.outer_radius = od_mm * 0.5e-3;
-    t.inner_radius = id_mm * 0.5e-3;
-    return t;
-  };
-  std::vector<TubeParams> tubes = {tube("zc", 275.82, 0, 0, 0.05, 0.8, 0.5),
-                                   tube("fc", 253.17, 66.70, 0.05263, 1, 1.4, 1.0),
-                                   tube("vc_inner", 176.47, 66.47, 0.0522, 5, 2.0, 1.6),
-                                   tube("vc_outer", 166.47, 66.47, 0.0522, 5, 2.5, 2.1)};
-  std::vector<SectionParams> sections(3);
-  sections[0] = {SectionKind::kZeroCurvature, 0, 1, 12.65e-3};
-  sections[1] = {SectionKind::kFixedCurvature, 1, 1, 66.70e-3};
-  sections[2] = {SectionKind::kVariableCurvature, 2, 2, 66.47e-3};
-  return std::make_shared<const kinematics::RobotModel>(tubes, sections, "paper-table2");
-}
-#endif
 
 struct BenchProblem {
   std::shared_ptr<const ik::IkProblem> problem;
@@ -85,10 +56,7 @@ BenchProblem makeProblem(const std::string& scene_path) {
 #else
   if (!scene_path.empty())
     std::fprintf(stderr, "warning: built without ctr_scene; --scene ignored\n");
-  auto p = std::make_shared<ik::IkProblem>();
-  p->robot = table2Robot();
-  p->collision = std::make_shared<ik::SphereCavity>(Eigen::Vector3d(0, 0, 0.045), 0.055);
-  b.problem = p;
+  b.problem = ik::testing::makeSphereProblem();  // the IK tests' fixture
   b.description = "paper-table2 robot in the fake sphere cavity (ctr_scene not built)";
 #endif
   return b;

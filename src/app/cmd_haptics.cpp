@@ -1,7 +1,7 @@
 // Haptics sub-commands:
 //   device-sim  the simulated haptic device on a pseudo-terminal (its own process)
 //   haptics     the 1 kHz loop against a device (serial port, in-process simulator, keyboard)
-#include <csignal>
+#include <atomic>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.h"
+#include "ctr/core/stop.h"
 #include "ctr/haptics/config.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/loop.h"
@@ -27,19 +28,17 @@
 namespace ctr::app {
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
-void installSignals() {
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-}
+// Raised by SIGINT/SIGTERM once installSignals() ran (core::stopOnSignals).
+const std::atomic<bool>* g_stop = nullptr;
+void installSignals() { g_stop = core::stopOnSignals(); }
+bool stopped() { return core::stopRequested(g_stop); }
 bool sleepUnlessStopped(double seconds, const std::function<bool()>& failed = {}) {
   const auto step = std::chrono::milliseconds(20);
   for (double t = 0; t < seconds; t += 0.02) {
-    if (g_stop || (failed && failed())) return false;
+    if (stopped() || (failed && failed())) return false;
     std::this_thread::sleep_for(step);
   }
-  return !g_stop;
+  return !stopped();
 }
 
 std::uint8_t parseVersion(const std::string& v) {
@@ -91,7 +90,7 @@ void runDeviceSim(const SimCli& c) {
   std::fflush(stdout);
   installSignals();
   double t = 0;
-  while (!g_stop && (c.seconds <= 0 || t < c.seconds)) {
+  while (!stopped() && (c.seconds <= 0 || t < c.seconds)) {
     if (!sleepUnlessStopped(1.0)) break;
     t += 1.0;
     const haptics::SimStats s = sim.stats();
@@ -116,9 +115,7 @@ struct RunCli {
 
 std::shared_ptr<const haptics::NearestSurface> loadSurface(const std::string& what) {
   if (what == "none") return nullptr;
-  if (what == "sphere") {
-    return std::make_shared<haptics::SphereCavity>(Eigen::Vector3d(0, 0.01, 0), 0.0105);
-  }
+  if (what == "sphere") return haptics::makeTestSphereCavity();
 #if defined(CTR_HAPTICS_HAS_SCENE)
   if (what == "scene") return haptics::makeAnatomySurface(scene::defaultScene().anatomy);
 #endif
@@ -200,7 +197,7 @@ void runHaptics(const RunCli& c) {
            (sim && !sim->stats().error.empty());
   };
   double t = 0;
-  while (!g_stop && t < c.seconds) {
+  while (!stopped() && t < c.seconds) {
     if (!sleepUnlessStopped(1.0, failed)) break;
     t += 1.0;
     const haptics::LoopStats s = loop.stats();

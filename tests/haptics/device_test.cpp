@@ -76,7 +76,7 @@ class DeviceE2E : public ::testing::Test {
     cfg.mapping.scale = 0.5;
     cfg.arm_ramp_s = 0.0;
     // The hand circles (radius 10 mm in the workspace) close to this wall: forces flow.
-    auto wall = std::make_shared<SphereCavity>(Vector3d(0, 0.010, 0), 0.0105);
+    auto wall = makeTestSphereCavity();
     tick_ = std::make_unique<HapticTick>(cfg, wall);
     channels_ = std::make_unique<HapticChannels>();
     LoopConfig lc;

@@ -78,6 +78,13 @@ class SphereCavity final : public NearestSurface {
   double r_;
 };
 
+/// The 21 mm test cavity (`ctrguide haptics --anatomy sphere`, the device tests): centre 10 mm
+/// along +y of the world origin, radius 10.5 mm, so that a hand circling the origin with a
+/// radius of 10 mm (the simulated device's default intent, halved by the mapping) meets its wall.
+inline std::shared_ptr<const SphereCavity> makeTestSphereCavity() {
+  return std::make_shared<const SphereCavity>(Eigen::Vector3d(0, 0.010, 0), 0.0105);
+}
+
 /// The real anatomy (ctr::anatomy::Anatomy::nearest): the cavity wall's inside and the
 /// forbidden structures' outside are free. Null when this build has no anatomy module.
 std::shared_ptr<const NearestSurface> makeAnatomySurface(
