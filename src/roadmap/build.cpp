@@ -112,22 +112,10 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   info.edges_s = since(t0);
   info.planner = ps;
   info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
-  RoadmapContents rc;
-  rc.robot_hash = problem.robot_hash;
-  rc.scene_hash = problem.scene_hash;
-  rc.anatomy_hash = problem.anatomy_hash;
-  rc.robot_name = problem.robot_name;
-  rc.scene_name = problem.scene_name;
-  rc.random = request.random;
-  rc.edge_params = request.edges;
-  rc.centreline_step = problem.centreline_step;
-  rc.stages = stats;
-  // Hash the schedule as requested (targets), not as achieved: see alreadyBuilt.
-  rc.vertices = &vertices;
-  rc.graph = &g;
-  rc.info = info;
   log("writing " + request.out_path + " ...");
-  writeRoadmap(request.out_path, rc);
+  // The file hashes the schedule as requested (targets), not as achieved: see alreadyBuilt.
+  writeRoadmap(request.out_path,
+               roadmapContents(problem, request.random, request.edges, stats, vertices, g, info));
   ::unlink(journalPath(request.out_path).c_str());
   rep.complete = true;
   rep.stats = stats;

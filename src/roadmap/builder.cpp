@@ -17,6 +17,8 @@
 
 #include <xxhash.h>
 
+#include "ctr/core/write_all.h"
+
 namespace ctr::roadmap {
 namespace {
 
@@ -310,18 +312,6 @@ bool readAll(int fd, std::vector<unsigned char>& out) {
   return true;
 }
 
-void writeAll(int fd, const unsigned char* p, std::size_t n, const std::string& path) {
-  while (n > 0) {
-    ssize_t k = ::write(fd, p, n);
-    if (k < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-    }
-    p += k;
-    n -= static_cast<std::size_t>(k);
-  }
-}
-
 }  // namespace
 
 Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) : path_(path) {
@@ -397,7 +387,7 @@ Journal::Journal(const std::string& path, Header& header, BlockLedger& ledger) :
     w.put(static_cast<std::uint32_t>(payload.size()));
     w.put(static_cast<std::uint64_t>(XXH3_64bits(payload.data(), payload.size())));
     append(w.buf, payload);
-    writeAll(fd_, w.buf.data(), w.buf.size(), path_);
+    core::writeAll(fd_, w.buf.data(), w.buf.size(), path_);
     valid_end = w.buf.size();
   } else if (ftruncate(fd_, static_cast<off_t>(valid_end)) != 0) {
     throw std::runtime_error(path + ": cannot cut the journal's torn tail");
@@ -419,7 +409,7 @@ void Journal::writeChunk(std::uint32_t kind, const std::vector<unsigned char>& p
   w.put(static_cast<std::uint32_t>(payload.size()));
   w.put(static_cast<std::uint64_t>(XXH3_64bits(payload.data(), payload.size())));
   append(w.buf, payload);
-  writeAll(fd_, w.buf.data(), w.buf.size(), path_);  // one write: a crash tears at most this
+  core::writeAll(fd_, w.buf.data(), w.buf.size(), path_);  // one write: a crash tears at most this
 }
 
 void Journal::appendBlock(const BlockResult& b) {

@@ -286,20 +286,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   info.edges_s = since(te);
   info.planner = ps;
   info.total_s = info.sampling_s + info.centreline_s + info.edges_s;
-  RoadmapContents rc;
-  rc.robot_hash = problem.robot_hash;
-  rc.anatomy_hash = problem.anatomy_hash;
-  rc.scene_hash = problem.scene_hash;
-  rc.robot_name = problem.robot_name;
-  rc.scene_name = problem.scene_name;
-  rc.random = q.random;
-  rc.edge_params = q.edges;
-  rc.centreline_step = problem.centreline_step;
-  rc.stages = stats;
-  rc.vertices = &v;
-  rc.graph = &g;
-  rc.info = info;
-  writeRoadmap(q.out_path, rc);
+  writeRoadmap(q.out_path, roadmapContents(problem, q.random, q.edges, stats, v, g, info));
   ::unlink(journalPath(q.out_path).c_str());
   std::printf("vertices %zu, edges %llu (local planning on %d ranks, %.1f s); wrote %s\n", n,
               static_cast<unsigned long long>(g.numEdges()), world, info.edges_s, o.out.c_str());

@@ -12,6 +12,8 @@
 
 #include <xxhash.h>
 
+#include "ctr/core/write_all.h"
+
 namespace ctr::roadmap {
 namespace {
 
@@ -83,19 +85,6 @@ struct StageBlock {
 
 std::uint64_t alignUp(std::uint64_t x) { return (x + kAlign - 1) / kAlign * kAlign; }
 
-void writeAllFd(int fd, const void* data, std::size_t n, const std::string& path) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  while (n > 0) {
-    ssize_t k = ::write(fd, p, n);
-    if (k < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-    }
-    p += k;
-    n -= static_cast<std::size_t>(k);
-  }
-}
-
 struct Blob {
   std::uint32_t id;
   std::uint32_t elem_size;
@@ -126,6 +115,26 @@ std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages
      << e.w_cl << ' ' << e.k_e << " step " << step;
   const std::string s = os.str();
   return XXH3_64bits(s.data(), s.size());
+}
+
+RoadmapContents roadmapContents(const SamplingProblem& problem, const RandomParams& random,
+                                const EdgeParams& edges, const std::vector<StageStats>& stages,
+                                const VertexSet& vertices, const CsrGraph& graph,
+                                const BuildInfo& info) {
+  RoadmapContents rc;
+  rc.robot_hash = problem.robot_hash;
+  rc.anatomy_hash = problem.anatomy_hash;
+  rc.scene_hash = problem.scene_hash;
+  rc.robot_name = problem.robot_name;
+  rc.scene_name = problem.scene_name;
+  rc.random = random;
+  rc.edge_params = edges;
+  rc.centreline_step = problem.centreline_step;
+  rc.stages = stages;
+  rc.vertices = &vertices;
+  rc.graph = &graph;
+  rc.info = info;
+  return rc;
 }
 
 void writeRoadmap(const std::string& path, const RoadmapContents& c) {
@@ -216,16 +225,16 @@ void writeRoadmap(const std::string& path, const RoadmapContents& c) {
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error(tmp + ": cannot create: " + std::strerror(errno));
   try {
-    writeAllFd(fd, &h, sizeof h, tmp);
-    writeAllFd(fd, table.data(), table.size() * sizeof(SectionEntry), tmp);
+    core::writeAll(fd, &h, sizeof h, tmp);
+    core::writeAll(fd, table.data(), table.size() * sizeof(SectionEntry), tmp);
     std::uint64_t at = sizeof h + table.size() * sizeof(SectionEntry);
     static const char zeros[kAlign] = {};
     for (std::size_t i = 0; i < blobs.size(); ++i) {
-      writeAllFd(fd, zeros, table[i].offset - at, tmp);
-      writeAllFd(fd, blobs[i].data, blobs[i].size, tmp);
+      core::writeAll(fd, zeros, table[i].offset - at, tmp);
+      core::writeAll(fd, blobs[i].data, blobs[i].size, tmp);
       at = table[i].offset + blobs[i].size;
     }
-    writeAllFd(fd, zeros, pos - at, tmp);
+    core::writeAll(fd, zeros, pos - at, tmp);
     if (::fsync(fd) != 0) throw std::runtime_error(tmp + ": fsync failed");
   } catch (...) {
     ::close(fd);

@@ -115,18 +115,8 @@ int main(int argc, char** argv) {
   ep.eps_max = 8e-3;
   const roadmap::CsrGraph g = roadmap::planEdges(
       out.vertices, roadmap::computeCentrelines(problem, out.vertices, 1), ep, 1);
-  roadmap::RoadmapContents rc;
-  rc.robot_hash = problem.robot_hash;
-  rc.scene_hash = problem.scene_hash;
-  rc.anatomy_hash = problem.anatomy_hash;
-  rc.robot_name = problem.robot_name;
-  rc.scene_name = problem.scene_name;
-  rc.random = r;
-  rc.edge_params = ep;
-  rc.stages = out.stats;
-  rc.vertices = &out.vertices;
-  rc.graph = &g;
-  roadmap::writeRoadmap(tmp + ".ctrmap", rc);
+  roadmap::writeRoadmap(tmp + ".ctrmap",
+                        roadmap::roadmapContents(problem, r, ep, out.stats, out.vertices, g));
   save(dir + "/roadmap/tiny.ctrmap", 1, slurp(tmp + ".ctrmap"));
   save(dir + "/roadmap/tiny_strict.ctrmap", 0, slurp(tmp + ".ctrmap"));
 

@@ -35,16 +35,7 @@ struct Built {
     EdgeParams ep;
     ep.eps_max = 8e-3;
     g = planEdges(v, computeCentrelines(problem, v, 2), ep, 2);
-    rc.robot_hash = problem.robot_hash;
-    rc.scene_hash = problem.scene_hash;
-    rc.anatomy_hash = problem.anatomy_hash;
-    rc.robot_name = problem.robot_name;
-    rc.scene_name = problem.scene_name;
-    rc.random = r;
-    rc.edge_params = ep;
-    rc.stages = stats;
-    rc.vertices = &v;
-    rc.graph = &g;
+    rc = roadmapContents(problem, r, ep, stats, v, g);
   }
 };
 

@@ -47,6 +47,14 @@ struct RoadmapContents {
   BuildInfo info;
 };
 
+/// The contents of a roadmap built for `problem`: its identity (robot, anatomy and scene hashes
+/// and names, centre-line step), the build parameters, the stage statistics, and pointers to
+/// vertices and graph (which must outlive the writeRoadmap call).
+RoadmapContents roadmapContents(const SamplingProblem& problem, const RandomParams& random,
+                                const EdgeParams& edges, const std::vector<StageStats>& stages,
+                                const VertexSet& vertices, const CsrGraph& graph,
+                                const BuildInfo& info = {});
+
 /// Hash of the build parameters (schedule, random stream, edge parameters, dims, step).
 std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages,
                          const RandomParams& random, const EdgeParams& edges,
