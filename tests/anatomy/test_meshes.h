@@ -5,14 +5,14 @@
 #include <cstdlib>
 #include <string>
 
+#include "../support/test_seed.h"
 #include "ctr/anatomy/anatomy.h"
 
 namespace ctr::anatomy::test {
 
 /// Seed for random tests: CTR_TEST_SEED overrides the default; printed by the caller.
 inline std::uint32_t testSeed(std::uint32_t fallback) {
-  const char* env = std::getenv("CTR_TEST_SEED");
-  return env != nullptr ? static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10)) : fallback;
+  return static_cast<std::uint32_t>(test_support::envSeed(fallback));
 }
 
 /// Icosphere of the given radius [m] and subdivision level, outward, closed.

@@ -10,15 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/test_seed.h"
 #include "ctr/config/robot_file.h"
 
 namespace ctr::config {
 namespace {
 
-std::uint32_t testSeed() {
-  const char* env = std::getenv("CTR_TEST_SEED");
-  return env != nullptr ? static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10)) : 20261213u;
-}
+std::uint32_t testSeed() { return static_cast<std::uint32_t>(test_support::envSeed(20261213u)); }
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -59,14 +59,7 @@ TEST(IkScene, SolvesReachableTargetsInTheDefaultScene) {
     const Eigen::VectorXd qt = sceneSafeQ(*prob, rng, data);
     ASSERT_GT(qt.size(), 0);
     const Eigen::Vector3d p = evaluate(*prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
-    Eigen::VectorXd q0;
-    for (int k = 0; k < 200; ++k) {
-      q0 = qt;
-      for (int j = 0; j < 3; ++j)
-        q0[j] = std::clamp(q0[j] + 2e-3 * g(rng), 0.0, prob->robot->section(j).phi_max);
-      for (int j = 3; j < 7; ++j) q0[j] += 0.1 * g(rng);
-      if (evaluate(*prob, p, q0, data).safe) break;
-    }
+    const Eigen::VectorXd q0 = testing::safeStartNear(*prob, qt, p, 2e-3, 0.1, rng, g, data);
     SolveOptions so;
     so.time_s = 8.0;  // generous (sanitizers, loaded CI): solves end on convergence, <= 25 ms here
     so.num_threads = 2;

@@ -3,6 +3,7 @@
 // code so that the IK tests do not depend on the YAML loader) inside an analytic sphere cavity
 // (the fake anatomy: d_col is exact and independent of ctr_anatomy), and seeded samplers.
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -12,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "../support/test_seed.h"
 #include "ctr/ik/cost.h"
 #include "ctr/kinematics/robot_model.h"
 
@@ -58,10 +60,7 @@ inline std::shared_ptr<IkProblem> makeSphereProblem(CostParams params = {}) {
 }
 
 inline unsigned testSeed(unsigned fallback) {
-  unsigned seed = fallback;
-  if (const char* s = std::getenv("CTR_TEST_SEED")) seed = static_cast<unsigned>(std::atoi(s));
-  std::printf("seed %u (override with CTR_TEST_SEED)\n", seed);
-  return seed;
+  return static_cast<unsigned>(test_support::testSeed(fallback));
 }
 
 /// Uniform random q = [phi, alpha^T] (alpha^T in [-pi, pi)).
@@ -87,6 +86,24 @@ inline Eigen::VectorXd randomSafeQ(const IkProblem& prob, std::mt19937& rng, Cos
     if (e.d_col > 1.5e-3 && e.d_sta > 8 * kDegToRad && e.S > 0) return q;
   }
   return Eigen::VectorXd();
+}
+
+/// A start near qt for solving to p: qt perturbed (phi by phi_sigma [m], tip angles by
+/// alpha_sigma [rad], normal g) until safe at p, at most 200 tries (the last one otherwise).
+inline Eigen::VectorXd safeStartNear(const IkProblem& prob, const Eigen::VectorXd& qt,
+                                     const Eigen::Vector3d& p, double phi_sigma, double alpha_sigma,
+                                     std::mt19937& rng, std::normal_distribution<double>& g,
+                                     CostData& data) {
+  const int ns = prob.robot->numSections(), n = prob.numVariables();
+  Eigen::VectorXd q0;
+  for (int k = 0; k < 200; ++k) {
+    q0 = qt;
+    for (int j = 0; j < ns; ++j)
+      q0[j] = std::clamp(q0[j] + phi_sigma * g(rng), 0.0, prob.robot->section(j).phi_max);
+    for (int j = ns; j < n; ++j) q0[j] += alpha_sigma * g(rng);
+    if (evaluate(prob, p, q0, data).safe) break;
+  }
+  return q0;
 }
 
 }  // namespace ctr::ik::testing

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "../support/test_seed.h"
+
 namespace ctr::kinematics::test {
 
 TubeParams makeTube(double length, double curved, double kappa, double od, double id) {
@@ -60,9 +62,7 @@ RobotModel paperRobot() {
 }
 
 std::uint32_t testSeed(std::uint32_t fallback) {
-  if (const char* env = std::getenv("CTR_TEST_SEED"))
-    return static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10));
-  return fallback;
+  return static_cast<std::uint32_t>(test_support::envSeed(fallback));
 }
 
 }  // namespace ctr::kinematics::test

@@ -17,24 +17,18 @@
 
 #include <unistd.h>
 
+#include "../support/temp_dir.h"
+#include "../support/test_seed.h"
 #include "ctr/roadmap/roadmap.h"
 
 namespace ctr::planner::test {
 
+/// The planner tests' seed: 2024 unless CTR_TEST_SEED says otherwise (printed).
 inline std::uint64_t testSeed(std::uint64_t fallback = 2024) {
-  const char* env = std::getenv("CTR_TEST_SEED");
-  const std::uint64_t seed = env ? std::strtoull(env, nullptr, 10) : fallback;
-  std::printf("test seed %llu (override with CTR_TEST_SEED)\n",
-              static_cast<unsigned long long>(seed));
-  return seed;
+  return test_support::testSeed(fallback);
 }
 
-inline std::string tempDir(const std::string& tag) {
-  const char* base = std::getenv("TMPDIR");
-  std::string tmpl = std::string(base ? base : "/tmp") + "/ctr_planner_" + tag + "_XXXXXX";
-  char* d = mkdtemp(tmpl.data());
-  return d ? std::string(d) : std::string("/tmp");
-}
+inline std::string tempDir(const std::string& tag) { return test_support::tempDir("planner", tag); }
 
 /// An undirected graph with tips, for writing a roadmap file.
 struct HandGraph {

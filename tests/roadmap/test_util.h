@@ -1,28 +1,19 @@
 #pragma once
 // Shared helpers of the roadmap tests: seeds (CTR_TEST_SEED), temporary directories.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
-#include <unistd.h>
+#include "../support/temp_dir.h"
+#include "../support/test_seed.h"
 
 namespace ctr::roadmap::test {
 
+/// The roadmap tests' seed: 12345 unless CTR_TEST_SEED says otherwise (printed).
 inline std::uint64_t testSeed(std::uint64_t fallback = 12345) {
-  const char* env = std::getenv("CTR_TEST_SEED");
-  const std::uint64_t seed = env ? std::strtoull(env, nullptr, 10) : fallback;
-  std::printf("test seed %llu (override with CTR_TEST_SEED)\n",
-              static_cast<unsigned long long>(seed));
-  return seed;
+  return test_support::testSeed(fallback);
 }
 
 /// A fresh directory under TMPDIR (or /tmp), removed by the caller's choice (left for debugging).
-inline std::string tempDir(const std::string& tag) {
-  const char* base = std::getenv("TMPDIR");
-  std::string tmpl = std::string(base ? base : "/tmp") + "/ctr_roadmap_" + tag + "_XXXXXX";
-  char* d = mkdtemp(tmpl.data());
-  return d ? std::string(d) : std::string("/tmp");
-}
+inline std::string tempDir(const std::string& tag) { return test_support::tempDir("roadmap", tag); }
 
 }  // namespace ctr::roadmap::test

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "../support/test_seed.h"
 #include "acceptance.h"
 #include "ctr/scene/scene.h"
 
@@ -28,8 +29,7 @@ bool exists(const std::string& p) {
 }
 
 std::uint32_t seed(std::uint32_t fallback) {
-  const char* env = std::getenv("CTR_TEST_SEED");
-  return env != nullptr ? static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10)) : fallback;
+  return static_cast<std::uint32_t>(test_support::envSeed(fallback));
 }
 
 TEST(Scene, DefaultSceneIsValidAndStable) {
