@@ -9,9 +9,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "ctr/core/units.h"
+
 namespace ctr::haptics {
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = core::kDegToRad;
 
 std::string formatMessage(const std::string& file, int line, const std::string& key,
                           const std::string& message) {

@@ -1,5 +1,6 @@
 #include "ctr/haptics/sim_device.h"
 
+#include "ctr/core/units.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/snapshots.h"
 
@@ -100,7 +101,7 @@ std::vector<FaultSpec> parseFaultSpecs(const std::string& text) {
 }
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 struct ActiveFault {
   FaultSpec spec;
   std::int64_t start_tick, end_tick;  // end < 0: never
