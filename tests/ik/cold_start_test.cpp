@@ -19,6 +19,14 @@ Eigen::VectorXd unsafeStart(const IkProblem& prob) {
   return q;
 }
 
+/// The tip of a seeded random safe configuration: a target with a safe solution.
+Eigen::Vector3d reachableTarget(const IkProblem& prob, unsigned default_seed, CostData& data) {
+  std::mt19937 rng(testing::testSeed(default_seed));
+  const Eigen::VectorXd qt = testing::randomSafeQ(prob, rng, data);
+  EXPECT_GT(qt.size(), 0);
+  return evaluate(prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
+}
+
 TEST(IkColdStart, DefaultStartIs35PercentOfPhiMaxWithZeroAngles) {
   auto prob = testing::makeSphereProblem();
   const kinematics::RobotModel& m = *prob->robot;
@@ -31,10 +39,7 @@ TEST(IkColdStart, DefaultStartIs35PercentOfPhiMaxWithZeroAngles) {
 TEST(IkColdStart, FindsASafeStartNearAReachableTargetFromAnUnsafeOne) {
   auto prob = testing::makeSphereProblem();
   CostData data(*prob);
-  std::mt19937 rng(testing::testSeed(41));
-  const Eigen::VectorXd qt = testing::randomSafeQ(*prob, rng, data);
-  ASSERT_GT(qt.size(), 0);
-  const Eigen::Vector3d p = evaluate(*prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
+  const Eigen::Vector3d p = reachableTarget(*prob, 41, data);
   const Eigen::VectorXd from = unsafeStart(*prob);
   const Evaluation e_from = evaluate(*prob, p, from, data);
   ASSERT_FALSE(e_from.safe);
@@ -62,10 +67,7 @@ TEST(IkColdStart, FindsASafeStartNearAReachableTargetFromAnUnsafeOne) {
 TEST(IkColdStart, DeterministicAndNeverWorseWithMoreSamplesOfTheSameStream) {
   auto prob = testing::makeSphereProblem();
   CostData data(*prob);
-  std::mt19937 rng(testing::testSeed(43));
-  const Eigen::VectorXd qt = testing::randomSafeQ(*prob, rng, data);
-  ASSERT_GT(qt.size(), 0);
-  const Eigen::Vector3d p = evaluate(*prob, Eigen::Vector3d::Zero(), qt, data).p_WTip;
+  const Eigen::Vector3d p = reachableTarget(*prob, 43, data);
   const Eigen::VectorXd from = unsafeStart(*prob);
   ColdStartOptions o;
   o.samples = 300;

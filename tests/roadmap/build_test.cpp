@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "ctr/roadmap/build.h"
@@ -35,6 +36,35 @@ long fileSize(const std::string& p) {
   return stat(p.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
 }
 
+/// `problem` with hooks called before each evaluation and each centre line (from the worker
+/// threads), e.g. to raise a stop token at a chosen moment.
+SamplingProblem hooked(const SamplingProblem& problem, std::function<void()> on_evaluate,
+                       std::function<void()> on_centreline) {
+  struct Hooked : SampleEvaluator {
+    std::unique_ptr<SampleEvaluator> inner;
+    std::function<void()> on_evaluate, on_centreline;
+    bool evaluate(const double* phi, const double* a, const AcceptThresholds& t,
+                  VertexRecord& out) override {
+      if (on_evaluate) on_evaluate();
+      return inner->evaluate(phi, a, t, out);
+    }
+    void centreline(const double* phi, const double* a, double step,
+                    std::vector<Eigen::Vector3d>& out) override {
+      if (on_centreline) on_centreline();
+      inner->centreline(phi, a, step, out);
+    }
+  };
+  SamplingProblem p = problem;
+  p.make_evaluator = [problem, on_evaluate, on_centreline]() -> std::unique_ptr<SampleEvaluator> {
+    auto e = std::make_unique<Hooked>();
+    e->inner = problem.make_evaluator();
+    e->on_evaluate = on_evaluate;
+    e->on_centreline = on_centreline;
+    return e;
+  };
+  return p;
+}
+
 TEST(Build, BuildsOnceThenRecognisesTheFile) {
   const auto problem = syntheticProblem();
   const std::string out = test::tempDir("build") + "/r.rmap";
@@ -60,29 +90,13 @@ TEST(Build, StoppedBuildResumesToTheSameRoadmap) {
   std::atomic<bool> stop{false};
   auto q = request(dir + "/r.rmap", seed, 1500);
   q.stop = &stop;
-  auto counted = std::make_shared<std::atomic<int>>(0);
-  struct Counting : SampleEvaluator {
-    std::unique_ptr<SampleEvaluator> inner;
-    std::shared_ptr<std::atomic<int>> n;
-    std::atomic<bool>* stop;
-    bool evaluate(const double* phi, const double* a, const AcceptThresholds& t,
-                  VertexRecord& out) override {
-      if (++*n > 1500) *stop = true;
-      return inner->evaluate(phi, a, t, out);
-    }
-    void centreline(const double* phi, const double* a, double step,
-                    std::vector<Eigen::Vector3d>& out) override {
-      inner->centreline(phi, a, step, out);
-    }
-  };
-  auto slow_problem = problem;
-  slow_problem.make_evaluator = [&]() -> std::unique_ptr<SampleEvaluator> {
-    auto e = std::make_unique<Counting>();
-    e->inner = problem.make_evaluator();
-    e->n = counted;
-    e->stop = &stop;
-    return e;
-  };
+  std::atomic<int> counted{0};
+  const auto slow_problem = hooked(
+      problem,
+      [&] {
+        if (++counted > 1500) stop = true;
+      },
+      nullptr);
   const BuildReport first = buildRoadmap(slow_problem, q);
   ASSERT_FALSE(first.complete);
   ASSERT_GT(fileSize(journalPath(q.out_path)), 0);
@@ -113,26 +127,7 @@ TEST(Build, StopAfterSamplingKeepsTheJournalAndResumes) {
   const auto seed = test::testSeed();
   ASSERT_TRUE(buildRoadmap(problem, request(dir + "/ref.rmap", seed, 1500)).complete);
   std::atomic<bool> stop{false};
-  struct StopOnCentreline : SampleEvaluator {
-    std::unique_ptr<SampleEvaluator> inner;
-    std::atomic<bool>* stop = nullptr;
-    bool evaluate(const double* phi, const double* a, const AcceptThresholds& t,
-                  VertexRecord& out) override {
-      return inner->evaluate(phi, a, t, out);
-    }
-    void centreline(const double* phi, const double* a, double step,
-                    std::vector<Eigen::Vector3d>& out) override {
-      *stop = true;
-      inner->centreline(phi, a, step, out);
-    }
-  };
-  auto stopping = problem;
-  stopping.make_evaluator = [&]() -> std::unique_ptr<SampleEvaluator> {
-    auto e = std::make_unique<StopOnCentreline>();
-    e->inner = problem.make_evaluator();
-    e->stop = &stop;
-    return e;
-  };
+  const auto stopping = hooked(problem, nullptr, [&] { stop = true; });
   auto q = request(dir + "/r.rmap", seed, 1500);
   q.stop = &stop;
   const BuildReport first = buildRoadmap(stopping, q);
