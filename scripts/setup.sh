@@ -22,6 +22,12 @@ PACKAGES=(
   libboost-iostreams-dev   # required by OpenVDB's CMake package (not a dependency of libopenvdb-dev)
   socat                    # out-of-process pseudo-terminal pairs for device tests
   clang-14 libfuzzer-14-dev  # the fuzz stage: libFuzzer harnesses with ASan+UBSan (preset fuzz)
+  libosmesa6-dev           # off-screen OpenGL 3.3 core (llvmpipe): pictures without a display
+  libglfw3-dev             # the desktop window's GL context and input
+  libopencv-core-dev libopencv-imgproc-dev  # images for the renderer: PNG, text atlas, SSIM
+  libopencv-imgcodecs-dev libopencv-videoio-dev  # PNG files; MP4 videos (FFmpeg backend)
+  libimgui-dev             # the window's panels (Dear ImGui, GLFW + OpenGL 3 backends)
+  xvfb xdotool             # window tests on a virtual X display, with synthetic key presses
 )
 
 missing=()
