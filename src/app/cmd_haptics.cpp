@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command_registry.h"
+#include "ctr/core/seeds.h"
 #include "ctr/core/stop.h"
 #include "ctr/haptics/config.h"
 #include "ctr/haptics/device.h"
@@ -54,7 +55,7 @@ struct SimCli {
   std::string link, faults, intent = "circle", protocol = "1.0";
   double seconds = 0, rate_hz = 1000, amplitude_mm = 20, frequency_hz = 0.25;
   double force_limit_N = 5, min_watchdog_ms = 5;
-  unsigned seed = 1;
+  unsigned seed = core::kDefaultSeed;
   bool fifo = false;
 };
 

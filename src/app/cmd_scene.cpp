@@ -9,6 +9,7 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
+#include "ctr/core/seeds.h"
 #include "ctr/roadmap/feasibility.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/scene/scene.h"
@@ -20,7 +21,7 @@ namespace {
 struct SceneCheckOptions {
   std::string scene, roadmap;
   std::uint64_t samples = 20000;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = core::kDefaultSeed;
   int threads = 0;
   double target_radius_mm = 1.0;
   std::size_t min_candidates = 1;

@@ -7,8 +7,10 @@
 
 namespace ctr::core {
 
-/// The default seed of every user-overridable generator: `ctrguide haptics --sim` (the simulated
-/// hand), `scene check` (the acceptance sample), `ik`'s cold-start search, roadmap feasibility.
+/// The default seed of the user-overridable generators: `ctrguide device-sim` / `haptics --sim`
+/// (--seed), `scene check` (the acceptance sample), `ik`'s cold-start search
+/// (ik::ColdStartOptions), roadmap feasibility (roadmap::FeasibilityOptions). (The simulated
+/// device's own default, haptics::SimOptions::seed, is the same 1.)
 inline constexpr std::uint32_t kDefaultSeed = 1;
 
 }  // namespace ctr::core

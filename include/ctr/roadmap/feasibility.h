@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/seeds.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/scene/scene.h"
 
@@ -21,8 +22,8 @@ struct FeasibilityOptions {
   std::uint64_t samples = 100000;  ///< samples per acceptance estimate (0: none)
   /// gamma_phi values whose acceptance is estimated besides uniform sampling (gamma 1).
   std::vector<double> gammas = {0.12, 0.25, 0.35, 0.70, 0.90};
-  std::uint64_t seed = 1;  ///< sampling seed (blockEngine streams; reproducible)
-  int threads = 0;         ///< 0: all cores
+  std::uint64_t seed = core::kDefaultSeed;  ///< sampling seed (blockEngine streams; reproducible)
+  int threads = 0;                          ///< 0: all cores
   /// Vertices within target_radius a target needs to count as reachable.
   std::size_t min_candidates = 1;
 };
