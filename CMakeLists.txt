@@ -32,7 +32,7 @@ endif()
 # Modules, in dependency order. Each has src/<module>/CMakeLists.txt defining ctr_<module>.
 # CTR_MODULES may be narrowed on the command line (-DCTR_MODULES="kinematics;config") to build
 # a subset while other modules are being worked on.
-set(CTR_MODULES kinematics config anatomy scene roadmap ik haptics planner session render app CACHE STRING
+set(CTR_MODULES kinematics config anatomy scene roadmap ik haptics planner session render study app CACHE STRING
     "Modules to build, in dependency order")
 # core (header-only basics, include/ctr/core) lies under every module: always configured first,
 # whatever CTR_MODULES lists (also in build directories that cached the list before it existed).

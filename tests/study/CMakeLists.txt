@@ -1,0 +1,7 @@
+ctr_add_test(study_wilcoxon_test
+  SOURCES wilcoxon_test.cpp
+  DEPS ctr_study
+  LABELS "sanitize")
+ctr_add_test(study_run_test
+  SOURCES study_test.cpp
+  DEPS ctr_study ctr_session)
