@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "ctr/core/write_all.h"
 #include "ctr/haptics/crc32c.h"
 
 namespace ctr::haptics {
@@ -85,18 +86,6 @@ std::size_t computeRecordBytes() {
   return n;
 }
 
-void writeAll(int fd, const std::uint8_t* p, std::size_t n, const std::string& path) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("session log " + path + ": write failed: " + std::strerror(errno));
-    }
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-}
-
 }  // namespace
 
 std::size_t logRecordBytes() {
@@ -141,7 +130,7 @@ void SessionLogWriter::writeHeader(const std::string& header_text, const LogCont
   p += header_text.size();
   putLe(p, crc32c(h.data(), static_cast<std::size_t>(p - h.data())));
   try {
-    writeAll(fd_, h.data(), h.size(), path_);
+    core::writeAll(fd_, h.data(), h.size(), "session log " + path_);
   } catch (...) {
     ::close(fd_);
     fd_ = -1;
@@ -210,7 +199,7 @@ void SessionLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, st
   std::uint8_t* c = buf_.data() + kBlockHeader + n;
   putLe(c, crc32c(buf_.data(), kBlockHeader + n));
   try {
-    writeAll(fd_, buf_.data(), kBlockHeader + n + 4, path_);
+    core::writeAll(fd_, buf_.data(), kBlockHeader + n + 4, "session log " + path_);
   } catch (const std::exception& e) {
     // Disk full, file-size limit, I/O error: cut the torn block so that the file ends at its
     // last complete block (a reader then sees a clean end), close it and refuse further writes.

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "ctr/core/units.h"
 #include "ctr/ik/scene_collision.h"
 #include "ctr/planner/planner.h"
 #include "ctr/roadmap/feasibility.h"
@@ -23,7 +24,7 @@
 namespace ctr::session {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = core::kDegToRad;
 
 std::string fixturePath() {
   const char* src = std::getenv("CTR_SOURCE_DIR");
@@ -96,8 +97,10 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
     // The same plan as the IK pool's guidance and the loop's snapshot.
     const auto ikg = ikGuidance(plan, planner);
     ASSERT_TRUE(ikg);
-    ASSERT_EQ(ikg->q.size(), plan.path_vertices.size());
-    EXPECT_LT((ikg->p_WTip.back() - plan.samples.back().p_W).norm(), 1e-9);
+    ASSERT_EQ(ikg->n, static_cast<int>(plan.path_vertices.size()));
+    ASSERT_EQ(ikg->n_q, ns + nt);
+    const core::Vec3& last = ikg->p_W[ikg->n - 1];
+    EXPECT_LT((Eigen::Vector3d(last[0], last[1], last[2]) - plan.samples.back().p_W).norm(), 1e-9);
     auto hg = std::make_unique<haptics::GuidancePath>();
     hapticsGuidance(plan, k + 1, 0.0, true, *hg);
     ASSERT_EQ(hg->n, static_cast<int>(

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/units.h"
 #include "ctr/ik/cost.h"
 
 namespace ctr::session {
@@ -21,7 +22,7 @@ namespace ctr::session {
 /// Actuator speed limits (APP.md 2 defaults).
 struct RateLimits {
   double translation = 20e-3;                                ///< per section [m/s]
-  double rotation = 180.0 * 3.14159265358979323846 / 180.0;  ///< per tube, alpha^B [rad/s]
+  double rotation = core::kPi;  ///< per tube, alpha^B [rad/s] (180 deg/s)
 };
 
 /// What one step did.
