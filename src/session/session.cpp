@@ -98,6 +98,17 @@ SessionSetup buildSetup(const SessionConfig& config) {
     throw SessionConfigError(config.roadmap_path + ": cannot open roadmap file");
   }
   try {
+    if (config.haptics_path.empty()) {
+      s.haptics_text = std::string(haptics::defaultHapticsConfigText());
+      s.haptics = haptics::defaultHapticsConfig();
+    } else {
+      s.haptics_text = haptics::readHapticsConfigFile(config.haptics_path);
+      s.haptics = haptics::loadHapticsConfigText(s.haptics_text, config.haptics_path);
+    }
+  } catch (const haptics::HapticsConfigError& e) {
+    throw SessionConfigError(e.what());
+  }
+  try {
     if (config.scene_path.empty()) {
       s.scene = scene::defaultScene();
       s.scene_text = std::string(scene::defaultSceneText());
@@ -107,17 +118,6 @@ SessionSetup buildSetup(const SessionConfig& config) {
       s.scene = scene::loadSceneText(s.scene_text, config.scene_path, s.scene_base_dir);
     }
   } catch (const scene::SceneFileError& e) {
-    throw SessionConfigError(e.what());
-  }
-  try {
-    if (config.haptics_path.empty()) {
-      s.haptics_text = std::string(haptics::defaultHapticsConfigText());
-      s.haptics = haptics::defaultHapticsConfig();
-    } else {
-      s.haptics_text = haptics::readHapticsConfigFile(config.haptics_path);
-      s.haptics = haptics::loadHapticsConfigText(s.haptics_text, config.haptics_path);
-    }
-  } catch (const haptics::HapticsConfigError& e) {
     throw SessionConfigError(e.what());
   }
   if (!config.roadmap_path.empty()) {
