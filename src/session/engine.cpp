@@ -257,6 +257,7 @@ void SessionEngine::step(const DeviceInput& in, const std::vector<ActionRequest>
   v.safe = ie.safe;
   v.improvements = static_cast<std::uint64_t>(ik_.improvements());
   v.age_s = 0.0;  // the IK ran this tick
+  v.eval = &ie;
   finish(in, device_ok, v);
 }
 
@@ -278,6 +279,7 @@ void SessionEngine::stepExternal(const DeviceInput& in, const haptics::TickOutpu
   if (!v.safe) v.q = robot_.q(), v.alpha_base = robot_.alphaBase();
   v.improvements = ik.improvements;
   v.age_s = ik_age_s;
+  v.eval = nullptr;
   finish(in, device_ok, v);
 }
 
@@ -288,7 +290,8 @@ void SessionEngine::finish(const DeviceInput& in, bool device_ok, const IkView& 
   if (!v.safe) sup |= kSupIkUnsafe;
   if (!device_ok) sup |= kSupDeviceFault;
   const bool go = sup == 0;
-  const RobotStep rs = robot_.step(v.q, v.alpha_base, go, options_.dt);
+  const RobotStep rs = v.eval != nullptr ? robot_.step(v.q, v.alpha_base, *v.eval, go, options_.dt)
+                                         : robot_.step(v.q, v.alpha_base, go, options_.dt);
   if (rs == RobotStep::kHeldOrder || rs == RobotStep::kHeldUnsafe) sup |= kSupRobotHeld;
   const Eigen::Vector3d& tip = robot_.tipW();
   if (path_->n >= 2) {

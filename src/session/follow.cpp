@@ -62,7 +62,8 @@ FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const Gui
       q_warm = &route.q_warm[warm_seg];
     }
     r.improvements += ik.step(tick, p_WD, q_warm);
-    const RobotStep step = robot.step(ik.qOpt(), ik.alphaBaseOpt(), ik.evaluation().safe, o.dt);
+    const RobotStep step =
+        robot.step(ik.qOpt(), ik.alphaBaseOpt(), ik.evaluation(), ik.evaluation().safe, o.dt);
     if (step == RobotStep::kHeldUnsafe || step == RobotStep::kHeldOrder) ++r.held_ticks;
     const ik::Evaluation& re = robot.evaluation();
     r.min_d_col = std::min(r.min_d_col, re.d_col);

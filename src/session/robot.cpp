@@ -47,6 +47,18 @@ RobotStep Robot::step(const Eigen::Ref<const Eigen::VectorXd>& q_target, bool ta
 RobotStep Robot::step(const Eigen::Ref<const Eigen::VectorXd>& q_target,
                       const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target, bool target_safe,
                       double dt) {
+  return stepTowards(q_target, alpha_base_target, nullptr, target_safe, dt);
+}
+
+RobotStep Robot::step(const Eigen::Ref<const Eigen::VectorXd>& q_target,
+                      const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target,
+                      const ik::Evaluation& target_eval, bool target_safe, double dt) {
+  return stepTowards(q_target, alpha_base_target, &target_eval, target_safe, dt);
+}
+
+RobotStep Robot::stepTowards(const Eigen::Ref<const Eigen::VectorXd>& q_target,
+                             const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target,
+                             const ik::Evaluation* target_eval, bool target_safe, double dt) {
   if (!target_safe) return RobotStep::kHeldOrder;
   const int ns = problem_->robot->numSections(), nt = problem_->robot->numTubes();
   bool same = true;
@@ -61,6 +73,14 @@ RobotStep Robot::step(const Eigen::Ref<const Eigen::VectorXd>& q_target,
   for (int i = 0; i < nt; ++i) {
     const double d = std::abs(wrapAngle(alpha_base_target[i] - alpha_base_[i]));
     if (d > limits_.rotation * dt) fraction = std::min(fraction, limits_.rotation * dt / d);
+  }
+  // The whole step fits and q_target was evaluated already (same problem): take it.
+  if (fraction >= 1.0 && target_eval != nullptr) {
+    if (!target_eval->safe) return RobotStep::kHeldUnsafe;
+    q_ = q_target;
+    eval_ = *target_eval;
+    for (int i = 0; i < nt; ++i) alpha_base_[i] = alpha_base_target[i];
+    return RobotStep::kArrived;
   }
   // alpha^B is nonlinear in q: the configuration actually reached must keep the rotation
   // limits too (with slack for the linearisation); else a shorter step, at most four halvings.

@@ -65,6 +65,34 @@ TEST(Robot, FollowsWithinItsRateLimitsAndArrives) {
   EXPECT_TRUE(ref.safe);
 }
 
+// With the target's evaluation given (the IK's), a step that fits the limits lands exactly where
+// evaluating the target would have; one that does not fit is taken as without it.
+TEST(Robot, AGivenTargetEvaluationChangesNothingButTheWork) {
+  auto problem = makeSphereProblem();
+  const unsigned seed = ik::testing::testSeed(11);
+  std::mt19937 rng(seed);
+  ik::CostData data(*problem);
+  const Eigen::VectorXd a = randomSafeQ(*problem, rng, data);
+  ASSERT_GT(a.size(), 0);
+  for (const double step : {1e-5, 3e-3}) {  // within one tick's limits, and far beyond
+    Eigen::VectorXd b = a;
+    b[0] = std::max(0.0, b[0] - step);
+    const ik::Evaluation eb = ik::evaluate(*problem, Eigen::Vector3d::Zero(), b, data);
+    ASSERT_TRUE(eb.safe);
+    Eigen::VectorXd ab(problem->robot->numTubes());
+    for (int i = 0; i < ab.size(); ++i) ab[i] = data.kin.alpha_base[i];
+    Robot plain(problem, a), given(problem, a);
+    const RobotStep s1 = plain.step(b, ab, true, 1e-3);
+    const RobotStep s2 = given.step(b, ab, eb, true, 1e-3);
+    EXPECT_EQ(s1, s2) << "step " << step << ", seed " << seed;
+    EXPECT_EQ((plain.q() - given.q()).norm(), 0.0);
+    EXPECT_EQ((plain.tipW() - given.tipW()).norm(), 0.0);
+    EXPECT_EQ(plain.evaluation().d_col, given.evaluation().d_col);
+    EXPECT_EQ(plain.evaluation().d_sta, given.evaluation().d_sta);
+    EXPECT_EQ((plain.alphaBase() - given.alphaBase()).norm(), 0.0);
+  }
+}
+
 TEST(Robot, HoldsOnAnUnsafeOrderAndRefusesAnUnsafeStart) {
   auto problem = makeSphereProblem();
   std::mt19937 rng(ik::testing::testSeed(11));

@@ -117,6 +117,10 @@ class SessionEngine {
   const haptics::GuidancePath& path() const { return *path_; }
   /// The target the published path leads to (-1: none).
   int pathTarget() const { return path_target_; }
+  /// The published path's plan samples [m] and the joint values [phi, alpha^T] of each one's
+  /// nearest path vertex (empty: none): the real-time session's IK pool warm-starts from them.
+  const std::vector<Eigen::Vector3d>& pathSamplesW() const { return path_W_; }
+  const std::vector<Eigen::VectorXd>& pathSamplesQ() const { return path_q_; }
   const haptics::MappingParams& mapping() const { return options_.tick.mapping; }
   const std::vector<Eigen::Vector3d>& targets() const { return models_.targets_W; }
   const Robot& robot() const { return robot_; }
@@ -132,6 +136,7 @@ class SessionEngine {
     double error = 0, cost = 0, d_col = 0, d_sta = 0, age_s = 0;
     bool safe = false;
     std::uint64_t improvements = 0;
+    const ik::Evaluation* eval = nullptr;  ///< q's evaluation when this thread has it
   };
   bool begin(const DeviceInput& in, const std::vector<ActionRequest>& actions);
   void finish(const DeviceInput& in, bool device_ok, const IkView& v);

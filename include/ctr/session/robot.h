@@ -21,7 +21,7 @@ namespace ctr::session {
 
 /// Actuator speed limits (APP.md 2 defaults).
 struct RateLimits {
-  double translation = 20e-3;                                ///< per section [m/s]
+  double translation = 20e-3;   ///< per section [m/s]
   double rotation = core::kPi;  ///< per tube, alpha^B [rad/s] (180 deg/s)
 };
 
@@ -46,6 +46,12 @@ class Robot {
   RobotStep step(const Eigen::Ref<const Eigen::VectorXd>& q_target,
                  const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target, bool target_safe,
                  double dt);
+  /// The same with q_target's evaluation known too (the IK's, same problem): when the whole
+  /// step fits the rate limits the robot takes it without evaluating q_target again (its safety,
+  /// tip and alpha^B are those of that evaluation).
+  RobotStep step(const Eigen::Ref<const Eigen::VectorXd>& q_target,
+                 const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target,
+                 const ik::Evaluation& target_eval, bool target_safe, double dt);
 
   const Eigen::VectorXd& q() const { return q_; }
   /// Evaluation of the current configuration (cost terms against its own tip: error 0).
@@ -58,6 +64,9 @@ class Robot {
   std::shared_ptr<const ik::IkProblem> problem_;
   RateLimits limits_;
   ik::CostData data_;
+  RobotStep stepTowards(const Eigen::Ref<const Eigen::VectorXd>& q_target,
+                        const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target,
+                        const ik::Evaluation* target_eval, bool target_safe, double dt);
   Eigen::VectorXd q_, q_try_, alpha_base_, alpha_base_target_;
   ik::Evaluation eval_;
 };
