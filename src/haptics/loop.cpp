@@ -125,8 +125,31 @@ std::string LoopStats::summary() const {
     << "\nperiod_max_us = " << period_max_us << "\nlatency_p50_us = " << latency_p50_us
     << "\nlatency_p99_us = " << latency_p99_us << "\nlatency_p999_us = " << latency_p999_us
     << "\nlatency_max_us = " << latency_max_us << "\ntick_p50_us = " << tick_p50_us
-    << "\ntick_p99_us = " << tick_p99_us << "\ntick_max_us = " << tick_max_us << "\n";
+    << "\ntick_p99_us = " << tick_p99_us << "\ntick_p999_us = " << tick_p999_us
+    << "\ntick_max_us = " << tick_max_us << "\nsink_dropped = " << sink_dropped << "\n";
   return s.str();
+}
+
+struct LoopTickQueue::Impl {
+  explicit Impl(std::size_t capacity) : queue(capacity) {}
+  boost::lockfree::spsc_queue<LoopTick> queue;  // storage allocated here, once
+  std::atomic<std::uint64_t> dropped{0};
+};
+
+LoopTickQueue::LoopTickQueue(std::size_t capacity)
+    : impl_(std::make_unique<Impl>(capacity < 2 ? 2 : capacity)) {}
+LoopTickQueue::~LoopTickQueue() = default;
+
+bool LoopTickQueue::push(const LoopTick& t) {
+  if (impl_->queue.push(t)) return true;
+  impl_->dropped.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+bool LoopTickQueue::pop(LoopTick& t) { return impl_->queue.pop(t); }
+
+std::uint64_t LoopTickQueue::dropped() const {
+  return impl_->dropped.load(std::memory_order_relaxed);
 }
 
 class SessionLogger {
@@ -241,7 +264,9 @@ LoopStats HapticLoop::stats() const {
   s.latency_max_us = latency_.max();
   s.tick_p50_us = compute_.quantile(0.5);
   s.tick_p99_us = compute_.quantile(0.99);
+  s.tick_p999_us = compute_.quantile(0.999);
   s.tick_max_us = compute_.max();
+  s.sink_dropped = sink_ ? sink_->dropped() : 0;
   return s;
 }
 
@@ -253,13 +278,16 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
   ch_.path.update();
   const GuidancePath& path = ch_.path.front();
   ch_.ik.tryLoad(ik_);  // keeps the previous snapshot while a write is in progress
+  // A latched fault turns forces off this tick even if the driver has not yet cleared armed():
+  // read before armed() (the driver clears armed before it latches the fault).
+  const DeviceFault fault_in = device_.currentFault();
 
   TickInput in;
   in.t_s = t_s;
   in.dt = 1.0 / cfg_.rate_hz;
   in.p_D = state_.p_D;
   in.buttons = state_.buttons;
-  in.armed = device_.armed();
+  in.armed = fault_in == DeviceFault::kNone && device_.armed();
   in.fresh = fresh;
   in.path = path.n >= 2 ? &path : nullptr;
   in.ik = ik_.seq != 0 ? &ik_ : nullptr;
@@ -319,6 +347,24 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
     r.ik_d_col = ik_.d_col;
     r.ik_d_sta = ik_.d_sta;
     logger_->push(r);
+  }
+  if (sink_) {
+    LoopTick& k = sink_tick_;
+    k.tick = n;
+    k.t_s = t_s;
+    k.t_mono_s = sp.t_s;
+    k.latency_s = latency_s;
+    k.p_D = state_.p_D;
+    k.v_D = state_.v_D;
+    k.buttons = state_.buttons;
+    k.status = state_.status;
+    k.seq = state_.seq;
+    k.fault = static_cast<std::uint32_t>(fault_in);
+    k.armed = in.armed;
+    k.fresh = fresh;
+    k.ik_seq = ik_.seq;
+    k.out = out_;
+    sink_->push(k);
   }
   ticks_.store(n + 1, std::memory_order_relaxed);
 }

@@ -1,5 +1,6 @@
 #include "ctr/haptics/sim_device.h"
 
+#include "ctr/core/seqlock.h"
 #include "ctr/core/units.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/snapshots.h"
@@ -106,6 +107,11 @@ struct ActiveFault {
   FaultSpec spec;
   std::int64_t start_tick, end_tick;  // end < 0: never
 };
+// Position and velocity (device frame) crossing threads through a seqlock: the external intent
+// (in) and the hand's state (out).
+struct HandSample {
+  double x[3] = {0, 0, 0}, v[3] = {0, 0, 0};
+};
 }  // namespace
 
 struct SimulatedDevice::Impl {
@@ -136,6 +142,12 @@ struct SimulatedDevice::Impl {
   std::vector<std::uint8_t> rx_pending;  // receive-side faults: the frame being cut out
   bool disconnected = false;
 
+  // Shared, lock free: the external intent (writer: setIntent's caller) and the hand's state
+  // (writer: the device thread).
+  bool external_intent = false;
+  core::Seqlock<HandSample> intent_in, hand_out;
+  HandSample intent_last;  // device thread
+
   // Shared, under mu.
   mutable std::mutex mu;
   std::vector<FaultSpec> injected;
@@ -145,6 +157,7 @@ struct SimulatedDevice::Impl {
 
   explicit Impl(const SimDeviceOptions& o) : opt(o), rng(o.seed) {
     dt = 1.0 / opt.rate_hz;
+    external_intent = opt.hand.intent == "operator" || opt.hand.intent == "external";
     std::uniform_real_distribution<double> u(0, 2 * kPi);
     phase = Eigen::Vector3d(u(rng), u(rng), u(rng));
     for (const auto& f : opt.faults) schedule(f, static_cast<std::int64_t>(f.start_s / dt));
@@ -454,11 +467,25 @@ struct SimulatedDevice::Impl {
     // The hand: m a = grip (to the intent) - damping v + device force. Semi-implicit Euler.
     const double t = k * dt;
     const HandModel& h = opt.hand;
-    const Eigen::Vector3d xi = intent(t), vi = (intent(t + dt) - xi) / dt;
+    Eigen::Vector3d xi, vi;
+    if (external_intent) {
+      // One attempt: the writer may be a normal-priority thread preempted mid-write (a
+      // SCHED_FIFO device thread spinning on it could wait for milliseconds); the last intent
+      // read stays until the next tick.
+      intent_in.tryLoad(intent_last);
+      xi = Eigen::Vector3d(intent_last.x[0], intent_last.x[1], intent_last.x[2]);
+      vi = Eigen::Vector3d(intent_last.v[0], intent_last.v[1], intent_last.v[2]);
+    } else {
+      xi = intent(t);
+      vi = (intent(t + dt) - xi) / dt;
+    }
     HandState hs{x, v};
     stepHand(h, hs, xi, vi, applied, dt);
     x = hs.x;
     v = hs.v;
+    HandSample out;
+    for (int i = 0; i < 3; ++i) out.x[i] = x[i], out.v[i] = v[i];
+    hand_out.store(out);
 
     // Transmit.
     if (!stall && !disconnected) {
@@ -592,6 +619,20 @@ void SimulatedDevice::injectFault(const FaultSpec& fault) {
 void SimulatedDevice::clearFaults() {
   std::lock_guard<std::mutex> lk(impl_->mu);
   impl_->clear_requested = true;
+}
+
+void SimulatedDevice::setIntent(const Eigen::Vector3d& x_i, const Eigen::Vector3d& v_i) {
+  HandSample e;
+  for (int i = 0; i < 3; ++i) e.x[i] = x_i[i], e.v[i] = v_i[i];
+  impl_->intent_in.store(e);
+}
+
+HandState SimulatedDevice::hand() const {
+  const HandSample h = impl_->hand_out.load();
+  HandState s;
+  s.x = Eigen::Vector3d(h.x[0], h.x[1], h.x[2]);
+  s.v = Eigen::Vector3d(h.v[0], h.v[1], h.v[2]);
+  return s;
 }
 
 SimStats SimulatedDevice::stats() const {

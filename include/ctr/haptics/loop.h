@@ -2,10 +2,12 @@
 // The 1 kHz haptic loop (docs/HAPTICS.md "The loop"): an absolute-deadline timer is the one
 // clock master and device I/O is asynchronous (the driver's own thread). Each tick reads the
 // device state and the snapshots, runs HapticTick, sends the force, publishes the set-point and
-// pushes a LogRecord into a lock-free SPSC queue drained by the session-log thread.
+// pushes a LogRecord into a lock-free SPSC queue drained by the session-log thread, and, when a
+// tick sink is set (the real-time session, session/realtime.h), a LoopTick into another.
 // It asks for SCHED_FIFO, mlockall and a CPU, and reports what it got.
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -75,8 +77,10 @@ struct LoopStats {
   std::uint64_t ticks = 0, overruns = 0, log_dropped = 0, stale_states = 0;
   double period_p50_us = 0, period_p99_us = 0, period_p999_us = 0, period_max_us = 0;
   double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0, latency_max_us = 0;
-  double tick_p50_us = 0, tick_p99_us = 0, tick_max_us = 0;  ///< compute time of the tick
-  std::string summary() const;                               ///< key = value lines
+  double tick_p50_us = 0, tick_p99_us = 0, tick_p999_us = 0,
+         tick_max_us = 0;          ///< compute time of the tick
+  std::uint64_t sink_dropped = 0;  ///< LoopTicks the tick sink had no room for
+  std::string summary() const;     ///< key = value lines
 };
 
 struct LoopConfig {
@@ -88,6 +92,43 @@ struct LoopConfig {
 /// Drains LogRecords from the loop and writes them (its own thread).
 class SessionLogger;
 
+/// One tick as the loop saw and computed it: what it puts into its LogRecord, for a consumer
+/// on another thread (the real-time session's engine). Plain, fixed size.
+struct LoopTick {
+  std::uint64_t tick = 0;  ///< loop tick (from 0)
+  double t_s = 0;          ///< loop time since start [s]
+  double t_mono_s = 0;     ///< when the tick ran, monotonicSeconds() (the snapshots' clock)
+  double latency_s = 0;    ///< wake-up latency of this tick [s]
+  // The device state as received.
+  Eigen::Vector3d p_D = Eigen::Vector3d::Zero(), v_D = Eigen::Vector3d::Zero();  ///< [m], [m/s]
+  std::uint32_t buttons = 0, status = 0, seq = 0;
+  std::uint32_t fault = 0;   ///< DeviceFault latched when the tick began (forces were off)
+  bool armed = false;        ///< forces rendered this tick (armed and no fault)
+  bool fresh = false;        ///< a new device state arrived since the last tick
+  std::uint64_t ik_seq = 0;  ///< IkSnapshot::seq the tick used (0: none)
+  TickOutput out;            ///< set-point, forces, distances, mode
+};
+
+/// Lock-free single-producer (the loop thread) single-consumer queue of LoopTicks with a fixed
+/// capacity reserved at construction (boost::lockfree::spsc_queue inside loop.cpp).
+class LoopTickQueue {
+ public:
+  explicit LoopTickQueue(std::size_t capacity = 8192);
+  ~LoopTickQueue();
+  LoopTickQueue(const LoopTickQueue&) = delete;
+  LoopTickQueue& operator=(const LoopTickQueue&) = delete;
+  /// Producer: wait free, no allocation; false (and counted) when full.
+  bool push(const LoopTick& t);
+  /// Consumer: the oldest tick; false when empty.
+  bool pop(LoopTick& t);
+  /// Ticks push() had no room for.
+  std::uint64_t dropped() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 class HapticLoop {
  public:
   /// device, tick and channels must outlive the loop. log_path empty: no session log.
@@ -98,6 +139,10 @@ class HapticLoop {
   HapticLoop(const HapticLoop&) = delete;
   HapticLoop& operator=(const HapticLoop&) = delete;
 
+  /// Hands every tick (device state and output) to `sink` as well (null: none). Before start();
+  /// the sink must outlive the loop. Its consumer must keep up: a full sink drops ticks
+  /// (LoopStats::sink_dropped), the loop never waits.
+  void setTickSink(LoopTickQueue* sink) { sink_ = sink; }
   void start();
   /// Stops the thread, flushes the log and writes the statistics into it.
   void stop();
@@ -121,6 +166,7 @@ class HapticLoop {
   HapticChannels& ch_;
   LoopConfig cfg_;
   std::unique_ptr<SessionLogger> logger_;
+  LoopTickQueue* sink_ = nullptr;
   std::thread thread_;
   std::atomic<bool> running_{false};
   RealtimeGrant grant_;
@@ -128,6 +174,7 @@ class HapticLoop {
   Histogram period_, latency_, compute_;
   std::atomic<std::uint64_t> ticks_{0}, overruns_{0}, stale_{0};
   TickOutput out_;
+  LoopTick sink_tick_;  // loop thread: filled in place, copied into the sink
   DeviceState state_;
   IkSnapshot ik_;
   std::uint64_t last_count_ = 0;

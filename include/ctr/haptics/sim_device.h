@@ -107,6 +107,13 @@ class SimulatedDevice {
   void injectFault(const FaultSpec& fault);
   /// Ends every fault now (a disconnected device comes back). Thread safe.
   void clearFaults();
+  /// The hand's intent (device frame: position [m], velocity [m/s]) while HandModel::intent is
+  /// "operator" or "external": a simulated operator on another thread (session::Operator in a
+  /// real-time session) sets it as it goes; until the first call it is the origin, at rest. One
+  /// writer thread at a time; lock free (a seqlock the device thread reads every tick).
+  void setIntent(const Eigen::Vector3d& x_i, const Eigen::Vector3d& v_i);
+  /// The hand's state after the last device tick (device frame). Lock free, any thread.
+  HandState hand() const;
   SimStats stats() const;
   std::vector<SimTraceRow> trace() const;
 
