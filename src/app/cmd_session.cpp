@@ -12,6 +12,8 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
+#include "ctr/core/stop.h"
+#include "ctr/haptics/sim_device.h"
 #include "ctr/session/metrics.h"
 #include "ctr/session/session.h"
 #include "progress.h"
@@ -44,7 +46,9 @@ session::OperatorKind parseOperator(const std::string& o) {
   throw UsageError{"--operator: expected free, guided or none, got '" + o + "'"};
 }
 
-void printSummary(const session::RunResult& r, const std::string& log, bool json) {
+// extra_json: more "key": value lines for --json (the real-time session's loop statistics).
+void printSummary(const session::RunResult& r, const std::string& log, bool json,
+                  const std::string& extra_json = {}) {
   session::SessionMetrics m;
   bool have = false;
   if (!log.empty()) {
@@ -67,7 +71,7 @@ void printSummary(const session::RunResult& r, const std::string& log, bool json
           m.tip_travel_m, m.setpoint_travel_m, m.error_integral_m_min, m.dp_ik_mm, m.dt_opt_ms,
           m.time_per_target_s, session::metricsJson(m, "    ").c_str());
     }
-    std::printf("\n}\n");
+    std::printf("%s\n}\n", extra_json.c_str());
     return;
   }
   std::printf("targets reached: %d of %d (%d given up) in %.1f s; faults: %d\n", r.targets_reached,
@@ -86,6 +90,16 @@ void runSession(const SessionCli& c) {
   const int devices = (c.sim ? 1 : 0) + (c.keyboard ? 1 : 0) + (c.port.empty() ? 0 : 1);
   if (devices != 1) throw UsageError{"give exactly one of --port DEV, --sim, --keyboard"};
   if (c.deterministic && !c.sim) throw UsageError{"--deterministic needs --sim"};
+  if (!c.faults.empty()) {  // refused before the scene is generated (seconds)
+    if (!c.sim || c.deterministic) {
+      throw UsageError{"--fault injects faults into a real-time --sim session's device"};
+    }
+    try {
+      haptics::parseFaultSpecs(c.faults);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError{std::string("--fault: ") + e.what()};
+    }
+  }
   if (!(c.seconds > 0 && c.seconds <= 24 * 3600)) {
     throw UsageError{"--seconds: must lie in (0, 86400]"};
   }
@@ -115,8 +129,42 @@ void runSession(const SessionCli& c) {
   session::SessionSetup setup = session::buildSetup(cfg);
   if (!c.deterministic) {
 #if defined(CTR_HAVE_REALTIME)
-    const session::RunResult r = session::runRealtime(setup, log, c.faults);
-    printSummary(r, log, c.json);
+    // SIGINT/SIGTERM end the session at its next tick; the log keeps everything.
+    session::RealtimeStats stats;
+    session::RealtimeOptions ro;
+    ro.stop = core::stopOnSignals();
+    ro.stats = &stats;
+    ProgressLine rt_progress("session", !c.quiet && !c.json && !c.keyboard);
+    ro.progress = [&](double done, double total) {
+      rt_progress.update(done, total);
+      return true;
+    };
+    const session::RunResult r = session::runRealtime(setup, log, c.faults, ro);
+    rt_progress.finish();
+    char extra[1024];
+    std::snprintf(
+        extra, sizeof extra,
+        ",\n  \"tick_p50_us\": %.1f,\n  \"tick_p99_us\": %.1f,\n  \"tick_p999_us\": %.1f,\n"
+        "  \"tick_max_us\": %.1f,\n  \"latency_p50_us\": %.1f,\n  \"latency_p99_us\": %.1f,\n"
+        "  \"overruns\": %llu,\n  \"loop_ticks\": %llu,\n  \"sched_fifo\": %s,\n"
+        "  \"ik_threads\": %d,\n  \"ik_improvements\": %ld,\n  \"ticks_lost\": %llu,\n"
+        "  \"arms\": %d,\n  \"rearm_attempts\": %d",
+        stats.loop.tick_p50_us, stats.loop.tick_p99_us, stats.loop.tick_p999_us,
+        stats.loop.tick_max_us, stats.loop.latency_p50_us, stats.loop.latency_p99_us,
+        static_cast<unsigned long long>(stats.loop.overruns),
+        static_cast<unsigned long long>(stats.loop.ticks),
+        stats.grant.find("SCHED_FIFO: granted") != std::string::npos ? "true" : "false",
+        stats.ik_threads, stats.ik_improvements, static_cast<unsigned long long>(stats.ticks_lost),
+        stats.arms, stats.rearm_attempts);
+    printSummary(r, log, c.json, extra);
+    if (!c.json) {
+      std::printf(
+          "haptic tick p50 %.0f p99 %.0f p99.9 %.0f us; wake-up latency p99 %.0f us; "
+          "overruns %llu; re-arms %d\n",
+          stats.loop.tick_p50_us, stats.loop.tick_p99_us, stats.loop.tick_p999_us,
+          stats.loop.latency_p99_us, static_cast<unsigned long long>(stats.loop.overruns),
+          stats.arms - 1);
+    }
     exitCode() = r.faults > 0 && !r.completed ? 1 : 0;
     return;
 #else

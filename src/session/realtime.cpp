@@ -1,0 +1,580 @@
+#include "ctr/session/realtime.h"
+
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "ctr/core/snapshots.h"
+#include "ctr/core/stop.h"
+#include "ctr/core/worker_error.h"
+#include "ctr/haptics/device.h"
+#include "ctr/haptics/sim_device.h"
+#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/tick.h"
+#include "ctr/ik/pool.h"
+
+namespace ctr::session {
+
+double RealtimeStats::quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(at));
+  const std::size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (at - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+namespace {
+
+constexpr double kProbeSetpointMove = 20e-6;  // the set-point moved: a step reached the loop [m]
+constexpr double kProbeTipMove = 1e-6;        // the robot's tip moved [m]
+constexpr double kProbeTimeout = 2.0;         // a probe gives up after this long [s]
+constexpr double kLate = 5e-3;                // a session wake-up this late is counted [s]
+
+std::int64_t nowNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+void sleepUntil(std::int64_t ns) {
+  timespec ts;
+  ts.tv_sec = ns / 1000000000LL;
+  ts.tv_nsec = ns % 1000000000LL;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+// A symlink name for the simulated device's pty, stable across a simulated disconnect (the
+// device opens a new pty when it comes back; the driver reopens the same name).
+std::string simLinkPath() {
+  static std::atomic<int> counter{0};
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  return (dir / ("ctrguide-sim-" + std::to_string(::getpid()) + "-" +
+                 std::to_string(counter.fetch_add(1)) + ".pty"))
+      .string();
+}
+
+// The device of a session and, with --sim, the simulated device behind the pty.
+struct DeviceRig {
+  std::unique_ptr<haptics::SimulatedDevice> sim;
+  std::unique_ptr<haptics::HapticDevice> dev;
+  std::string name;
+  ~DeviceRig() {
+    if (dev) {
+      dev->disarm();
+      dev->close();
+    }
+    dev.reset();
+    if (sim) sim->stop();
+  }
+};
+
+// Latency probe of a scripted set-point step (session thread only).
+struct Probe {
+  enum State { kIdle, kWaitSetpoint, kMeasure } state = kIdle;
+  Eigen::Vector3d p_ref = Eigen::Vector3d::Zero(), tip_ref = Eigen::Vector3d::Zero();
+  double t_start = 0, t0 = 0;
+  std::uint64_t v0 = 0, imp0 = 0;
+  bool got_ik = false, got_robot = false;
+};
+
+class Runner {
+ public:
+  Runner(SessionSetup& setup, const std::string& log_path, const std::string& faults,
+         const RealtimeOptions& options)
+      : setup_(setup), opt_(options), op_(setup.config.op, setup.op_params), sink_(8192) {
+    faults_text_ = faults;
+    try {
+      fault_specs_ = haptics::parseFaultSpecs(faults);
+    } catch (const std::invalid_argument& e) {
+      throw SessionConfigError(std::string("--fault: ") + e.what());
+    }
+    if (!fault_specs_.empty() && setup.config.device != "sim") {
+      throw SessionConfigError("--fault injects faults into the simulated device: give --sim");
+    }
+    if (setup.config.op != OperatorKind::kNone && setup.config.device != "sim") {
+      throw SessionConfigError("--operator drives the simulated device: give --sim");
+    }
+    if (opt_.script && setup.config.device != "sim") {
+      throw SessionConfigError("a scripted hand drives the simulated device: give --sim");
+    }
+    if (!log_path.empty()) {
+      const double start_unix =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      log_ = std::make_unique<SessionLogV2Writer>(log_path, sessionHeader(setup), start_unix);
+    }
+    engine_ =
+        std::make_unique<SessionEngine>(setup.models, setup.q_start, setup.options, log_.get());
+    int threads = opt_.ik_threads;
+    if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency()) - 1;
+    ik::PoolOptions po;
+    po.num_threads = std::max(1, threads);
+    pool_ = std::make_unique<ik::IkPool>(setup.models.problem, setup.q_start, po);
+    channels_ = std::make_unique<haptics::HapticChannels>();
+    // The loop's tick: the engine's configuration (mapping aligned so that the hand's start is
+    // the robot's tip), the scene's anatomy surface.
+    tick_ = std::make_unique<haptics::HapticTick>(engine_->options().tick, setup.models.surface);
+  }
+
+  ~Runner() { shutdown(); }
+
+  RunResult run() {
+    openDevice();
+    haptics::LoopConfig lc = setup_.haptics.loop;
+    lc.rate_hz = 1.0 / setup_.options.dt;  // one loop tick is one engine tick
+    lc.use_realtime = opt_.request_realtime;
+    channels_->ik.store(pool_->output());
+    loop_ = std::make_unique<haptics::HapticLoop>(*rig_.dev, *tick_, *channels_, lc);
+    loop_->setTickSink(&sink_);
+    pool_->start();
+    loop_->start();  // first: FORCE frames must flow before the device's watchdog runs
+    grant_ = loop_->grant().detail;
+    if (!rig_.dev->arm(setup_.haptics.arm, 2.0)) {
+      const haptics::DeviceStatus s = rig_.dev->status();
+      throw std::runtime_error(std::string("device refused ARM: ") + haptics::toString(s.fault) +
+                               ": " + s.fault_detail);
+    }
+    arms_.store(1);
+    session_thread_ = std::thread([this] { sessionThread(); });
+    control();
+    return finish();
+  }
+
+ private:
+  void openDevice() {
+    const std::string& d = setup_.config.device;
+    const haptics::HapticsConfig& hc = setup_.haptics;
+    if (d == "keyboard") {
+      rig_.dev = haptics::makeKeyboardDevice({});
+      rig_.name = "keyboard";
+    } else {
+      haptics::SerialOptions so;
+      if (d == "sim") {
+        haptics::SimDeviceOptions o;
+        o.link_path = simLinkPath();
+        o.hand = op_.hand();  // intent "operator": the session thread sets it
+        o.faults = fault_specs_;
+        o.seed = static_cast<std::uint32_t>(setup_.config.seed);
+        o.rate_hz = 1.0 / setup_.options.dt;
+        o.realtime = opt_.request_realtime && hc.loop.realtime.fifo;
+        o.trace_capacity = 0;
+        rig_.sim = std::make_unique<haptics::SimulatedDevice>(o);
+        rig_.sim->start();
+        so.port = rig_.sim->portName();
+      } else if (d.rfind("port:", 0) == 0) {
+        so.port = d.substr(5);
+      } else {
+        throw SessionConfigError("device '" + d + "': expected sim, keyboard or port:<device>");
+      }
+      so.state_timeout_s = hc.state_timeout_s;
+      so.io_priority =
+          opt_.request_realtime && hc.loop.realtime.fifo ? hc.loop.realtime.priority - 5 : 0;
+      rig_.dev = haptics::makeSerialDevice(so);
+      rig_.name = so.port;
+    }
+    if (!rig_.dev->open() || !rig_.dev->hello(2.0)) {
+      if (rig_.sim && !rig_.sim->stats().error.empty()) {
+        throw std::runtime_error(rig_.sim->stats().error);
+      }
+      const haptics::DeviceStatus s = rig_.dev->status();
+      throw std::runtime_error(std::string("device ") + rig_.name + ": " +
+                               haptics::toString(s.fault) + ": " + s.fault_detail);
+    }
+  }
+
+  // --- the session thread -------------------------------------------------------------------
+
+  void sessionThread() noexcept {
+    try {
+      sessionLoop();
+    } catch (...) {
+      session_error_.capture();
+    }
+    session_done_.store(true);
+  }
+
+  void sessionLoop() {
+    SessionEngine& e = *engine_;
+    {
+      std::string text = "real-time session: device " + rig_.name + ", ik threads " +
+                         std::to_string(pool_->numThreads()) + "; loop: ";
+      std::string g = grant_;
+      while (!g.empty() && g.back() == '\n') g.pop_back();
+      for (char c : g) text += c == '\n' ? std::string("; ") : std::string(1, c);
+      if (!faults_text_.empty()) text += "; faults: " + faults_text_;
+      e.note(EventKind::kNote, e.currentTarget(), 0, text);
+    }
+    const auto period = static_cast<std::int64_t>(std::llround(setup_.options.dt * 1e9));
+    const long max_ticks = std::lround(setup_.config.seconds / setup_.options.dt);
+    std::vector<ActionRequest> actions;
+    actions.reserve(16);
+    haptics::LoopTick lt;
+    core::IkSnapshot ik = pool_->output();
+    std::uint64_t ik_published = ik.seq;
+    core::SetPointSnapshot sp;
+    std::uint64_t sp_relayed = ~std::uint64_t{0};
+    std::uint64_t last_loop_tick = 0;
+    bool have_tick = false;
+    int arms_noted = 1;
+    haptics::HandState hand;
+    Eigen::Vector3d x_i = Eigen::Vector3d::Zero(), v_i = Eigen::Vector3d::Zero();
+    std::int64_t next = nowNs();
+    while (!stop_session_.load(std::memory_order_relaxed)) {
+      next += period;
+      sleepUntil(next);
+      const std::int64_t woke = nowNs();
+      if (static_cast<double>(woke - next) * 1e-9 > kLate) {
+        ++session_late_;
+        next = woke;  // skip ahead, never burst
+      }
+      core::failPoint("session.realtime");  // tests: a failing session thread
+      const int arms = arms_.load();
+      if (arms != arms_noted) {
+        arms_noted = arms;
+        e.note(EventKind::kNote, e.currentTarget(), arms, "device re-armed after a fault");
+      }
+      while (sink_.pop(lt)) {
+        // Lost ticks (a full sink) leave a gap in the loop's tick numbers.
+        if (have_tick && lt.tick > last_loop_tick + 1) ticks_lost_ += lt.tick - last_loop_tick - 1;
+        last_loop_tick = lt.tick;
+        have_tick = true;
+        // The loop's latest set-point to the pool, the pool's latest output to the loop.
+        if (channels_->set_point.tryLoad(sp) && sp.tick != sp_relayed) {
+          pool_->setSetpoint(sp);
+          sp_relayed = sp.tick;
+        }
+        ik = pool_->output();
+        if (ik.seq != ik_published) {
+          channels_->ik.store(ik);
+          ik_published = ik.seq;
+        }
+        DeviceInput in;
+        in.p_D = lt.p_D;
+        in.v_D = lt.v_D;
+        in.buttons = lt.buttons;
+        in.status = lt.status;
+        in.seq = lt.seq;
+        in.fault = lt.fault;
+        in.armed = lt.armed;
+        in.fresh = lt.fresh;
+        in.latency_s = lt.latency_s;
+        // IkSnapshot::t_s is the pool's publication time on CLOCK_MONOTONIC.
+        const double age = std::max(0.0, core::monotonicSeconds() - ik.t_s);
+        e.stepExternal(in, lt.out, ik, age, actions);
+        actions.clear();
+        publishPath();
+        probeStep(lt, ik);
+        if (rig_.sim) {
+          // The operator's hand is the device state the set-point came from (as in the
+          // deterministic session): its wish maps back through the same offset.
+          hand.x = lt.p_D;
+          hand.v = lt.v_D;
+          op_.step(e, hand, x_i, v_i, actions);
+          if (opt_.script && opt_.script(e.time(), x_i, v_i)) probeStart(lt);
+          rig_.sim->setIntent(x_i, v_i);
+        }
+        if (e.done() || e.tick() >= max_ticks) {
+          stop_session_.store(true);
+          break;
+        }
+      }
+    }
+    if (log_) log_->flush();
+  }
+
+  // engine.path() to the loop (triple buffer) and to the pool (warm starts), when it changes.
+  void publishPath() {
+    const haptics::GuidancePath& p = engine_->path();
+    const std::uint64_t id = p.n >= 2 ? p.id : 0;
+    if (id == path_published_) return;
+    path_published_ = id;
+    channels_->path.publish(p);
+    if (id == 0) {
+      pool_->setGuidance(nullptr);
+      return;
+    }
+    const auto& w = engine_->pathSamplesW();
+    const auto& q = engine_->pathSamplesQ();
+    auto g = std::make_shared<core::GuidancePath>();
+    g->id = id;
+    g->t_s = core::monotonicSeconds();
+    g->follow = p.follow;
+    g->approaching = p.approaching;
+    const std::size_t m = std::min(w.size(), q.size());
+    const std::size_t n = std::min<std::size_t>(m, core::kMaxPathSamples);
+    const int nq = m > 0 ? static_cast<int>(q[0].size()) : 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = n == m ? j : (j * (m - 1)) / (n - 1);
+      g->p_W[j] = {w[i].x(), w[i].y(), w[i].z()};
+      for (int k = 0; k < nq && k < core::kMaxJoints; ++k) g->q[j][k] = q[i][k];
+    }
+    g->n = static_cast<std::int32_t>(n);
+    g->n_q = nq;
+    pool_->setGuidance(std::move(g));
+  }
+
+  void probeStart(const haptics::LoopTick& lt) {
+    if (probe_.state != Probe::kIdle) ++probes_timed_out_;  // a new step before the last ended
+    probe_ = Probe{};
+    probe_.state = Probe::kWaitSetpoint;
+    probe_.p_ref = engine_->setPointW();
+    probe_.t_start = lt.t_mono_s;
+  }
+
+  void probeStep(const haptics::LoopTick& lt, const core::IkSnapshot& ik) {
+    Probe& p = probe_;
+    if (p.state == Probe::kIdle) return;
+    if (p.state == Probe::kWaitSetpoint) {
+      if ((lt.out.p_W - p.p_ref).norm() > kProbeSetpointMove) {
+        p.state = Probe::kMeasure;
+        p.t0 = lt.t_mono_s;
+        p.v0 = pool_->setpointVersion();  // the relay of this tick's (or a newer) set-point
+        p.imp0 = ik.improvements;
+        p.tip_ref = engine_->robotTipW();
+      } else if (lt.t_mono_s - p.t_start > kProbeTimeout) {
+        ++probes_timed_out_;
+        p.state = Probe::kIdle;
+      }
+      return;
+    }
+    if (!p.got_ik && ik.setpoint_version >= p.v0 && ik.improvements > p.imp0) {
+      p.got_ik = true;
+      ik_latency_.push_back(ik.t_s - p.t0);
+    }
+    if (!p.got_robot && (engine_->robotTipW() - p.tip_ref).norm() > kProbeTipMove) {
+      p.got_robot = true;
+      robot_latency_.push_back(core::monotonicSeconds() - p.t0);
+    }
+    if (p.got_ik && p.got_robot) {
+      ++probes_;
+      p.state = Probe::kIdle;
+    } else if (lt.t_mono_s - p.t0 > kProbeTimeout) {
+      ++probes_timed_out_;
+      p.state = Probe::kIdle;
+    }
+  }
+
+  // --- the calling thread: supervision and re-arming ----------------------------------------
+
+  // Why the session must end now (empty: it need not).
+  std::string failure() const {
+    if (session_error_.failed()) return "session thread failed: " + session_error_.message();
+    if (pool_->failed()) {
+      try {
+        pool_->rethrowIfFailed();
+      } catch (const std::exception& ex) {
+        return ex.what();
+      }
+    }
+    if (loop_ && loop_->failed()) return "haptic loop failed: " + loop_->failure();
+    if (rig_.dev->currentFault() == haptics::DeviceFault::kHostFailure) {
+      return rig_.dev->status().fault_detail;
+    }
+    if (rig_.sim) {
+      const std::string err = rig_.sim->stats().error;
+      if (!err.empty()) return err;
+    }
+    return {};
+  }
+
+  void control() {
+    const double dt = setup_.options.dt;
+    double ok_since = -1, next_try = 0, next_progress = core::monotonicSeconds() + 1.0;
+    std::uint64_t last_count = 0;
+    while (!session_done_.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const double now = core::monotonicSeconds();
+      if (core::stopRequested(opt_.stop)) {
+        stopped_ = true;
+        break;
+      }
+      const std::string why = failure();
+      if (!why.empty()) {
+        failure_ = why;
+        rig_.dev->disarm();  // forces off at once; the loop's ticks see it
+        break;
+      }
+      if (opt_.progress && now >= next_progress) {
+        next_progress = now + 1.0;
+        const double done_s = static_cast<double>(loop_->stats().ticks) * dt;
+        if (!opt_.progress(done_s, setup_.config.seconds)) {
+          stopped_ = true;
+          break;
+        }
+      }
+      // Re-arm once the device is back (reconnected and introduced, or states flowing again
+      // after a stall) and has sent states for rearm_delay_s.
+      haptics::DeviceState ds;
+      const bool have = rig_.dev->readState(ds);
+      const bool fresh = have && ds.count != last_count;
+      if (have) last_count = ds.count;
+      if (rig_.dev->armed()) {
+        ok_since = -1;
+        continue;
+      }
+      const haptics::DeviceStatus st = rig_.dev->status();
+      if (!st.ready || !fresh || st.fault == haptics::DeviceFault::kVersionMismatch) {
+        ok_since = -1;
+        continue;
+      }
+      if (ok_since < 0) ok_since = now;
+      if (now - ok_since < opt_.rearm_delay_s || now < next_try) continue;
+      ++rearm_attempts_;
+      if (rig_.dev->arm(setup_.haptics.arm, 0.5)) {
+        arms_.fetch_add(1);
+        next_try = 0;
+      } else {
+        next_try = core::monotonicSeconds() + 0.5;
+      }
+      ok_since = -1;
+    }
+    stop_session_.store(true);
+    if (session_thread_.joinable()) session_thread_.join();
+    if (failure_.empty()) failure_ = failure();  // one that ended the session thread itself
+  }
+
+  void shutdown() noexcept {
+    stop_session_.store(true);
+    if (session_thread_.joinable()) session_thread_.join();
+    if (loop_) loop_->stop();
+    if (rig_.dev) rig_.dev->disarm();
+    if (pool_) pool_->stop();
+  }
+
+  std::string summary(const RunResult& r, const RealtimeStats& s) const {
+    std::ostringstream o;
+    o << "targets = " << r.targets << "\ntargets_reached = " << r.targets_reached
+      << "\ntargets_given_up = " << r.targets_given_up << "\nfaults = " << r.faults
+      << "\nduration_s = " << num(r.duration_s) << "\nticks = " << r.ticks
+      << "\ncompleted = " << (r.completed ? 1 : 0) << "\nstopped = " << (r.stopped ? 1 : 0)
+      << "\nrealtime = 1\n";
+    // The loop's own keys, prefixed (its "ticks" are loop ticks, not the session's).
+    std::istringstream ls(s.loop.summary());
+    for (std::string line; std::getline(ls, line);) {
+      if (!line.empty()) o << "loop_" << line << "\n";
+    }
+    o << "tick_p50_us = " << num(s.loop.tick_p50_us)
+      << "\ntick_p99_us = " << num(s.loop.tick_p99_us)
+      << "\ntick_p999_us = " << num(s.loop.tick_p999_us)
+      << "\nlatency_p50_us = " << num(s.loop.latency_p50_us)
+      << "\nlatency_p99_us = " << num(s.loop.latency_p99_us) << "\noverruns = " << s.loop.overruns
+      << "\nloop_realtime = " << (loop_ && loop_->grant().fifo ? "SCHED_FIFO" : "SCHED_OTHER")
+      << "\nik_threads = " << s.ik_threads << "\nik_improvements = " << s.ik_improvements
+      << "\nik_reports = " << s.ik_reports << "\nticks_lost = " << s.ticks_lost
+      << "\nsession_late = " << s.session_late << "\narms = " << s.arms
+      << "\nrearm_attempts = " << s.rearm_attempts << "\nprobes = " << s.probes
+      << "\nprobes_timed_out = " << s.probes_timed_out;
+    if (!s.ik_latency_s.empty()) {
+      o << "\nik_latency_p50_ms = " << num(RealtimeStats::quantile(s.ik_latency_s, 0.5) * 1e3)
+        << "\nik_latency_p99_ms = " << num(RealtimeStats::quantile(s.ik_latency_s, 0.99) * 1e3);
+    }
+    if (!s.robot_latency_s.empty()) {
+      o << "\nrobot_latency_p50_ms = " << num(RealtimeStats::quantile(s.robot_latency_s, 0.5) * 1e3)
+        << "\nrobot_latency_p99_ms = "
+        << num(RealtimeStats::quantile(s.robot_latency_s, 0.99) * 1e3);
+    }
+    if (!s.failure.empty()) o << "\nfailure = " << s.failure;
+    o << "\n";
+    return o.str();
+  }
+
+  RunResult finish() {
+    shutdown();
+    const SessionEngine& e = *engine_;
+    RunResult r;
+    r.log = log_ ? log_->path() : std::string();
+    r.targets = static_cast<int>(e.targets().size());
+    r.targets_reached = e.targetsReached();
+    r.targets_given_up = e.targetsGivenUp();
+    r.faults = e.faults();
+    r.ticks = e.tick();
+    r.duration_s = e.time();
+    r.completed = r.targets > 0 && r.targets_reached == r.targets;
+    r.stopped = stopped_;
+    RealtimeStats s;
+    s.loop = loop_->stats();
+    s.grant = grant_;
+    s.ik_threads = pool_->numThreads();
+    const ik::PoolStatistics ps = pool_->statistics();
+    s.ik_improvements = ps.improvements;
+    s.ik_reports = ps.reports;
+    s.ticks_lost = ticks_lost_;
+    s.session_late = session_late_;
+    s.arms = arms_.load();
+    s.rearm_attempts = rearm_attempts_;
+    s.ik_latency_s = ik_latency_;
+    s.robot_latency_s = robot_latency_;
+    s.probes = probes_;
+    s.probes_timed_out = probes_timed_out_;
+    s.failure = failure_;
+    if (opt_.stats) *opt_.stats = s;
+    if (log_) {
+      // The log keeps what was written even when writing itself failed.
+      try {
+        log_->flush();
+        log_->writeSummary(summary(r, s));
+        log_->close();
+      } catch (const std::exception& ex) {
+        if (failure_.empty()) failure_ = std::string("session log: ") + ex.what();
+      }
+    }
+    if (!failure_.empty()) throw std::runtime_error("session ended: " + failure_);
+    return r;
+  }
+
+  SessionSetup& setup_;
+  RealtimeOptions opt_;
+  std::string faults_text_;
+  std::vector<haptics::FaultSpec> fault_specs_;
+  Operator op_;
+  std::unique_ptr<SessionLogV2Writer> log_;
+  std::unique_ptr<SessionEngine> engine_;
+  DeviceRig rig_;
+  std::unique_ptr<ik::IkPool> pool_;
+  std::unique_ptr<haptics::HapticChannels> channels_;
+  std::unique_ptr<haptics::HapticTick> tick_;
+  haptics::LoopTickQueue sink_;
+  std::unique_ptr<haptics::HapticLoop> loop_;
+  std::string grant_;
+  std::thread session_thread_;
+  core::WorkerError session_error_;
+  std::atomic<bool> stop_session_{false}, session_done_{false};
+  std::atomic<int> arms_{0};
+  bool stopped_ = false;
+  int rearm_attempts_ = 0;
+  std::string failure_;
+  // Session thread (read after the join).
+  std::uint64_t path_published_ = 0, ticks_lost_ = 0, session_late_ = 0;
+  Probe probe_;
+  std::vector<double> ik_latency_, robot_latency_;
+  int probes_ = 0, probes_timed_out_ = 0;
+};
+
+}  // namespace
+
+RunResult runRealtime(SessionSetup& setup, const std::string& log_path, const std::string& faults,
+                      const RealtimeOptions& options) {
+  Runner runner(setup, log_path, faults, options);
+  return runner.run();
+}
+
+}  // namespace ctr::session
