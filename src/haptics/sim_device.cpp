@@ -147,6 +147,7 @@ struct SimulatedDevice::Impl {
   bool external_intent = false;
   core::Seqlock<HandSample> intent_in, hand_out;
   HandSample intent_last;  // device thread
+  std::atomic<bool> thread_failed{false};
 
   // Shared, under mu.
   mutable std::mutex mu;
@@ -571,6 +572,7 @@ struct SimulatedDevice::Impl {
     }
   }
   void fail(const char* why) noexcept {
+    thread_failed.store(true);
     try {
       std::lock_guard<std::mutex> lk(mu);
       stats.error = std::string("simulated device thread failed: ") + why;
@@ -634,6 +636,8 @@ HandState SimulatedDevice::hand() const {
   s.v = Eigen::Vector3d(h.v[0], h.v[1], h.v[2]);
   return s;
 }
+
+bool SimulatedDevice::failed() const { return impl_->thread_failed.load(); }
 
 SimStats SimulatedDevice::stats() const {
   std::lock_guard<std::mutex> lk(impl_->mu);

@@ -389,10 +389,9 @@ class Runner {
     if (rig_.dev->currentFault() == haptics::DeviceFault::kHostFailure) {
       return rig_.dev->status().fault_detail;
     }
-    if (rig_.sim) {
-      const std::string err = rig_.sim->stats().error;
-      if (!err.empty()) return err;
-    }
+    // Lock free first: stats() takes the lock the device thread takes every tick (a caller
+    // preempted holding it would stall the device's STATE frames).
+    if (rig_.sim && rig_.sim->failed()) return rig_.sim->stats().error;
     return {};
   }
 
@@ -422,17 +421,14 @@ class Runner {
         }
       }
       // Re-arm once the device is back (reconnected and introduced, or states flowing again
-      // after a stall) and has sent states for rearm_delay_s.
+      // after a stall) and has sent states for rearm_delay_s. Only lock-free calls while
+      // waiting (status() takes the lock of the driver's I/O thread); arm() refuses a device
+      // that is not introduced (or speaks another version) at once.
       haptics::DeviceState ds;
       const bool have = rig_.dev->readState(ds);
       const bool fresh = have && ds.count != last_count;
       if (have) last_count = ds.count;
-      if (rig_.dev->armed()) {
-        ok_since = -1;
-        continue;
-      }
-      const haptics::DeviceStatus st = rig_.dev->status();
-      if (!st.ready || !fresh || st.fault == haptics::DeviceFault::kVersionMismatch) {
+      if (rig_.dev->armed() || !fresh) {
         ok_since = -1;
         continue;
       }

@@ -114,6 +114,9 @@ class SimulatedDevice {
   void setIntent(const Eigen::Vector3d& x_i, const Eigen::Vector3d& v_i);
   /// The hand's state after the last device tick (device frame). Lock free, any thread.
   HandState hand() const;
+  /// Whether the device thread failed (stats().error says why). Lock free: for owners that
+  /// poll often (stats() takes the lock the device thread takes every tick).
+  bool failed() const;
   SimStats stats() const;
   std::vector<SimTraceRow> trace() const;
 
