@@ -52,12 +52,15 @@ void runStudyCommand(const StudyCli& c) {
   std::string why;
   const bool plots = study::writeBoxPlots(r, c.out, why);
   if (!plots) std::fprintf(stderr, "warning: %s\n", why.c_str());
+  std::string why_traj;
+  const bool traj = study::writeTrajectories(r, c.out, 0, why_traj);
+  if (!traj) std::fprintf(stderr, "warning: no trajectory pictures: %s\n", why_traj.c_str());
   if (c.json) {
     std::printf(
         "{\n  \"operators\": %d,\n  \"seed\": %llu,\n  \"out\": %s,\n  \"wall_s\": %.1f,\n"
-        "  \"plots\": %s,\n  \"metrics\": {",
+        "  \"plots\": %s,\n  \"trajectories\": %s,\n  \"metrics\": {",
         c.operators, static_cast<unsigned long long>(c.seed), jsonString(c.out).c_str(), r.wall_s,
-        plots ? "true" : "false");
+        plots ? "true" : "false", traj ? "true" : "false");
     for (std::size_t i = 0; i < r.metrics.size(); ++i) {
       const study::MetricResult& m = r.metrics[i];
       std::printf(
@@ -75,8 +78,9 @@ void runStudyCommand(const StudyCli& c) {
   }
   std::printf(
       "%d operators, %zu sessions in %.0f s; results in %s (results.md, results.json, "
-      "runs.csv%s)\n",
-      c.operators, r.runs.size(), r.wall_s, c.out.c_str(), plots ? ", boxplots.png" : "");
+      "runs.csv%s%s)\n",
+      c.operators, r.runs.size(), r.wall_s, c.out.c_str(), plots ? ", boxplots.png" : "",
+      traj ? ", trajectory_free.png, trajectory_guided.png" : "");
   std::printf("%-22s %-8s %-24s %-24s %-10s\n", "metric", "unit", "free median [q1, q3]",
               "guided median [q1, q3]", "p");
   for (const study::MetricResult& m : r.metrics) {

@@ -64,6 +64,13 @@ TEST(Study, TwoOperatorsYieldEveryOutputFile) {
                           "\"guided\"", "\"p\"", "\"effect\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " missing in\n" << json;
   }
+  std::string why_traj;
+  if (writeTrajectories(r, o.out_dir, 0, why_traj)) {
+    EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/trajectory_free.png"));
+    EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/trajectory_guided.png"));
+  } else {
+    std::printf("no trajectory pictures: %s\n", why_traj.c_str());
+  }
   std::string why;
   if (!writeBoxPlots(r, o.out_dir, why)) {
     GTEST_SKIP() << "box plots not drawn: " << why;

@@ -73,4 +73,9 @@ void writeResults(const StudyResult& result, const std::string& dir);
 /// missing or fails (the other outputs are still written).
 bool writeBoxPlots(const StudyResult& result, const std::string& dir, std::string& why);
 
+/// Tip trajectories of operator `op` in both modes drawn in the anatomy (trajectory_free.png,
+/// trajectory_guided.png) through the off-screen renderer; false with why when this build or
+/// machine has none.
+bool writeTrajectories(const StudyResult& result, const std::string& dir, int op, std::string& why);
+
 }  // namespace ctr::study
