@@ -5,7 +5,8 @@
 //      second. Per step, from the loop tick at which the set-point first moved by 20 um: to the
 //      first IK snapshot that improved the cost against that set-point (or a newer one), and to
 //      the first robot step that moved its tip by 1 um. Counters: p50 and p99 [ms], the probes
-//      that timed out (2 s), and the haptic tick's compute time with the IK pool running.
+//      that timed out (2 s) or met a device fault (the robot holds: dropped), and the haptic
+//      tick's compute time with the IK pool running.
 //      CTR_BENCH_STEPS sets the number of steps (default 30: a 31 s session); CTR_BENCH_LOG, a
 //      session log to keep.
 //  BM_GuidedSession: `ctrguide session --sim --mode guided --operator guided` on the fixture
@@ -82,6 +83,7 @@ void BM_HandToRobotLatency(benchmark::State& state) {
     loopCounters(state, s);
     state.counters["probes"] = s.probes;
     state.counters["probes_timed_out"] = s.probes_timed_out;
+    state.counters["probes_faulted"] = s.probes_faulted;
     state.counters["ik_p50_ms"] = RealtimeStats::quantile(s.ik_latency_s, 0.5) * 1e3;
     state.counters["ik_p99_ms"] = RealtimeStats::quantile(s.ik_latency_s, 0.99) * 1e3;
     state.counters["ik_max_ms"] = RealtimeStats::quantile(s.ik_latency_s, 1.0) * 1e3;

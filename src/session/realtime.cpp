@@ -343,6 +343,11 @@ class Runner {
   void probeStep(const haptics::LoopTick& lt, const core::IkSnapshot& ik) {
     Probe& p = probe_;
     if (p.state == Probe::kIdle) return;
+    if (lt.fault != 0 || !lt.armed) {  // the robot holds for the fault: not this path's latency
+      ++probes_faulted_;
+      p.state = Probe::kIdle;
+      return;
+    }
     if (p.state == Probe::kWaitSetpoint) {
       if ((lt.out.p_W - p.p_ref).norm() > kProbeSetpointMove) {
         p.state = Probe::kMeasure;
@@ -478,7 +483,7 @@ class Runner {
       << "\nik_reports = " << s.ik_reports << "\nticks_lost = " << s.ticks_lost
       << "\nsession_late = " << s.session_late << "\narms = " << s.arms
       << "\nrearm_attempts = " << s.rearm_attempts << "\nprobes = " << s.probes
-      << "\nprobes_timed_out = " << s.probes_timed_out;
+      << "\nprobes_timed_out = " << s.probes_timed_out << "\nprobes_faulted = " << s.probes_faulted;
     if (!s.ik_latency_s.empty()) {
       o << "\nik_latency_p50_ms = " << num(RealtimeStats::quantile(s.ik_latency_s, 0.5) * 1e3)
         << "\nik_latency_p99_ms = " << num(RealtimeStats::quantile(s.ik_latency_s, 0.99) * 1e3);
@@ -521,6 +526,7 @@ class Runner {
     s.robot_latency_s = robot_latency_;
     s.probes = probes_;
     s.probes_timed_out = probes_timed_out_;
+    s.probes_faulted = probes_faulted_;
     s.failure = failure_;
     if (opt_.stats) *opt_.stats = s;
     if (log_) {
@@ -562,7 +568,7 @@ class Runner {
   std::uint64_t path_published_ = 0, ticks_lost_ = 0, session_late_ = 0;
   Probe probe_;
   std::vector<double> ik_latency_, robot_latency_;
-  int probes_ = 0, probes_timed_out_ = 0;
+  int probes_ = 0, probes_timed_out_ = 0, probes_faulted_ = 0;
 };
 
 }  // namespace

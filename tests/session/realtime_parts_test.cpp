@@ -228,7 +228,7 @@ TEST(RealtimeSession, ScriptedStepsAreProbed) {
   const RunResult r = runRealtime(setup, log, "", ro);
   EXPECT_FALSE(r.stopped);
   EXPECT_EQ(steps, 2);
-  EXPECT_EQ(stats.probes + stats.probes_timed_out, 2);
+  EXPECT_EQ(stats.probes + stats.probes_timed_out + stats.probes_faulted, 2);
   EXPECT_LE(stats.ik_latency_s.size(), 2u);
   EXPECT_LE(stats.robot_latency_s.size(), 2u);
   for (double v : stats.ik_latency_s) EXPECT_GE(v, 0.0);

@@ -44,7 +44,8 @@ struct RealtimeStats {
   /// that set-point (or a newer one), and to the first robot step that moved its tip [s].
   std::vector<double> ik_latency_s, robot_latency_s;
   int probes = 0, probes_timed_out = 0;
-  std::string failure;  ///< why the session ended early (empty: it did not)
+  int probes_faulted = 0;  ///< probes dropped because a device fault held the robot meanwhile
+  std::string failure;     ///< why the session ended early (empty: it did not)
   /// Quantile q in [0, 1] of v (0 when empty).
   static double quantile(std::vector<double> v, double q);
 };
