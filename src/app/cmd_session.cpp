@@ -165,7 +165,9 @@ void runSession(const SessionCli& c) {
           stats.loop.latency_p99_us, static_cast<unsigned long long>(stats.loop.overruns),
           stats.arms - 1);
     }
-    exitCode() = r.faults > 0 && !r.completed ? 1 : 0;
+    // A session that ended early throws (exit 1, one line); device faults it recovered from
+    // are reported ("faults", events in the log), not a failure.
+    exitCode() = 0;
     return;
 #else
     throw UsageError{"real-time sessions are not in this build: give --sim --deterministic"};

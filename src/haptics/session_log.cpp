@@ -95,14 +95,16 @@ std::size_t logRecordBytes() {
 
 SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
                                    std::uint32_t records_per_block)
-    : path_(path), per_block_(records_per_block ? records_per_block : 100) {
+    : path_(path),
+      what_("session log " + path),
+      per_block_(records_per_block ? records_per_block : 100) {
   buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
   writeHeader(header_text, LogContainer{});
 }
 
 SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
                                    const LogContainer& container)
-    : path_(path), per_block_(0) {
+    : path_(path), what_("session log " + path), per_block_(0) {
   writeHeader(header_text, container);
 }
 
@@ -130,7 +132,7 @@ void SessionLogWriter::writeHeader(const std::string& header_text, const LogCont
   p += header_text.size();
   putLe(p, crc32c(h.data(), static_cast<std::size_t>(p - h.data())));
   try {
-    core::writeAll(fd_, h.data(), h.size(), "session log " + path_);
+    core::writeAll(fd_, h.data(), h.size(), what_);
   } catch (...) {
     ::close(fd_);
     fd_ = -1;
@@ -199,7 +201,7 @@ void SessionLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, st
   std::uint8_t* c = buf_.data() + kBlockHeader + n;
   putLe(c, crc32c(buf_.data(), kBlockHeader + n));
   try {
-    core::writeAll(fd_, buf_.data(), kBlockHeader + n + 4, "session log " + path_);
+    core::writeAll(fd_, buf_.data(), kBlockHeader + n + 4, what_);
   } catch (const std::exception& e) {
     // Disk full, file-size limit, I/O error: cut the torn block so that the file ends at its
     // last complete block (a reader then sees a clean end), close it and refuse further writes.

@@ -91,6 +91,7 @@ class SessionLogWriter {
   void writeHeader(const std::string& header_text, const LogContainer& container);
   void writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n);
   std::string path_;
+  std::string what_;  ///< "session log <path>", built once: writing a block allocates nothing
   int fd_ = -1;
   std::uint32_t per_block_;
   std::vector<std::uint8_t> buf_;
