@@ -10,6 +10,7 @@
 #include <functional>
 #include <thread>
 
+#include "../support/temp_dir.h"
 #include "ctr/haptics/config.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/loop.h"
@@ -318,7 +319,7 @@ TEST(HapticsConfig, DefaultFileMatchesTheCodeDefaults) {
 }
 
 TEST(HapticsConfig, BadValuesNameFileAndKey) {
-  const std::string p = ::testing::TempDir() + "/bad_haptics.yaml";
+  const std::string p = ctr::test_support::uniqueTempPath("bad_haptics.yaml");
   {
     FILE* f = std::fopen(p.c_str(), "w");
     std::fputs("gvf:\n  sigma0_N_per_mm: -3\n", f);

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "../support/temp_dir.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/config.h"
 #include "ctr/haptics/device.h"
@@ -25,7 +26,7 @@ using Eigen::Vector3d;
 
 namespace {
 std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string p = ::testing::TempDir() + "/" + name;
+  const std::string p = ctr::test_support::uniqueTempPath(name);
   FILE* f = std::fopen(p.c_str(), "w");
   std::fputs(text.c_str(), f);
   std::fclose(f);
@@ -127,7 +128,7 @@ TEST(HapticsConfigHardening, TheDefaultFileIsAccepted) {
 // set-point from the next tick on; the owner sees failed() and the reason; stop() does not
 // throw. Ticks run on a simulated clock (tickOnce), the writer on its own thread.
 TEST(LoopFailure, LogWriterFailureForcesOffAndHolds) {
-  const std::string log = ::testing::TempDir() + "/loop_failure.ctrlog";
+  const std::string log = ctr::test_support::uniqueTempPath("loop_failure.ctrlog");
   LoopRig rig(log);
   ctr::core::armFailPoint("haptics.log_writer");
   int t = 0;
@@ -154,7 +155,7 @@ TEST(LoopFailure, LogWriterFailureForcesOffAndHolds) {
 // ignored: write() fails with EFBIG as a full disk fails with ENOSPC). Forces go off, the
 // set-point holds, and the log reads back clean up to its last complete block.
 TEST(LoopFailure, DiskFullEndsTheSessionWithAValidLog) {
-  const std::string log = ::testing::TempDir() + "/loop_disk_full.ctrlog";
+  const std::string log = ctr::test_support::uniqueTempPath("loop_disk_full.ctrlog");
   ::unlink(log.c_str());
   const rlim_t limit = 64 * 1024;
   const pid_t pid = fork();

@@ -12,13 +12,14 @@
 #include <fstream>
 #include <vector>
 
+#include "../support/temp_dir.h"
 #include "ctr/haptics/crc32c.h"
 #include "ctr/haptics/session_log.h"
 
 using namespace ctr::haptics;
 
 namespace {
-std::string tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+std::string tmp(const std::string& name) { return ctr::test_support::uniqueTempPath(name); }
 
 template <class T>
 void put(std::vector<std::uint8_t>& b, T v) {

@@ -7,12 +7,13 @@
 
 #include <fstream>
 
+#include "../support/temp_dir.h"
 #include "ctr/haptics/session_log.h"
 
 using namespace ctr::haptics;
 
 namespace {
-std::string tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+std::string tmp(const std::string& name) { return ctr::test_support::uniqueTempPath(name); }
 void writeLog(const std::string& path, int n) {
   SessionLogWriter w(path, "device = test\n", 100);
   for (int i = 0; i < n; ++i) {

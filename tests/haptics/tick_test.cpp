@@ -8,6 +8,7 @@
 
 #include <random>
 
+#include "../support/temp_dir.h"
 #include "ctr/haptics/constraints.h"
 #include "ctr/haptics/loop.h"
 #include "ctr/haptics/tick.h"
@@ -244,7 +245,7 @@ TEST(Tick, AllocatesNothing) {
   FakeDevice dev;
   LoopConfig lc;
   lc.use_realtime = false;
-  const std::string log = ::testing::TempDir() + "/haptics_alloc_test.ctrlog";
+  const std::string log = ctr::test_support::uniqueTempPath("haptics_alloc_test.ctrlog");
   HapticLoop loop(dev, tick, *channels, lc, log, "alloc test");
   // Warm up (first use of anything lazy), then count.
   for (int i = 0; i < 10; ++i) loop.tickOnce(i * 1e-3, 0);
