@@ -1,0 +1,45 @@
+#pragma once
+// Frames of a session log (v2), drawn from its records without re-running the engine
+// (`ctrguide replay --video/--screenshots/--at`): the robot of record at that tick, the set-point,
+// the path of the latest plan while one is published, targets reached so far and the current
+// one, the force sent (device frame turned into the world by the log's haptics file) and the
+// overlay. Built with ctr_session only (an optional part of ctr_render).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctr/render/frame.h"
+#include "ctr/scene/scene.h"
+#include "ctr/session/session_log.h"
+
+namespace ctr::render {
+
+/// The scene a log ran on: the embedded default, or the header's copy of the scene text (the
+/// file may have changed since). Throws session::SessionConfigError (bad input) when the header
+/// lacks it. *hash_matches (when given): whether the header's scene hash is this build's.
+scene::Scene sceneOfLog(const session::SessionLog& log, bool* hash_matches = nullptr);
+
+/// Walks a log forward in time. The log and the scene must outlive it.
+class SessionFrames {
+ public:
+  SessionFrames(const session::SessionLog& log, const scene::Scene& scene);
+  /// Index of the last record at or before session time t [s] (0 before the first).
+  std::size_t recordAt(double t_s) const;
+  /// Fills f with record k's frame. k must not decrease from one call to the next.
+  void frame(std::size_t k, CameraKind camera, Frame& f);
+  /// Arrow length per newton of force [m/N].
+  static constexpr double kArrowMetresPerNewton = 4e-3;
+
+ private:
+  double loopRate(std::size_t k) const;
+  const session::SessionLog& log_;
+  const scene::Scene& scene_;
+  Eigen::Matrix3d R_WD_;
+  std::vector<std::uint8_t> done_;
+  std::vector<Eigen::Vector3d> path_;
+  std::size_t ev_ = 0;
+};
+
+}  // namespace ctr::render

@@ -1,0 +1,51 @@
+# ctr_render: one OpenGL 3.3 core renderer for off-screen pictures (OSMesa, no display) and the
+# desktop window (GLFW, later): anatomy, robot, path, targets, forces, text overlay; PNG
+# screenshots and MP4 videos through OpenCV. OSMesa, GLFW and OpenCV stay PRIVATE (docs/render.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CTR_OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Debian 12's narrow OpenCV packages (libopencv-{core,imgproc,imgcodecs,videoio}-dev) ship neither
+# OpenCVConfig.cmake nor opencv4.pc (those come with libopencv-dev): find the four libraries.
+find_path(CTR_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+set(CTR_OPENCV_LIBS)
+foreach(m core imgproc imgcodecs videoio)
+  find_library(CTR_OPENCV_${m} opencv_${m} REQUIRED)
+  list(APPEND CTR_OPENCV_LIBS ${CTR_OPENCV_${m}})
+endforeach()
+add_library(ctr_render_opencv INTERFACE)
+target_include_directories(ctr_render_opencv SYSTEM INTERFACE ${CTR_OPENCV_INCLUDE_DIR})
+target_link_libraries(ctr_render_opencv INTERFACE ${CTR_OPENCV_LIBS})
+
+# assets/shaders/* embedded at build time: the fallback when neither an installed copy nor the
+# source tree is found at run time (src/render/assets.cpp says in which order it looks).
+file(GLOB CTR_RENDER_ASSET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/shaders/*.vert
+     ${PROJECT_SOURCE_DIR}/assets/shaders/*.frag)
+list(SORT CTR_RENDER_ASSET_FILES)
+set(CTR_RENDER_ASSET_ENTRIES "")
+foreach(f IN LISTS CTR_RENDER_ASSET_FILES)
+  file(READ ${f} text)
+  string(FIND "${text}" ")ctr_asset\"" at)
+  if(NOT at EQUAL -1)
+    message(FATAL_ERROR "${f} contains the raw-string delimiter used to embed it")
+  endif()
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/assets ${f})
+  string(APPEND CTR_RENDER_ASSET_ENTRIES "    {\"${rel}\", R\"ctr_asset(${text})ctr_asset\"},\n")
+endforeach()
+configure_file(embedded_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CTR_RENDER_ASSET_FILES})
+
+ctr_add_module(render
+  SOURCES assets.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp gl_api.cpp
+          osmesa_context.cpp geometry.cpp robot_shape.cpp text_atlas.cpp camera.cpp frame.cpp
+          renderer.cpp image.cpp video.cpp scene_frames.cpp
+  PUBLIC_DEPS ctr_scene ctr_kinematics Eigen3::Eigen
+  PRIVATE_DEPS ctr_core ctr_anatomy PkgConfig::CTR_OSMESA ctr_render_opencv Threads::Threads)
+# Frames of session logs (session_frames.h): only when ctr_session is configured (an optional
+# edge, as in docs/architecture.md; the session never links the renderer).
+if(TARGET ctr_session)
+  target_sources(ctr_render PRIVATE session_frames.cpp)
+  target_link_libraries(ctr_render PUBLIC ctr_session PRIVATE ctr_haptics)
+  target_compile_definitions(ctr_render PUBLIC CTR_RENDER_HAS_SESSION=1)
+endif()
+target_compile_definitions(ctr_render PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION share/ctrguide/assets)

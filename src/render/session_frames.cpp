@@ -1,0 +1,126 @@
+#include "ctr/render/session_frames.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "ctr/haptics/config.h"
+#include "ctr/session/session.h"
+
+namespace ctr::render {
+namespace {
+
+std::string hex(std::uint64_t v) {  // as the session header writes hashes
+  char b[19];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+Eigen::Vector3d vec(const session::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+Eigen::Matrix3d deviceToWorld(const session::SessionLog& log) {
+  const auto sec = log.sections.find("haptics");
+  if (sec == log.sections.end()) return Eigen::Matrix3d::Identity();
+  try {
+    return haptics::loadHapticsConfigText(sec->second, "<log haptics>").tick.mapping.R_WD;
+  } catch (const std::runtime_error&) {
+    return Eigen::Matrix3d::Identity();  // pictures only: the arrows' frame
+  }
+}
+
+}  // namespace
+
+scene::Scene sceneOfLog(const session::SessionLog& log, bool* hash_matches) {
+  // Any roadmap override: pictures need no roadmap (and the log's may have moved).
+  const session::SessionConfig c = session::configFromLog(log, "-");
+  scene::Scene s;
+  if (c.scene_path.empty()) {
+    s = scene::defaultScene();
+  } else {
+    const auto sec = log.sections.find("scene");
+    if (sec == log.sections.end()) {
+      throw session::SessionConfigError("session log header has no '--- scene' section");
+    }
+    const auto dir = log.header.find("scene_base_dir");
+    try {
+      s = scene::loadSceneText(sec->second, c.scene_path,
+                               dir == log.header.end() ? "." : dir->second);
+    } catch (const scene::SceneFileError& e) {
+      throw session::SessionConfigError(e.what());
+    }
+  }
+  const auto h = log.header.find("scene_hash");
+  if (hash_matches) *hash_matches = h == log.header.end() || h->second == hex(s.hash);
+  return s;
+}
+
+SessionFrames::SessionFrames(const session::SessionLog& log, const scene::Scene& scene)
+    : log_(log), scene_(scene), R_WD_(deviceToWorld(log)), done_(scene.targets_W.size(), 0) {}
+
+std::size_t SessionFrames::recordAt(double t) const {
+  const auto it =
+      std::upper_bound(log_.records.begin(), log_.records.end(), t,
+                       [](double x, const session::SessionRecord& r) { return x < r.t_s; });
+  return it == log_.records.begin() ? 0 : static_cast<std::size_t>(it - log_.records.begin()) - 1;
+}
+
+double SessionFrames::loopRate(std::size_t k) const {
+  const double t1 = log_.records[k].t_s;
+  const std::size_t j = recordAt(t1 - 1.0);
+  const double dt = t1 - log_.records[j].t_s;
+  return dt > 0 ? static_cast<double>(k - j) / dt : std::nan("");
+}
+
+void SessionFrames::frame(std::size_t k, CameraKind camera, Frame& f) {
+  const session::SessionRecord& r = log_.records[k];
+  while (ev_ < log_.events.size() && log_.events[ev_].tick <= r.tick) {
+    const session::Event& e = log_.events[ev_++];
+    if (e.kind == session::EventKind::kPlan && !e.path.empty()) {
+      path_.clear();
+      for (const session::Vec3& p : e.path) path_.push_back(vec(p));
+    } else if (e.kind == session::EventKind::kTargetReached && e.target >= 0 &&
+               e.target < static_cast<int>(done_.size())) {
+      done_[static_cast<std::size_t>(e.target)] = 1;
+    }
+  }
+  const kinematics::RobotModel& model = *scene_.robot;
+  const int nj = std::min(model.numJoints(), session::kLogJoints);
+  f.scene = &scene_;
+  f.camera = camera;
+  f.camera_pose.reset();
+  f.q = Eigen::Map<const Eigen::VectorXd>(r.robot_q.data(), nj);
+  f.robot_colliding = r.robot_d_col < scene_.thresholds.d_col;
+  f.robot_unstable = r.robot_d_sta < scene_.thresholds.d_sta;
+  f.set_point_W = vec(r.p_W);
+  f.path_W.clear();
+  if (r.path_id != 0) f.path_W = path_;
+  f.targets.assign(done_.size(), TargetState::kPending);
+  for (std::size_t i = 0; i < done_.size(); ++i) {
+    if (done_[i]) f.targets[i] = TargetState::kDone;
+  }
+  if (r.target >= 0 && r.target < static_cast<int>(f.targets.size())) {
+    f.targets[static_cast<std::size_t>(r.target)] = TargetState::kCurrent;
+  }
+  f.arrows.clear();
+  const Eigen::Vector3d force_W = R_WD_ * vec(r.f_D);
+  if (force_W.norm() > 1e-3) {
+    Arrow a;
+    a.from_W = vec(r.p_W);
+    a.vector_W = kArrowMetresPerNewton * force_W;
+    f.arrows.push_back(a);
+  }
+  OverlayValues ov;
+  ov.mode = r.mode == 1 ? "guided" : "free";
+  ov.t_s = r.t_s;
+  ov.d_col_m = r.robot_d_col;
+  ov.d_sta_rad = r.robot_d_sta;
+  ov.ik_error_m = r.ik_error;
+  ov.loop_hz = loopRate(k);
+  ov.target = r.target;
+  ov.targets_done = r.targets_done;
+  ov.targets = static_cast<int>(scene_.targets_W.size());
+  f.overlay = overlayLines(ov);
+}
+
+}  // namespace ctr::render

@@ -1,0 +1,13 @@
+# Renderer tests. render_unit_test: no GL (assets, geometry, overlay text, the image measure).
+# render_golden_test: off-screen pictures of the default scene and of a session-log frame against
+# tests/data/render/*.png (skips only when no OSMesa context can be made); release suite.
+ctr_add_test(render_unit_test
+  SOURCES render_unit_test.cpp
+  DEPS ctr_render
+  LABELS "sanitize")
+target_include_directories(render_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/src/render)
+if(TARGET ctr_session)
+  ctr_add_test(render_golden_test
+    SOURCES render_golden_test.cpp
+    DEPS ctr_render ctr_session ctr_scene)
+endif()
