@@ -16,6 +16,9 @@
 #include "ctr/session/metrics.h"
 #include "ctr/session/session.h"
 #include "progress.h"
+#ifdef CTR_APP_HAS_RENDER
+#include "pictures.h"  // --video, --screenshots, --at --png (replay_pictures.cpp)
+#endif
 
 namespace ctr::app {
 namespace {
@@ -23,6 +26,9 @@ namespace {
 struct ReplayCli {
   std::string file, out, speed = "max", roadmap;
   bool json = false, quiet = false;
+#ifdef CTR_APP_HAS_RENDER
+  ReplayPictureOptions pictures;
+#endif
 };
 
 bool sameFile(const std::string& a, const std::string& b) {
@@ -34,6 +40,15 @@ bool sameFile(const std::string& a, const std::string& b) {
 
 void runReplay(const ReplayCli& c) {
   if (c.speed != "max" && c.speed != "1") throw UsageError{"--speed: expected max or 1"};
+#ifdef CTR_APP_HAS_RENDER
+  if (c.pictures.wanted()) {  // pictures of the log's own records: no engine run
+    if (!c.out.empty()) throw UsageError{"--out: not with --video, --screenshots or --png"};
+    ReplayPictureOptions p = c.pictures;
+    p.quiet = c.quiet || c.json;
+    runReplayPictures(c.file, p);
+    return;
+  }
+#endif
   session::SessionLog log;
   try {
     log = session::readSessionLog(c.file);
@@ -99,6 +114,9 @@ const CommandRegistrar kRegisterReplay("replay", [](CLI::App& root) {
   sub->add_option("--roadmap", c->roadmap, "the session's roadmap, if it has moved");
   sub->add_flag("--json", c->json, "print the result as JSON");
   sub->add_flag("--quiet", c->quiet, "no progress line");
+#ifdef CTR_APP_HAS_RENDER
+  addReplayPictureOptions(sub, c->pictures);
+#endif
   sub->callback([c] { runReplay(*c); });
 });
 

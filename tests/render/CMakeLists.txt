@@ -11,3 +11,9 @@ if(TARGET ctr_session)
     SOURCES render_golden_test.cpp
     DEPS ctr_render ctr_session ctr_scene)
 endif()
+if(TARGET ctrguide)
+  add_test(NAME render_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh $<TARGET_FILE:ctrguide>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(render_cli PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,119 @@
+// `ctrguide render`: one picture of one configuration in a scene, off-screen (OSMesa: no display
+// needed). Configuration flags as in `ctrguide check`; without them the scene's start.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cmd_fk.h"
+#include "command_registry.h"
+#include "ctr/render/renderer.h"
+#include "ctr/render/scene_frames.h"
+#include "ctr/scene/scene.h"
+#include "pictures.h"
+
+namespace ctr::app {
+namespace {
+
+struct RenderCli {
+  std::string scene;
+  std::string beta_mm, phi_mm, alpha_deg, set_point_mm;
+  bool tip_angles = false;
+  int target_index = 0;
+  std::string png;
+  PictureOptions picture;
+};
+
+void runRender(const RenderCli& o) {
+  if (o.png.empty()) throw UsageError{"--png: required (the picture to write)"};
+  const render::RendererOptions ro = rendererOptions(o.picture);
+  scene::Scene s;
+  try {
+    s = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
+  } catch (const std::runtime_error& e) {
+    throw UsageError{e.what()};
+  }
+  const kinematics::RobotModel& model = *s.robot;
+  const int ns = model.numSections(), nt = model.numTubes();
+  FkRequest req;
+  req.arc_step = s.thresholds.arc_step_fk;
+  if (o.beta_mm.empty() && o.phi_mm.empty() && o.alpha_deg.empty()) {
+    req.s_end = model.tubeEndsFromPhi(s.start_phi);  // the scene's start
+    req.alpha = s.start_alpha_tip;
+    req.tip_angles = true;
+  } else {
+    if (!o.beta_mm.empty() && !o.phi_mm.empty()) {
+      throw UsageError{"give at most one of --beta-mm (clamp positions) and --phi-mm (extensions)"};
+    }
+    if (o.beta_mm.empty() && o.phi_mm.empty()) throw UsageError{"--phi-mm or --beta-mm: required"};
+    if (o.alpha_deg.empty()) throw UsageError{"--alpha-deg: required (one angle per tube)"};
+    req.tip_angles = o.tip_angles;
+    req.s_end = o.beta_mm.empty()
+                    ? model.tubeEndsFromPhi(parseVector("--phi-mm", o.phi_mm, ns,
+                                                        "one per section, innermost first", 1e-3))
+                    : model.tubeEndsFromBeta(parseVector("--beta-mm", o.beta_mm, nt,
+                                                         "one per tube, innermost first", 1e-3));
+    req.alpha = parseVector("--alpha-deg", o.alpha_deg, nt, "one per tube, innermost first", kDeg);
+  }
+  checkPlacement(model, req.s_end);
+  if (o.target_index < 0 || o.target_index > static_cast<int>(s.targets_W.size())) {
+    throw UsageError{"--target-index: expected 1.." + std::to_string(s.targets_W.size())};
+  }
+  render::ConfigurationFrameOptions fo;
+  fo.camera = cameraKind(o.picture);
+  fo.target_index = o.target_index;
+  if (!o.set_point_mm.empty()) {
+    fo.set_point_W = parseVector("--set-point-mm", o.set_point_mm, 3, "x,y,z in the world", 1e-3);
+  }
+  fo.overlay = ro.overlay;
+  kinematics::KinematicsData data(model, req.arc_step);
+  const FkResult r = solveFk(model, req, data);
+  render::Frame f;
+  if (r.bvp.converged) {
+    Eigen::VectorXd q(ns + nt);
+    q << r.phi, data.alpha_tip;
+    f = render::configurationFrame(s, q, fo);
+  } else {
+    std::fprintf(stderr, "render: no equilibrium for this configuration: drawing no robot\n");
+    f.scene = &s;
+    f.camera = fo.camera;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::unique_ptr<render::Renderer> renderer = makeRenderer(ro);
+  const render::Image img = renderer->render(f);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  render::writePng(o.png, img);
+  std::printf("wrote %s (%dx%d, camera %s, %s, %.0f ms with set-up)\n", o.png.c_str(), img.width,
+              img.height, o.picture.camera.c_str(), renderer->glInfo().c_str(), ms);
+  exitCode() = r.bvp.converged ? 0 : 1;
+}
+
+const CommandRegistrar kRegisterRender("render", [](CLI::App& root) {
+  auto o = std::make_shared<RenderCli>();
+  CLI::App* sub = root.add_subcommand(
+      "render",
+      "One picture (PNG) of a configuration in a scene, off-screen (no display needed): anatomy, "
+      "robot, targets, overlay. Configuration as in `check` (default: the scene's start). Exit "
+      "code 0 written, 1 no equilibrium (picture without robot) or no OpenGL, 2 bad input.");
+  sub->add_option("--scene", o->scene, "scene YAML file (default: the embedded default scene)");
+  sub->add_option("--beta-mm", o->beta_mm,
+                  "clamp position of each tube relative to the base plane [mm]");
+  sub->add_option("--phi-mm", o->phi_mm, "extension of each section [mm]");
+  sub->add_option("--alpha-deg", o->alpha_deg,
+                  "base angle of each tube [deg] (tip angles with --tip-angles)");
+  sub->add_flag("--tip-angles", o->tip_angles, "--alpha-deg gives tip angles");
+  sub->add_option("--set-point-mm", o->set_point_mm, "draw a set-point at x,y,z (world) [mm]");
+  sub->add_option("--target-index", o->target_index,
+                  "show target I (1-based) as current and those before it as done");
+  sub->add_option("--png", o->png, "the PNG to write")->required();
+  addPictureOptions(sub, o->picture);
+  sub->callback([o] { runRender(*o); });
+});
+
+}  // namespace
+}  // namespace ctr::app

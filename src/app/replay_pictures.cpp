@@ -1,0 +1,123 @@
+// `ctrguide replay FILE --video / --screenshots / --at --png`: a session log's frames, headless,
+// from the log's records (render::SessionFrames; no engine run).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "command_registry.h"
+#include "ctr/render/session_frames.h"
+#include "ctr/render/video.h"
+#include "ctr/scene/scene.h"
+#include "ctr/session/session.h"
+#include "pictures.h"
+#include "progress.h"
+
+namespace ctr::app {
+namespace {
+
+scene::Scene sceneOf(const session::SessionLog& log) {
+  bool same = true;
+  scene::Scene s = render::sceneOfLog(log, &same);
+  if (!same) {
+    std::fprintf(stderr,
+                 "replay: warning: the log's scene hash is not this program's (another anatomy "
+                 "generator?): the pictures may not show the session's anatomy\n");
+  }
+  return s;
+}
+
+}  // namespace
+
+void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o) {
+  sub->add_option("--video", o.video, "write the session as an MP4 video (headless)");
+  sub->add_option("--fps", o.fps, "video frames per second")->capture_default_str();
+  sub->add_option("--screenshots", o.screenshots, "write a PNG every --every seconds into DIR");
+  sub->add_option("--every", o.every_s, "seconds between screenshots")->capture_default_str();
+  sub->add_option("--at", o.at_s, "session time of the --png picture [s]");
+  sub->add_option("--png", o.png, "write the picture at --at T to this PNG");
+  addPictureOptions(sub, o.picture);
+}
+
+void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& o) {
+  if (!o.png.empty() && o.at_s < 0) throw UsageError{"--png needs --at T (session seconds)"};
+  if (o.png.empty() && o.at_s >= 0) throw UsageError{"--at needs --png OUT"};
+  if (!(o.fps > 0 && o.fps <= 240)) throw UsageError{"--fps: expected 0 < fps <= 240"};
+  if (!o.screenshots.empty() && !(o.every_s > 0)) throw UsageError{"--every: expected S > 0"};
+  const render::RendererOptions ro = rendererOptions(o.picture);
+  const render::RendererOptions vo = rendererOptions(o.picture, true);
+  const render::CameraKind camera = cameraKind(o.picture);
+  session::SessionLog log;
+  try {
+    log = session::readSessionLog(log_file);
+  } catch (const std::runtime_error& e) {
+    throw UsageError{e.what()};
+  }
+  if (log.records.empty()) throw UsageError{log_file + ": the log holds no records"};
+  const scene::Scene s = sceneOf(log);
+  const double t0 = log.records.front().t_s, t1 = log.records.back().t_s;
+  std::unique_ptr<render::Renderer> renderer;
+  if (!o.png.empty() || !o.screenshots.empty()) renderer = makeRenderer(ro);
+  render::Frame f;
+  render::Image img;
+
+  if (!o.png.empty()) {
+    if (o.at_s < t0 - 1e-9 || o.at_s > t1 + 1e-9) {
+      char b[128];
+      std::snprintf(b, sizeof b, "--at: the log runs from %.3f to %.3f s", t0, t1);
+      throw UsageError{b};
+    }
+    render::SessionFrames frames(log, s);
+    frames.frame(frames.recordAt(o.at_s), camera, f);
+    renderer->render(f, img);
+    render::writePng(o.png, img);
+    std::printf("wrote %s (t %.3f s, %dx%d, camera %s)\n", o.png.c_str(), o.at_s, img.width,
+                img.height, o.picture.camera.c_str());
+  }
+  if (!o.screenshots.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.screenshots, ec);
+    if (ec) throw UsageError{"--screenshots: cannot create " + o.screenshots + ": " + ec.message()};
+    render::SessionFrames frames(log, s);
+    int n = 0;
+    for (double t = t0; t <= t1 + 1e-9; t = t0 + (n * o.every_s)) {
+      frames.frame(frames.recordAt(t), camera, f);
+      renderer->render(f, img);
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%05d_%09.3fs.png", n, t);
+      render::writePng(o.screenshots + name, img);
+      ++n;
+    }
+    std::printf("wrote %d screenshots into %s (every %.3g s, %dx%d, camera %s)\n", n,
+                o.screenshots.c_str(), o.every_s, img.width, img.height, o.picture.camera.c_str());
+  }
+  if (!o.video.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!renderer || renderer->options().samples != vo.samples) renderer = makeRenderer(vo);
+    render::VideoWriter video(o.video, o.fps, vo.width, vo.height);
+    render::SessionFrames frames(log, s);
+    ProgressLine progress("video", !o.quiet);
+    const long total = static_cast<long>(std::floor((t1 - t0) * o.fps + 1e-9)) + 1;
+    for (long k = 0; k < total; ++k) {
+      frames.frame(frames.recordAt(t0 + k / o.fps), camera, f);
+      renderer->render(f, img);
+      video.write(img);
+      if (k % 30 == 29) progress.update(k / o.fps, t1 - t0);  // session seconds
+    }
+    progress.finish();
+    video.close();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("wrote %s (%ld frames, %.3g fps, %dx%d, %s, %s, camera %s) in %.1f s\n",
+                o.video.c_str(), total, o.fps, vo.width, vo.height, video.codec().c_str(),
+                vo.samples ? "4x MSAA" : "no MSAA", o.picture.camera.c_str(), wall);
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace ctr::app
