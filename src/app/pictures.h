@@ -37,6 +37,7 @@ struct ReplayPictureOptions {
   PictureOptions picture;
   std::string video;        ///< --video OUT.mp4
   double fps = 30;          ///< --fps
+  std::string codec;        ///< --codec avc1 | mp4v (empty: avc1, else mp4v)
   std::string screenshots;  ///< --screenshots DIR
   double every_s = 1;       ///< --every S
   double at_s = -1;         ///< --at T (with --png)

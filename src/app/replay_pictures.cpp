@@ -37,6 +37,7 @@ scene::Scene sceneOf(const session::SessionLog& log) {
 void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o) {
   sub->add_option("--video", o.video, "write the session as an MP4 video (headless)");
   sub->add_option("--fps", o.fps, "video frames per second")->capture_default_str();
+  sub->add_option("--codec", o.codec, "avc1 (H.264) | mp4v (MPEG-4 part 2: faster, larger)");
   sub->add_option("--screenshots", o.screenshots, "write a PNG every --every seconds into DIR");
   sub->add_option("--every", o.every_s, "seconds between screenshots")->capture_default_str();
   sub->add_option("--at", o.at_s, "session time of the --png picture [s]");
@@ -48,6 +49,9 @@ void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& 
   if (!o.png.empty() && o.at_s < 0) throw UsageError{"--png needs --at T (session seconds)"};
   if (o.png.empty() && o.at_s >= 0) throw UsageError{"--at needs --png OUT"};
   if (!(o.fps > 0 && o.fps <= 240)) throw UsageError{"--fps: expected 0 < fps <= 240"};
+  if (!o.codec.empty() && o.codec != "avc1" && o.codec != "mp4v") {
+    throw UsageError{"--codec: expected avc1 or mp4v, got '" + o.codec + "'"};
+  }
   if (!o.screenshots.empty() && !(o.every_s > 0)) throw UsageError{"--every: expected S > 0"};
   const render::RendererOptions ro = rendererOptions(o.picture);
   const render::RendererOptions vo = rendererOptions(o.picture, true);
@@ -99,7 +103,7 @@ void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& 
   if (!o.video.empty()) {
     const auto start = std::chrono::steady_clock::now();
     if (!renderer || renderer->options().samples != vo.samples) renderer = makeRenderer(vo);
-    render::VideoWriter video(o.video, o.fps, vo.width, vo.height);
+    render::VideoWriter video(o.video, o.fps, vo.width, vo.height, o.codec);
     render::SessionFrames frames(log, s);
     ProgressLine progress("video", !o.quiet);
     const long total = static_cast<long>(std::floor((t1 - t0) * o.fps + 1e-9)) + 1;
