@@ -28,6 +28,7 @@ PACKAGES=(
   libopencv-imgcodecs-dev libopencv-videoio-dev  # PNG files; MP4 videos (FFmpeg backend)
   libimgui-dev             # the window's panels (Dear ImGui, GLFW + OpenGL 3 backends)
   xvfb xdotool             # window tests on a virtual X display, with synthetic key presses
+  gnuplot-nox              # the study's box plots (pngcairo terminal, from a generated script)
 )
 
 missing=()
