@@ -1,6 +1,8 @@
 // Haptics benchmarks (docs/benchmarks.md, haptics section):
 //  BM_Tick: one tick's work (mapping, guidance over a 1000-segment path, forbidden region on the
 //           enlarged SPL ventricles, both friction models); per-tick p50/p99 as counters.
+//           The SPL meshes are not redistributed (../shared beside the repository): without
+//           them the forbidden region is a 20 mm sphere and the benchmark's label says so.
 //  BM_Loop: the whole 1 kHz loop against the simulated device over a pty, with an IK-like busy
 //           thread on the other core, with and without SCHED_FIFO. CTR_BENCH_LOOP_S sets the
 //           duration (default 60 s).
