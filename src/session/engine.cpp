@@ -145,6 +145,7 @@ void SessionEngine::apply(const ActionRequest& a) {
   e.action = a.action;
   e.source = a.source;
   e.target = current_;
+  if (a.action == Action::kSelectTarget) e.code = a.target;
   emit(e);
   switch (a.action) {
     case Action::kClutchOn:
@@ -181,6 +182,17 @@ void SessionEngine::apply(const ActionRequest& a) {
           clearGuidance();
           break;
         }
+      }
+      break;
+    }
+    case Action::kSelectTarget: {
+      // A pending target only (a reached one stays done); guidance to the old one ends.
+      const int n = static_cast<int>(models_.targets_W.size());
+      if (a.target >= 0 && a.target < n && current_ >= 0 &&
+          !done_[static_cast<std::size_t>(a.target)] && a.target != current_) {
+        current_ = a.target;
+        settled_ = 0;
+        clearGuidance();
       }
       break;
     }

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -279,9 +280,14 @@ class Runner {
         in.latency_s = lt.latency_s;
         // IkSnapshot::t_s is the pool's publication time on CLOCK_MONOTONIC.
         const double age = std::max(0.0, core::monotonicSeconds() - ik.t_s);
+        if (opt_.live) {  // the UI's actions, in the order sent (source kUi)
+          ActionRequest a;
+          while (opt_.live->actions.pop(a)) actions.push_back(a);
+        }
         e.stepExternal(in, lt.out, ik, age, actions);
         actions.clear();
         publishPath();
+        publishLive(lt);
         probeStep(lt, ik);
         if (rig_.sim) {
           // The operator's hand is the device state the set-point came from (as in the
@@ -299,6 +305,51 @@ class Runner {
       }
     }
     if (log_) log_->flush();
+    if (opt_.live) {
+      live_.ended = 1;
+      opt_.live->state.store(live_);
+    }
+  }
+
+  // The tick's snapshot for the UI (wait free; about 700 bytes).
+  void publishLive(const haptics::LoopTick& lt) {
+    if (!opt_.live) return;
+    const SessionEngine& e = *engine_;
+    // Loop ticks per second: the loop's time stamps of the last second's ticks.
+    if (rate_t0_ < 0 || lt.t_mono_s - rate_t0_ >= 1.0) {
+      if (rate_t0_ >= 0) {
+        live_.loop_hz = static_cast<double>(lt.tick - rate_tick0_) / (lt.t_mono_s - rate_t0_);
+      }
+      rate_t0_ = lt.t_mono_s;
+      rate_tick0_ = lt.tick;
+    }
+    live_.record = e.last();
+    {  // replay's rate: records since the last one at or before t - 1 s, over their time
+      const double t = live_.record.t_s;
+      rec_t_[rec_k_ % rec_t_.size()] = t;
+      while (rec_j_ + 1 < rec_k_ && rec_k_ - rec_j_ < rec_t_.size() &&
+             rec_t_[(rec_j_ + 1) % rec_t_.size()] <= t - 1.0) {
+        ++rec_j_;
+      }
+      const double dt = t - rec_t_[rec_j_ % rec_t_.size()];
+      live_.record_hz = dt > 0 ? static_cast<double>(rec_k_ - rec_j_) / dt : std::nan("");
+      ++rec_k_;
+    }
+    live_.targets = static_cast<std::int32_t>(e.targets().size());
+    if (live_.record.targets_done != done_seen_) {  // the mask changes only when one is reached
+      done_seen_ = live_.record.targets_done;
+      live_.targets_done_mask = 0;
+      for (int i = 0; i < live_.targets && i < 64; ++i) {
+        if (e.targetDone(i)) live_.targets_done_mask |= std::uint64_t{1} << i;
+      }
+    }
+    live_.faults = e.faults();
+    live_.arms = arms_.load(std::memory_order_relaxed);
+    live_.given_up = e.targetsGivenUp();
+    live_.ticks_lost = ticks_lost_;
+    live_.session_late = session_late_;
+    live_.valid = 1;
+    opt_.live->state.store(live_);
   }
 
   // engine.path() to the loop (triple buffer) and to the pool (warm starts), when it changes.
@@ -308,6 +359,14 @@ class Runner {
     if (id == path_published_) return;
     path_published_ = id;
     channels_->path.publish(p);
+    if (opt_.live) {  // the UI's copy: the samples only (what the kPlan event logs)
+      LivePath& b = opt_.live->path.back();
+      b.id = id;
+      b.n = id == 0 ? 0 : p.n;
+      for (int i = 0; i < b.n; ++i)
+        b.p_W[static_cast<std::size_t>(i)] = p.p_W[static_cast<std::size_t>(i)];
+      opt_.live->path.publish();
+    }
     if (id == 0) {
       pool_->setGuidance(nullptr);
       return;
@@ -405,7 +464,14 @@ class Runner {
     double ok_since = -1, next_try = 0, next_progress = core::monotonicSeconds() + 1.0;
     std::uint64_t last_count = 0;
     while (!session_done_.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (opt_.ui_frame) {
+        if (!opt_.ui_frame()) {  // the window closed (or Esc): end as a stop, log kept
+          stopped_ = true;
+          break;
+        }
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
       const double now = core::monotonicSeconds();
       if (core::stopRequested(opt_.stop)) {
         stopped_ = true;
@@ -567,6 +633,12 @@ class Runner {
   // Session thread (read after the join).
   std::uint64_t path_published_ = 0, ticks_lost_ = 0, session_late_ = 0;
   Probe probe_;
+  LiveSnapshot live_;
+  double rate_t0_ = -1;
+  std::uint64_t rate_tick0_ = 0;
+  std::int32_t done_seen_ = -1;
+  std::array<double, 4096> rec_t_{};  // the last records' t_s (publishLive)
+  std::size_t rec_k_ = 0, rec_j_ = 0;
   std::vector<double> ik_latency_, robot_latency_;
   int probes_ = 0, probes_timed_out_ = 0, probes_faulted_ = 0;
 };

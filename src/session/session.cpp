@@ -345,7 +345,7 @@ ReplayResult replayLog(const SessionLog& original, SessionSetup& setup_in,
     while (ev < original.events.size() && original.events[ev].tick <= o.tick) {
       const Event& e = original.events[ev++];
       if (e.tick == o.tick && e.kind == EventKind::kAction && e.source != ActionSource::kButton) {
-        actions.push_back({e.action, e.source});
+        actions.push_back({e.action, e.source, e.code});
       }
     }
     DeviceInput in;

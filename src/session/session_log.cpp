@@ -166,6 +166,8 @@ const char* toString(Action a) {
       return "switch_mode";
     case Action::kStop:
       return "stop";
+    case Action::kSelectTarget:
+      return "select_target";
   }
   return "unknown";
 }

@@ -70,6 +70,7 @@ struct DeviceInput {
 struct ActionRequest {
   Action action = Action::kNone;
   ActionSource source = ActionSource::kKey;
+  std::int32_t target = -1;  ///< kSelectTarget: which target (logged as the event's code)
 };
 
 /// Everything the engine needs; models are shared read-only.
@@ -105,6 +106,10 @@ class SessionEngine {
   double time() const { return tick_ * options_.dt; }
   bool done() const { return current_ < 0; }
   int currentTarget() const { return current_; }
+  /// Whether target i has been reached.
+  bool targetDone(int i) const {
+    return i >= 0 && i < static_cast<int>(done_.size()) && done_[static_cast<std::size_t>(i)];
+  }
   int targetsReached() const { return reached_; }
   int targetsGivenUp() const { return given_up_; }
   int faults() const { return faults_; }

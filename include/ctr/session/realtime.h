@@ -9,7 +9,10 @@
 //   session thread: SessionEngine::stepExternal per loop tick (actions, supervisor, robot,
 //                   targets, planner on request), the session log v2, the simulated operator
 //                   (its hand intent into the SimulatedDevice), path publication, latency probe
-//   calling thread: starts and stops them, re-arms the device after a fault, watches failures
+//   calling thread: starts and stops them, re-arms the device after a fault, watches failures;
+//                   with a UI (RealtimeOptions::ui_frame, the window) it draws one UI frame
+//                   per supervision step instead of sleeping (GLFW needs the main thread)
+//   UI <-> session thread: LiveChannels (live.h): snapshots out, actions in, lock free
 //
 // Every thread's failure reaches the calling thread: the session ends, forces off, the log
 // keeps what was written (its summary says why) and runRealtime throws std::runtime_error.
@@ -24,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "ctr/haptics/loop.h"
+#include "ctr/session/live.h"
 #include "ctr/session/session.h"
 
 namespace ctr::session {
@@ -64,6 +68,13 @@ struct RealtimeOptions {
   /// (device frame) at session time t_s. Returns true at the tick a set-point step starts (a
   /// latency probe begins there). The operator still asks for plans (its actions are kept).
   std::function<bool(double t_s, Eigen::Vector3d& x_i, Eigen::Vector3d& v_i)> script;
+  /// A UI's channels (live.h): the session thread publishes a LiveSnapshot every tick and the
+  /// path when it changes, and takes the UI's actions at its next tick. Null: no UI.
+  LiveChannels* live = nullptr;
+  /// Called on the calling thread in place of the supervision loop's 10 ms sleep (one UI frame
+  /// paces it; it must not block for long: re-arming waits for it). false: end the session
+  /// (counted as stopped, like options.stop). Null: the plain sleep.
+  std::function<bool()> ui_frame;
 };
 
 /// Runs a real-time session on setup.config.device ("sim", "port:<dev>", "keyboard") until

@@ -92,6 +92,7 @@ enum class Action : std::uint8_t {
   kPreviousTarget,
   kSwitchMode,
   kStop,
+  kSelectTarget,  ///< make target `code` (event) / ActionRequest::target the current one
 };
 enum class ActionSource : std::uint8_t { kNone = 0, kButton, kKey, kOperator, kUi };
 const char* toString(EventKind k);
