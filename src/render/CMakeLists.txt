@@ -1,6 +1,7 @@
 # ctr_render: one OpenGL 3.3 core renderer for off-screen pictures (OSMesa, no display) and the
-# desktop window (GLFW, later): anatomy, robot, path, targets, forces, text overlay; PNG
-# screenshots and MP4 videos through OpenCV. OSMesa, GLFW and OpenCV stay PRIVATE (docs/render.md).
+# desktop window of a real-time session (GLFW + Dear ImGui, window.h): anatomy, robot, path,
+# targets, forces, text overlay; PNG screenshots and MP4 videos through OpenCV. OSMesa, GLFW,
+# ImGui and OpenCV stay PRIVATE (docs/render.md).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CTR_OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -46,6 +47,29 @@ if(TARGET ctr_session)
   target_sources(ctr_render PRIVATE session_frames.cpp)
   target_link_libraries(ctr_render PUBLIC ctr_session PRIVATE ctr_haptics)
   target_compile_definitions(ctr_render PUBLIC CTR_RENDER_HAS_SESSION=1)
+  # The window (window.h): GLFW 3 and Debian's libimgui-dev (imgui.pc: a static libimgui.a
+  # with the backends compiled in, headers under /usr/include/imgui{,/backends}). Optional: a
+  # build without them has no --window.
+  pkg_check_modules(CTR_GLFW QUIET IMPORTED_TARGET glfw3)
+  pkg_check_modules(CTR_IMGUI QUIET imgui)
+  find_path(CTR_IMGUI_BACKENDS imgui_impl_glfw.h PATHS ${CTR_IMGUI_INCLUDE_DIRS}
+            PATH_SUFFIXES backends NO_DEFAULT_PATH)
+  if(CTR_GLFW_FOUND AND CTR_IMGUI_FOUND AND CTR_IMGUI_BACKENDS)
+    add_library(ctr_render_imgui INTERFACE)
+    # SYSTEM: the library's headers are not held to our warnings.
+    target_include_directories(ctr_render_imgui SYSTEM INTERFACE ${CTR_IMGUI_INCLUDE_DIRS}
+                               ${CTR_IMGUI_BACKENDS})
+    target_link_directories(ctr_render_imgui INTERFACE ${CTR_IMGUI_LIBRARY_DIRS})
+    target_link_libraries(ctr_render_imgui INTERFACE ${CTR_IMGUI_LIBRARIES} PkgConfig::CTR_GLFW
+                          ${CMAKE_DL_LIBS})
+    target_sources(ctr_render PRIVATE glfw_context.cpp window.cpp)
+    target_link_libraries(ctr_render PRIVATE ctr_render_imgui)
+    target_compile_definitions(ctr_render PUBLIC CTR_RENDER_HAS_WINDOW=1)
+    message(STATUS "ctr_render: the session window (GLFW ${CTR_GLFW_VERSION}, ImGui "
+                   "${CTR_IMGUI_VERSION})")
+  else()
+    message(STATUS "ctr_render: no session window (needs libglfw3-dev and libimgui-dev)")
+  endif()
 endif()
 target_compile_definitions(ctr_render PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION share/ctrguide/assets)

@@ -198,7 +198,7 @@ struct Renderer::Impl {
 
   void init() {
     std::string why;
-    ctx = createOffscreenContext(&why);
+    if (!ctx) ctx = createOffscreenContext(&why);
     if (!ctx) throw RenderUnavailable(why);
     const std::string missing = loadGl(gl, ctx->getProc());
     if (!missing.empty()) throw RenderUnavailable("GL entry points missing: " + missing);
@@ -761,28 +761,44 @@ struct Renderer::Impl {
     gl.BindVertexArray(0);
   }
 
-  void readBack(Image& out) {
-    GLuint read = fbo_draw;
-    if (samples > 0) {
-      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_draw);
-      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_resolve);
-      gl.BlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height, GL_COLOR_BUFFER_BIT,
-                         GL_NEAREST);
-      read = fbo_resolve;
-    }
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, read);
-    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  // The single-sample framebuffer holding the last frame (resolved when multisampled).
+  GLuint resolved() {
+    if (samples == 0) return fbo_draw;
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_draw);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_resolve);
+    gl.BlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
+    return fbo_resolve;
+  }
+
+  // Reads a rectangle of the bound read framebuffer into out (rows top first).
+  void readRect(int x, int y, int w, int h, Image& out) {
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    const std::size_t row = 4u * static_cast<std::size_t>(fb_width);
-    readback.resize(row * static_cast<std::size_t>(fb_height));
-    gl.ReadPixels(0, 0, fb_width, fb_height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
-    out.width = fb_width;
-    out.height = fb_height;
+    const std::size_t row = 4u * static_cast<std::size_t>(w);
+    readback.resize(row * static_cast<std::size_t>(h));
+    gl.ReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    out.width = w;
+    out.height = h;
     out.rgba.resize(readback.size());
-    for (int y = 0; y < fb_height; ++y) {  // GL rows are bottom first
-      std::memcpy(out.rgba.data() + row * static_cast<std::size_t>(y),
-                  readback.data() + row * static_cast<std::size_t>(fb_height - 1 - y), row);
+    for (int r = 0; r < h; ++r) {  // GL rows are bottom first
+      std::memcpy(out.rgba.data() + row * static_cast<std::size_t>(r),
+                  readback.data() + row * static_cast<std::size_t>(h - 1 - r), row);
     }
+  }
+
+  void readBack(Image& out) {
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolved());
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    readRect(0, 0, fb_width, fb_height, out);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
+  // The frame into the default framebuffer (a window's back buffer), 1:1 at (x, y).
+  void blitToDefault(int x, int y) {
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolved());
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    gl.BlitFramebuffer(0, 0, fb_width, fb_height, x, y, x + fb_width, y + fb_height,
+                       GL_COLOR_BUFFER_BIT, GL_NEAREST);
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 };
@@ -795,7 +811,41 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   impl_->init();
 }
 
+Renderer::Renderer(std::unique_ptr<GlContext> context, const RendererOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (options.width <= 0 || options.height <= 0 || options.width > 8192 || options.height > 8192) {
+    throw std::invalid_argument("render: picture size must be 1..8192 px per side");
+  }
+  if (!context) throw RenderUnavailable("no GL context");
+  impl_->opt = options;
+  impl_->ctx = std::move(context);
+  impl_->init();
+}
+
 Renderer::~Renderer() = default;
+
+void Renderer::present(const Frame& frame, int x, int y) {
+  impl_->ctx->makeCurrent();
+  impl_->drawFrame(frame);
+  impl_->blitToDefault(x, y);
+}
+
+void Renderer::clearDefaultFramebuffer(int width, int height) {
+  impl_->ctx->makeCurrent();
+  GlApi& gl = impl_->gl;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl.Viewport(0, 0, width, height);
+  gl.Disable(GL_SCISSOR_TEST);
+  gl.ClearColor(kBackground[0], kBackground[1], kBackground[2], 1.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT);
+}
+
+void Renderer::readDefaultFramebuffer(int x, int y, int width, int height, Image& out) {
+  impl_->ctx->makeCurrent();
+  impl_->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  impl_->gl.ReadBuffer(GL_BACK);
+  impl_->readRect(x, y, width, height, out);
+}
 
 Image Renderer::render(const Frame& frame) {
   Image out;

@@ -55,6 +55,48 @@ scene::Scene sceneOfLog(const session::SessionLog& log, bool* hash_matches) {
   return s;
 }
 
+void recordFrame(const scene::Scene& scene, const session::SessionRecord& r,
+                 const std::vector<Eigen::Vector3d>& path_W, const std::vector<std::uint8_t>& done,
+                 double loop_hz, const Eigen::Matrix3d& R_WD, CameraKind camera, Frame& f) {
+  const kinematics::RobotModel& model = *scene.robot;
+  const int nj = std::min(model.numJoints(), session::kLogJoints);
+  f.scene = &scene;
+  f.camera = camera;
+  f.camera_pose.reset();
+  f.q = Eigen::Map<const Eigen::VectorXd>(r.robot_q.data(), nj);
+  f.robot_colliding = r.robot_d_col < scene.thresholds.d_col;
+  f.robot_unstable = r.robot_d_sta < scene.thresholds.d_sta;
+  f.set_point_W = vec(r.p_W);
+  f.path_W.clear();
+  if (r.path_id != 0) f.path_W = path_W;
+  f.targets.assign(done.size(), TargetState::kPending);
+  for (std::size_t i = 0; i < done.size(); ++i) {
+    if (done[i]) f.targets[i] = TargetState::kDone;
+  }
+  if (r.target >= 0 && r.target < static_cast<int>(f.targets.size())) {
+    f.targets[static_cast<std::size_t>(r.target)] = TargetState::kCurrent;
+  }
+  f.arrows.clear();
+  const Eigen::Vector3d force_W = R_WD * vec(r.f_D);
+  if (force_W.norm() > 1e-3) {
+    Arrow a;
+    a.from_W = vec(r.p_W);
+    a.vector_W = SessionFrames::kArrowMetresPerNewton * force_W;
+    f.arrows.push_back(a);
+  }
+  OverlayValues ov;
+  ov.mode = r.mode == 1 ? "guided" : "free";
+  ov.t_s = r.t_s;
+  ov.d_col_m = r.robot_d_col;
+  ov.d_sta_rad = r.robot_d_sta;
+  ov.ik_error_m = r.ik_error;
+  ov.loop_hz = loop_hz;
+  ov.target = r.target;
+  ov.targets_done = r.targets_done;
+  ov.targets = static_cast<int>(scene.targets_W.size());
+  f.overlay = overlayLines(ov);
+}
+
 SessionFrames::SessionFrames(const session::SessionLog& log, const scene::Scene& scene)
     : log_(log), scene_(scene), R_WD_(deviceToWorld(log)), done_(scene.targets_W.size(), 0) {}
 
@@ -84,43 +126,7 @@ void SessionFrames::frame(std::size_t k, CameraKind camera, Frame& f) {
       done_[static_cast<std::size_t>(e.target)] = 1;
     }
   }
-  const kinematics::RobotModel& model = *scene_.robot;
-  const int nj = std::min(model.numJoints(), session::kLogJoints);
-  f.scene = &scene_;
-  f.camera = camera;
-  f.camera_pose.reset();
-  f.q = Eigen::Map<const Eigen::VectorXd>(r.robot_q.data(), nj);
-  f.robot_colliding = r.robot_d_col < scene_.thresholds.d_col;
-  f.robot_unstable = r.robot_d_sta < scene_.thresholds.d_sta;
-  f.set_point_W = vec(r.p_W);
-  f.path_W.clear();
-  if (r.path_id != 0) f.path_W = path_;
-  f.targets.assign(done_.size(), TargetState::kPending);
-  for (std::size_t i = 0; i < done_.size(); ++i) {
-    if (done_[i]) f.targets[i] = TargetState::kDone;
-  }
-  if (r.target >= 0 && r.target < static_cast<int>(f.targets.size())) {
-    f.targets[static_cast<std::size_t>(r.target)] = TargetState::kCurrent;
-  }
-  f.arrows.clear();
-  const Eigen::Vector3d force_W = R_WD_ * vec(r.f_D);
-  if (force_W.norm() > 1e-3) {
-    Arrow a;
-    a.from_W = vec(r.p_W);
-    a.vector_W = kArrowMetresPerNewton * force_W;
-    f.arrows.push_back(a);
-  }
-  OverlayValues ov;
-  ov.mode = r.mode == 1 ? "guided" : "free";
-  ov.t_s = r.t_s;
-  ov.d_col_m = r.robot_d_col;
-  ov.d_sta_rad = r.robot_d_sta;
-  ov.ik_error_m = r.ik_error;
-  ov.loop_hz = loopRate(k);
-  ov.target = r.target;
-  ov.targets_done = r.targets_done;
-  ov.targets = static_cast<int>(scene_.targets_W.size());
-  f.overlay = overlayLines(ov);
+  recordFrame(scene_, r, path_, done_, loopRate(k), R_WD_, camera, f);
 }
 
 }  // namespace ctr::render

@@ -32,10 +32,14 @@ struct RendererOptions {
   bool cache_static = true;
 };
 
+class GlContext;  // src/render/gl_context.h (private to the module)
+
 class Renderer {
  public:
   /// An off-screen renderer (OSMesa, OpenGL 3.3 core). Throws RenderUnavailable.
   explicit Renderer(const RendererOptions& options = {});
+  /// The same renderer on a given context (the window's GLFW one, inside ctr_render).
+  Renderer(std::unique_ptr<GlContext> context, const RendererOptions& options);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -44,6 +48,14 @@ class Renderer {
   Image render(const Frame& frame);
   /// The same into a caller-owned image (reuses its storage: no allocation after the first).
   void render(const Frame& frame, Image& out);
+  /// Draws a frame and copies it 1:1 into the context's default framebuffer (the window's back
+  /// buffer) with its bottom left corner at (x, y) [px from the bottom left]; no read-back.
+  void present(const Frame& frame, int x, int y);
+  /// Clears the default framebuffer's width x height to the background colour.
+  void clearDefaultFramebuffer(int width, int height);
+  /// Reads a rectangle of the default framebuffer's back buffer (rows top first): what a
+  /// window shows there before it swaps.
+  void readDefaultFramebuffer(int x, int y, int width, int height, Image& out);
   /// New picture size (the next render uses it).
   void resize(int width, int height);
   const RendererOptions& options() const;

@@ -21,6 +21,15 @@ namespace ctr::render {
 /// lacks it. *hash_matches (when given): whether the header's scene hash is this build's.
 scene::Scene sceneOfLog(const session::SessionLog& log, bool* hash_matches = nullptr);
 
+/// The frame of one record, as SessionFrames draws it: the robot of record, the set-point, path
+/// (drawn while record.path_id != 0), targets (done flags, the record's current one), the force
+/// sent (R_WD turns the device frame into the world) and the overlay (loop_hz: its loop rate).
+/// The window draws the live session's snapshots with it, so a screenshot of tick k and
+/// `replay --at` of tick k are the same picture.
+void recordFrame(const scene::Scene& scene, const session::SessionRecord& r,
+                 const std::vector<Eigen::Vector3d>& path_W, const std::vector<std::uint8_t>& done,
+                 double loop_hz, const Eigen::Matrix3d& R_WD, CameraKind camera, Frame& f);
+
 /// Walks a log forward in time. The log and the scene must outlive it.
 class SessionFrames {
  public:
