@@ -3,6 +3,8 @@
 //   --sim --deterministic   the simulated hand in process on a simulated clock (byte-identical
 //                           logs for the same seeds); --operator drives it
 //   --sim | --port | --keyboard   real time: the loop, the IK pool and the session on threads
+//   --window                the session's window (render/window.h) on this, the main, thread
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -21,6 +23,11 @@
 #include "ctr/session/realtime.h"
 #define CTR_HAVE_REALTIME 1
 #endif
+#if defined(CTR_HAVE_REALTIME) && defined(CTR_RENDER_HAS_WINDOW)
+#include "ctr/render/renderer.h"
+#include "ctr/render/window.h"
+#define CTR_HAVE_WINDOW 1
+#endif
 
 namespace ctr::app {
 namespace {
@@ -28,6 +35,8 @@ namespace {
 struct SessionCli {
   std::string scene, roadmap, haptics, port, log, mode = "free", op = "none";
   bool sim = false, keyboard = false, deterministic = false, json = false, quiet = false;
+  bool window = false;
+  std::string screenshot_dir = "out/screenshots";
   std::uint64_t seed = 1;
   int operator_index = 0;
   double seconds = 600;
@@ -100,6 +109,15 @@ void runSession(const SessionCli& c) {
       throw UsageError{std::string("--fault: ") + e.what()};
     }
   }
+  if (c.window && c.deterministic) {
+    throw UsageError{"--window shows a real-time session: drop --deterministic"};
+  }
+  if (c.window && c.keyboard) {
+    throw UsageError{"--window takes the keys itself: give --sim or --port"};
+  }
+#if !defined(CTR_HAVE_WINDOW)
+  if (c.window) throw UsageError{"--window: this build has no window (libglfw3-dev, libimgui-dev)"};
+#endif
   if (!(c.seconds > 0 && c.seconds <= 24 * 3600)) {
     throw UsageError{"--seconds: must lie in (0, 86400]"};
   }
@@ -139,8 +157,50 @@ void runSession(const SessionCli& c) {
       rt_progress.update(done, total);
       return true;
     };
+#if defined(CTR_HAVE_WINDOW)
+    // The window on this thread (GLFW's main thread); runRealtime calls its frame in place of
+    // the supervision loop's sleep. It reads the live channels and sends actions (source "ui").
+    std::unique_ptr<session::LiveChannels> live;
+    std::unique_ptr<render::SessionWindow> window;
+    if (c.window) {
+      live = std::make_unique<session::LiveChannels>();
+      render::WindowOptions wo;
+      wo.R_WD = setup.haptics.tick.mapping.R_WD;
+      wo.screenshot_dir = c.screenshot_dir;
+      try {
+        window = std::make_unique<render::SessionWindow>(setup.scene, *live, wo);
+      } catch (const render::RenderUnavailable& e) {
+        throw std::runtime_error(std::string("--window: ") + e.what());
+      }
+      if (!c.quiet && !c.json) std::printf("window: %s\n", window->glInfo().c_str());
+      std::fflush(stdout);
+      ro.live = live.get();
+      ro.ui_frame = [&window] { return window->frame(); };
+    }
+#endif
     const session::RunResult r = session::runRealtime(setup, log, c.faults, ro);
     rt_progress.finish();
+    std::string window_json;
+#if defined(CTR_HAVE_WINDOW)
+    if (window) {
+      std::vector<double> ms = window->stats().frame_ms;
+      const double p50 = session::RealtimeStats::quantile(ms, 0.5);
+      const double p99 = session::RealtimeStats::quantile(ms, 0.99);
+      char w[512];
+      std::snprintf(w, sizeof w,
+                    ",\n  \"window_frames\": %zu,\n  \"window_frame_p50_ms\": %.2f,\n"
+                    "  \"window_frame_p99_ms\": %.2f,\n  \"window_screenshots\": %d,\n"
+                    "  \"window_actions\": %d,\n  \"window_actions_dropped\": %d",
+                    ms.size(), p50, p99, window->stats().screenshots, window->stats().actions_sent,
+                    window->stats().actions_dropped);
+      window_json = w;
+      if (!c.json) {
+        std::printf("window: %zu frames, frame time p50 %.1f ms p99 %.1f ms; %d screenshots\n",
+                    ms.size(), p50, p99, window->stats().screenshots);
+      }
+      window.reset();  // the window closes before the summary is printed
+    }
+#endif
     char extra[1024];
     std::snprintf(
         extra, sizeof extra,
@@ -156,7 +216,7 @@ void runSession(const SessionCli& c) {
         stats.grant.find("SCHED_FIFO: granted") != std::string::npos ? "true" : "false",
         stats.ik_threads, stats.ik_improvements, static_cast<unsigned long long>(stats.ticks_lost),
         stats.arms, stats.rearm_attempts);
-    printSummary(r, log, c.json, extra);
+    printSummary(r, log, c.json, extra + window_json);
     if (!c.json) {
       std::printf(
           "haptic tick p50 %.0f p99 %.0f p99.9 %.0f us; wake-up latency p99 %.0f us; "
@@ -208,6 +268,11 @@ const CommandRegistrar kRegisterSession("session", [](CLI::App& root) {
   sub->add_option("--log", c->log,
                   "session log to write (default: out/sessions/session-<...>.ctrlog)");
   sub->add_option("--fault", c->faults, "real-time --sim: device faults, as device-sim --fault");
+  sub->add_flag("--window", c->window,
+                "real time: the 3D view and panels in a window (keys in docs/render.md; F12 "
+                "screenshot, Esc ends the session)");
+  sub->add_option("--screenshot-dir", c->screenshot_dir, "--window: where F12 writes PNGs")
+      ->capture_default_str();
   sub->add_flag("--json", c->json, "print the summary as JSON");
   sub->add_flag("--quiet", c->quiet, "no progress line");
   sub->callback([c] { runSession(*c); });
