@@ -19,6 +19,14 @@ set(CTR_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) o
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CtrModule)
 
+# Install layout (cmake --install BUILD --prefix P): executables in P/bin, the project's data in
+# P/share/ctrguide/{config,assets}. An installed ctrguide finds its data relative to its own
+# directory (CTR_DATA_FROM_BINDIR, "../share/ctrguide" by default), so the prefix may move; it
+# never reads the source tree (robot, scene and haptics defaults and the shaders are embedded).
+include(GNUInstallDirs)
+set(CTR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/ctrguide)
+file(RELATIVE_PATH CTR_DATA_FROM_BINDIR /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${CTR_INSTALL_DATADIR})
+
 # Third-party packages, all from Debian 12 (scripts/setup.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
@@ -63,4 +71,18 @@ endif()
 if(CTR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+# What `cmake --install` puts under the prefix (component "runtime"; tests and benchmarks are
+# not installed). The SPL scenes are left out: their meshes are not part of the project and the
+# files point at them by a path relative to the source tree (config/scenes/README.md).
+foreach(exe ctrguide ctrguide-mpi)
+  if(TARGET ${exe})
+    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+  endif()
+endforeach()
+install(DIRECTORY config/ DESTINATION ${CTR_INSTALL_DATADIR}/config COMPONENT runtime
+        PATTERN "spl-*.yaml" EXCLUDE)
+if(TARGET ctr_render)
+  install(DIRECTORY assets/ DESTINATION ${CTR_INSTALL_DATADIR}/assets COMPONENT runtime)
 endif()

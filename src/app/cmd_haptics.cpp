@@ -133,10 +133,12 @@ void runHaptics(const RunCli& c) {
   if ((!c.port.empty()) + c.sim + c.keyboard != 1) {
     throw UsageError{"haptics: give exactly one of --port PATH, --sim, --keyboard"};
   }
-  const std::string cfg_path = c.config.empty() ? haptics::defaultHapticsConfigPath() : c.config;
+  // Without --config: the default embedded at build time (an installed ctrguide has no source
+  // tree to read config/haptics/default.yaml from).
+  const std::string cfg_path = c.config.empty() ? "<embedded default>" : c.config;
   haptics::HapticsConfig cfg;
   try {
-    cfg = haptics::loadHapticsConfig(cfg_path);
+    cfg = c.config.empty() ? haptics::defaultHapticsConfig() : haptics::loadHapticsConfig(c.config);
   } catch (const haptics::HapticsConfigError& e) {
     throw UsageError{e.what()};  // a bad configuration file is bad input: exit 2
   }
@@ -266,7 +268,8 @@ const CommandRegistrar kRegisterHaptics("haptics", [](CLI::App& root) {
   sub->add_flag("--keyboard", c->keyboard, "keys move the hand (a/d s/w f/r, space, c)");
   sub->add_option("--seconds", c->seconds, "how long")->capture_default_str();
   sub->add_option("--log", c->log, "session log to write (.ctrlog)");
-  sub->add_option("--config", c->config, "haptics YAML (default config/haptics/default.yaml)");
+  sub->add_option("--config", c->config,
+                  "haptics YAML (default: the embedded config/haptics/default.yaml)");
   sub->add_option("--anatomy", c->anatomy,
                   "forbidden region: sphere (a 21 mm cavity), none, scene (the default scene), or "
                   "a mesh file (cavity wall, mm)")

@@ -16,3 +16,5 @@ ctr_add_module(config
   PUBLIC_DEPS ctr_kinematics
   PRIVATE_DEPS yaml-cpp)
 target_compile_definitions(ctr_config PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_property(SOURCE robot_file.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             CTR_DATA_FROM_BINDIR="${CTR_DATA_FROM_BINDIR}")

@@ -501,7 +501,7 @@ std::string defaultRobotPath() {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path dir = exe.parent_path();
-    candidates.push_back(dir.parent_path() / "share" / "ctrguide" / "robots" / "paper-table2.yaml");
+    candidates.push_back((dir / CTR_DATA_FROM_BINDIR / rel).lexically_normal());  // installed
     fs::path up = dir;
     for (int i = 0; i < 6 && !up.empty(); ++i, up = up.parent_path()) {
       candidates.push_back(up / rel);

@@ -72,4 +72,7 @@ if(TARGET ctr_session)
   endif()
 endif()
 target_compile_definitions(ctr_render PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION share/ctrguide/assets)
+# Asset lookup (assets.cpp): the installed copy relative to the executable; the source tree only
+# for an executable inside this build tree. The install rule is in the root CMakeLists.txt.
+set_property(SOURCE assets.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             CTR_BINARY_DIR="${PROJECT_BINARY_DIR}" CTR_DATA_FROM_BINDIR="${CTR_DATA_FROM_BINDIR}")

@@ -1,4 +1,7 @@
-// Asset lookup: environment override, installed copy, source tree, embedded copy.
+// Asset lookup, first found wins: $CTR_ASSETS_DIR ("embedded": the embedded copy only); the
+// installed copy relative to the executable (<bindir>/../share/ctrguide/assets); the source
+// tree's assets/, only for an executable inside the build tree it was built in (an installed
+// binary never reads the source tree, which may have moved on or be gone); the embedded copy.
 #include "ctr/render/assets.h"
 
 #include <unistd.h>
@@ -48,8 +51,11 @@ AssetText loadAsset(const std::string& relative) {
   const bool embedded_only = env && std::string(env) == "embedded";
   if (env && *env && !embedded_only) dirs.emplace_back(env);
   const std::string exe = executableDir();
-  if (!exe.empty() && !embedded_only) dirs.push_back(exe + "/../share/ctrguide/assets");
-  if (!embedded_only) dirs.emplace_back(CTR_SOURCE_DIR "/assets");
+  if (!exe.empty() && !embedded_only) dirs.push_back(exe + "/" CTR_DATA_FROM_BINDIR "/assets");
+  const std::string build_tree = CTR_BINARY_DIR "/";
+  if (!embedded_only && exe.compare(0, build_tree.size(), build_tree) == 0) {
+    dirs.emplace_back(CTR_SOURCE_DIR "/assets");
+  }
   AssetText a;
   for (const std::string& d : dirs) {
     const std::string path = d + "/" + relative;

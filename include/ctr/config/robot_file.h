@@ -46,7 +46,9 @@ std::shared_ptr<const kinematics::RobotModel> loadRobotText(const std::string& t
 
 /// Path of the project's default robot file (config/robots/paper-table2.yaml): looked for under
 /// $CTR_SOURCE_DIR, then under the source tree this library was built from, then beside the
-/// running executable (../share/ctrguide/robots/ and the parents of its directory).
+/// running executable (its installed copy, ../share/ctrguide/config/robots/, and config/robots/
+/// under the parents of its directory). For tests and tools: no command reads it (they use the
+/// embedded loadDefaultRobot(), so an installed ctrguide needs no file).
 /// Empty string if none of them exists (use loadDefaultRobot(), which needs no file).
 std::string defaultRobotPath();
 
