@@ -29,6 +29,7 @@ PACKAGES=(
   libimgui-dev             # the window's panels (Dear ImGui, GLFW + OpenGL 3 backends)
   xvfb xdotool             # window tests on a virtual X display, with synthetic key presses
   gnuplot-nox              # the study's box plots (pngcairo terminal, from a generated script)
+  strace                   # app_install: proves an installed ctrguide never touches the source tree
 )
 
 missing=()

@@ -18,3 +18,20 @@ if(TARGET ctrguide)
   # the executable these tests run.
   set_property(GLOBAL APPEND PROPERTY CTR_TESTS_sanitize ctrguide)
 endif()
+
+# `cmake --install` into a temporary prefix, then the installed ctrguide run from a directory
+# outside the source tree under strace: fails if any run touches the source tree (docs/install.md).
+# The installed binaries must exist: run it after a full build (ctest does not build).
+if(TARGET ctrguide)
+  if(TARGET ctrguide-mpi)
+    set(ctr_expect_mpi 1)
+  else()
+    set(ctr_expect_mpi 0)
+  endif()
+  add_test(NAME app_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND}
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ctrguide>
+                   ${ctr_expect_mpi})
+  # 77: strace missing or not allowed to trace here (the source-tree check could not be made).
+  set_tests_properties(app_install PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
