@@ -3,8 +3,8 @@
 # directory outside the source tree with CTR_SOURCE_DIR, CTR_ASSETS_DIR and DISPLAY unset, the
 # installed binary runs demo, a deterministic simulated session, its replay and a render, and
 # their outputs are checked. Every run is traced (strace, file syscalls: open, stat, access,
-# exec, ...): one touching a path under the source tree fails the test, so nothing here works
-# only because the source tree is still on this machine. The render must read the installed
+# exec, ...): one touching a path under the source or build tree fails the test, so nothing here
+# works only because the checkout is still on this machine. The render must read the installed
 # shaders (not fall back to the embedded copy) and draw the picture the build-tree binary draws.
 # Without a usable strace the other checks still run and the test reports itself skipped (77).
 # Usage: install_test.sh CMAKE BUILD_DIR SOURCE_DIR BUILD_CTRGUIDE EXPECT_MPI(0|1)
@@ -12,6 +12,12 @@ set -uo pipefail
 cmake=$1
 build=$2
 src=$(realpath "$3")
+build_real=$(realpath "$2")
+# The paths a run must not name: the source and build trees, as given and resolved.
+watched=()
+for d in "$3" "$src" "$2" "$build_real"; do
+  watched+=(-e "\"${d%/}/" -e "\"${d%/}\"")
+done
 build_bin=$(realpath "$4")
 expect_mpi=$5
 
@@ -86,8 +92,8 @@ run() {  # run NAME CMD...: in $work, with neither the source tree's variables n
     ok "$name"
   fi
   if [ ${#tracer[@]} -gt 0 ]; then
-    if grep -F -e "\"$src/" -e "\"$src\"" "$trace" >"$tmp/hits.$n"; then
-      fail "$name touched the source tree:"
+    if grep -F "${watched[@]}" "$trace" >"$tmp/hits.$n"; then
+      fail "$name touched the source or build tree:"
       head -5 "$tmp/hits.$n" | sed 's/^/  /'
     fi
   fi
@@ -155,4 +161,4 @@ if [ ${#tracer[@]} -eq 0 ]; then
   echo "install checks passed, but without strace the source tree was not watched: skipped"
   exit 77
 fi
-echo "install checks passed; no run touched $src"
+echo "install checks passed; no run touched $src or $build_real"
