@@ -38,9 +38,14 @@ function(ctr_add_test name)
   # One label string: gtest_discover_tests splits a list of labels into property names (only
   # the first label reached CTest). The presets select by regex (ctest -L sanitize / threads),
   # which a joined "sanitize+threads" matches both ways.
+  # An empty LABELS value would vanish from the argument list and make ENVIRONMENT the label
+  # (and drop the environment), so a test without labels passes no LABELS property.
   string(REPLACE ";" "+" labels "${T_LABELS}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}"
-                       ENVIRONMENT "CTR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(props ENVIRONMENT "CTR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(labels)
+    list(APPEND props LABELS "${labels}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
   # Sanitizer presets build only the tests that run under them (tests_sanitize, tests_threads).
   foreach(label IN LISTS T_LABELS)
     set_property(GLOBAL APPEND PROPERTY CTR_TESTS_${label} ${name})
