@@ -3,7 +3,7 @@
 # cmd_<name>.cpp is compiled when the module it needs is configured (CTR_MODULES may be a subset):
 # by default the module called <name>; the table below names the others.
 set(CTR_CMD_NEEDS_fk config)
-set(CTR_CMD_NEEDS_demo config)
+set(CTR_CMD_NEEDS_demo config scene roadmap session)  # + render for its pictures
 set(CTR_CMD_NEEDS_check scene)
 set(CTR_CMD_NEEDS_scene scene roadmap)
 set(CTR_CMD_NEEDS_plan planner session ik scene)
@@ -36,6 +36,10 @@ endforeach()
 set(CTR_APP_HELPERS)
 if(TARGET ctr_scene AND TARGET ctr_roadmap)
   list(APPEND CTR_APP_HELPERS scene_roadmap.cpp)
+endif()
+# The parts of `demo`: its kinematics table and the roadmap cache (with the modules demo needs).
+if(TARGET ctr_scene AND TARGET ctr_roadmap AND TARGET ctr_session)
+  list(APPEND CTR_APP_HELPERS demo_kinematics.cpp roadmap_cache.cpp)
 endif()
 # Picture options of `render` and `replay`, and the frames of a session log (with ctr_render).
 if(TARGET ctr_render)

@@ -1,7 +1,12 @@
-// `ctrguide demo`: the quick-start job. Solves a handful of representative configurations of
-// the default robot (embedded, so no file is needed), prints tip, S, d_sta and stability, and
-// writes the centre lines (demo_shapes.csv) and a summary (demo_summary.json). No display, no
-// hardware. Later issues grow it into a full session (anatomy, roadmap, guidance).
+// `ctrguide demo`: the quick start's main job, the whole system on the embedded default (APP.md;
+// issue 11 "The main job"), with no file, display or hardware:
+//   1. kinematics: representative configurations of the robot (demo_shapes.csv, demo_summary.json)
+//   2. the scene's roadmap: built on first use with progress and cached (out/cache), or --roadmap
+//   3. a deterministic guided session by the simulated operator (session.ctrlog)
+//   4. its replay to three screenshots and a short time-lapse MP4 (from the log's records)
+//   5. the paper's metrics i-vi (metrics.json) and the run's report (demo_report.json)
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,164 +15,209 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cmd_fk.h"
 #include "command_registry.h"
-#include "ctr/config/robot_file.h"
+#include "ctr/session/metrics.h"
+#include "ctr/session/session.h"
+#include "demo.h"
+#include "progress.h"
+#include "roadmap_cache.h"
+#include "scene_roadmap.h"
+#if defined(CTR_APP_HAS_RENDER)
+#include "pictures.h"
+#define CTR_DEMO_PICTURES 1
+#endif
 
 namespace ctr::app {
 namespace {
 
-/// A demo configuration: every section at the same fraction of its phi_max, base angles per
-/// tube innermost first (missing tubes 0). Angles are chosen for the default robot (tubes zc,
-/// fc, vc_inner, vc_outer).
-struct DemoConfig {
-  const char* name;
-  double extension;  // fraction of phi_max, every section
-  std::vector<double> alpha_deg;
-};
-
-const std::vector<DemoConfig>& demoConfigs() {
-  static const std::vector<DemoConfig> configs = {
-      {"retracted", 0.0, {0, 0, 0, 0}},
-      {"quarter extended", 0.25, {0, 0, 0, 0}},
-      {"half extended", 0.5, {0, 0, 0, 0}},
-      {"fully extended", 1.0, {0, 0, 0, 0}},
-      {"full / FC turned 90 deg", 1.0, {0, 90, 0, 0}},
-      {"full / VC pair 90 deg apart", 1.0, {0, 0, 45, -45}},
-      {"full / VC pair opposed", 1.0, {0, 0, 90, -90}},
-      {"half / all turned", 0.5, {30, -60, 120, 45}},
-  };
-  return configs;
-}
-
 struct DemoOptions {
   std::string out = "out/demo";
-  std::string robot;
+  std::string robot;    // the kinematics part only
+  std::string scene;    // empty: embedded default
+  std::string roadmap;  // empty: cached build
+  RoadmapCacheRequest cache;
+  std::uint64_t seed = 1;  // the operator's
+  double seconds = 300;    // session time limit
+  double video_s = 20;     // the time-lapse's length at most [s]
+  std::string size = "1280x720";
+  bool kinematics_only = false;
+  bool quiet = false;
 };
 
-std::ofstream openOut(const std::filesystem::path& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-  return f;
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void writeText(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream f(p);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + p.string());
 }
 
 void runDemo(const DemoOptions& o) {
-  std::shared_ptr<const kinematics::RobotModel> model;
-  std::string source = o.robot;
-  try {
-    if (o.robot.empty()) {
-      model = config::loadDefaultRobot();
-      source = "embedded config/robots/paper-table2.yaml";
-    } else {
-      model = config::loadRobotFile(o.robot);
-    }
-  } catch (const config::ConfigError& e) {
-    throw UsageError{e.what()};
-  }
+  const auto t_all = Clock::now();
+  if (!(o.seconds > 0 && o.seconds <= 3600)) throw UsageError{"--seconds: must lie in (0, 3600]"};
+  if (!(o.video_s > 0 && o.video_s <= 600))
+    throw UsageError{"--video-seconds: must lie in (0, 600]"};
+  if (o.cache.vertices < 1000) throw UsageError{"--vertices: at least 1000"};
   const std::filesystem::path dir(o.out);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw UsageError{"--out: cannot create directory '" + o.out + "'" +
-                     (ec ? ": " + ec.message() : std::string())};
-  }
 
-  std::printf("CTRGuide demo: robot %s (%d tubes, %d sections, %d DoF) from %s\n",
-              model->name().c_str(), model->numTubes(), model->numSections(), model->numJoints(),
-              source.c_str());
-  std::printf("%-28s %-30s %10s %12s  %s\n", "configuration", "tip x, y, z [mm]", "S",
-              "d_sta [deg]", "verdict");
-
-  std::ofstream csv = openOut(dir / "demo_shapes.csv");
-  csv << "config,name,point,s_m,x_m,y_m,z_m,radius_m\n";
-  std::string json = "{\n  \"robot\": " + jsonString(model->name()) +
-                     ",\n  \"source\": " + jsonString(source) +
-                     ",\n  \"shapes_csv\": \"demo_shapes.csv\",\n  \"configurations\": [\n";
-
-  FkRequest req;
-  kinematics::KinematicsData data(*model, req.arc_step);
-  int failures = 0;
-  char buf[256];
-  for (std::size_t c = 0; c < demoConfigs().size(); ++c) {
-    const DemoConfig& cfg = demoConfigs()[c];
-    Eigen::VectorXd phi(model->numSections());
-    for (int k = 0; k < model->numSections(); ++k)
-      phi[k] = cfg.extension * model->section(k).phi_max;
-    req.s_end = model->tubeEndsFromPhi(phi);
-    req.alpha = Eigen::VectorXd::Zero(model->numTubes());
-    for (int i = 0; i < model->numTubes() && i < static_cast<int>(cfg.alpha_deg.size()); ++i) {
-      req.alpha[i] = cfg.alpha_deg[i] * kDeg;
-    }
-    checkPlacement(*model, req.s_end);
-    const FkResult r = solveFk(*model, req, data);
-    const bool ok = r.bvp.converged;
-    failures += ok ? 0 : 1;
-
-    std::string verdict;
-    if (!ok) {
-      verdict = "no equilibrium found";
-    } else {
-      verdict = r.stability.stable ? "stable" : "UNSTABLE";
-      verdict +=
-          r.bvp.unique ? ", unique root" : ", " + std::to_string(r.bvp.roots_found) + " roots";
-      if (r.bvp.start_index > 0) verdict += " (restart " + std::to_string(r.bvp.start_index) + ")";
-    }
-    std::snprintf(buf, sizeof buf, "%8.3f, %8.3f, %8.3f", data.p_BTip.x() * 1e3,
-                  data.p_BTip.y() * 1e3, data.p_BTip.z() * 1e3);
-    std::printf("%-28s %-30s %10.4g %12.3f  %s\n", cfg.name, ok ? buf : "-", ok ? data.S : NAN,
-                ok ? r.stability.d_sta / kDeg : NAN, verdict.c_str());
-
-    if (ok) {
-      for (int p = 0; p < data.num_points; ++p) {
-        std::snprintf(buf, sizeof buf, "%zu,\"%s\",%d,%.10g,%.10g,%.10g,%.10g,%.10g\n", c, cfg.name,
-                      p, data.s[p], data.p_BC[p].x(), data.p_BC[p].y(), data.p_BC[p].z(),
-                      data.radius[p]);
-        csv << buf;
-      }
-    }
-    const double nan = std::nan("");
-    json += std::string(c ? ",\n" : "") + "    {\"name\": " + jsonString(cfg.name) +
-            ", \"phi_m\": " + jsonArray(phi) + ", \"alpha_base_rad\": " + jsonArray(req.alpha) +
-            ",\n     \"alpha_tip_rad\": " + jsonArray(data.alpha_tip) +
-            ", \"tip_m\": " + (ok ? jsonArray(data.p_BTip) : "null") +
-            ",\n     \"S\": " + jsonNumber(ok ? data.S : nan) +
-            ", \"d_sta_deg\": " + jsonNumber(ok ? r.stability.d_sta / kDeg : nan) +
-            ", \"stable\": " + (ok && r.stability.stable ? "true" : "false") +
-            ", \"converged\": " + (ok ? "true" : "false") +
-            ", \"unique\": " + (r.bvp.unique ? "true" : "false") +
-            ", \"points\": " + std::to_string(ok ? data.num_points : 0) + "}";
-  }
-  json += "\n  ],\n  \"arc_step_m\": " + jsonNumber(req.arc_step) +
-          ",\n  \"failures\": " + std::to_string(failures) + "\n}\n";
-  openOut(dir / "demo_summary.json") << json;
-  csv.close();
-  if (!csv) throw std::runtime_error("cannot write " + (dir / "demo_shapes.csv").string());
-
-  std::printf("wrote %s and %s\n", (dir / "demo_shapes.csv").string().c_str(),
-              (dir / "demo_summary.json").string().c_str());
-  std::printf(
-      "S = det(d alpha_base / d alpha_tip) > 0: locally stable; d_sta >= 0: stable by the "
-      "paper's measure (SPEC 1.4)\n");
+  std::printf("== 1/5 kinematics of the robot\n");
+  auto t = Clock::now();
+  const int failures = runKinematicsDemo(o.robot, o.out);
+  const double kinematics_s = since(t);
   if (failures > 0) {
     std::fprintf(stderr, "error: %d configuration(s) found no equilibrium\n", failures);
     exitCode() = 1;
+    return;
   }
+  if (o.kinematics_only) return;
+
+  std::printf("== 2/5 scene and roadmap\n");
+  std::fflush(stdout);
+  t = Clock::now();
+  const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
+  std::string roadmap_path = o.roadmap;
+  bool built = false;
+  double build_s = 0;
+  if (roadmap_path.empty()) {
+    RoadmapCacheRequest req = o.cache;
+    req.scene_path = o.scene;
+    req.quiet = o.quiet;
+    const CachedRoadmap c = cachedRoadmap(s, req);
+    roadmap_path = c.path;
+    built = c.built;
+    build_s = c.build_s;
+    if (c.built) {
+      std::printf("roadmap: built %zu vertices, kept the largest component (%zu) in %.1f s: %s\n",
+                  c.vertices_sampled, c.vertices_kept, c.build_s, c.path.c_str());
+    } else {
+      std::printf("roadmap: cached, %zu vertices: %s\n", c.vertices_kept, c.path.c_str());
+    }
+  } else {
+    std::printf("roadmap: %s (%zu vertices)\n", roadmap_path.c_str(),
+                openRoadmapFor(s, roadmap_path)->numVertices());
+  }
+  const double roadmap_s = since(t);
+
+  std::printf("== 3/5 deterministic guided session by the simulated operator (seed %llu)\n",
+              static_cast<unsigned long long>(o.seed));
+  std::fflush(stdout);
+  t = Clock::now();
+  session::SessionConfig cfg;
+  cfg.scene_path = o.scene;
+  cfg.roadmap_path = roadmap_path;
+  cfg.mode = session::Mode::kGuided;
+  cfg.op = session::OperatorKind::kGuided;
+  cfg.seed = o.seed;
+  cfg.seconds = o.seconds;
+  cfg.deterministic = true;
+  cfg.device = "sim";
+  session::SessionSetup setup = session::buildSetup(cfg);
+  const std::string log = (dir / "session.ctrlog").string();
+  ProgressLine progress("session", !o.quiet);
+  const session::RunResult r =
+      session::runDeterministic(setup, log, [&](double done, double total) {
+        progress.update(done, total);
+        return true;
+      });
+  progress.finish();
+  const double session_s = since(t);
+  std::printf("targets reached: %d of %d in %.1f s of session time (%.1f s wall): %s\n",
+              r.targets_reached, r.targets, r.duration_s, session_s, log.c_str());
+
+  std::printf("== 4/5 pictures of the session (headless, from the log)\n");
+  std::fflush(stdout);
+  t = Clock::now();
+  std::string pictures_json = "null";
+  const session::SessionLog session_log = session::readSessionLog(log);
+#if defined(CTR_DEMO_PICTURES)
+  {
+    const double t0 = session_log.records.front().t_s, t1 = session_log.records.back().t_s;
+    ReplayPictureOptions p;
+    p.picture.size = o.size;
+    p.quiet = o.quiet;
+    p.shots = {
+        {t0 + std::min(2.0, 0.1 * (t1 - t0)), (dir / "screenshot_start.png").string(), "overview"},
+        {0.5 * (t0 + t1), (dir / "screenshot_middle.png").string(), "tip"},
+        {t1, (dir / "screenshot_end.png").string(), "overview"}};
+    p.video = (dir / "session.mp4").string();
+    p.video_speed = std::max(1.0, std::ceil((t1 - t0) / o.video_s));
+    runReplayPictures(log, p);
+    pictures_json =
+        "{\"screenshots\": [\"screenshot_start.png\", \"screenshot_middle.png\", "
+        "\"screenshot_end.png\"], \"video\": \"session.mp4\", \"video_speed\": " +
+        jsonNumber(p.video_speed) + "}";
+  }
+#else
+  std::printf("this build has no renderer (ctr_render): no pictures\n");
+#endif
+  const double pictures_s = since(t);
+
+  std::printf("== 5/5 metrics (the paper's i-vi)\n");
+  const session::SessionMetrics m = session::computeMetrics(session_log);
+  writeText(dir / "metrics.json", "{\n" + session::metricsJson(m) + "\n}\n");
+  std::printf(
+      "duration %.1f s, tip travel %.1f mm, set-point travel %.1f mm, error integral %.3g m min, "
+      "dP_IK %.2g mm, dt_opt %.2f ms, %d of %d targets\n",
+      m.duration_s, m.tip_travel_m * 1e3, m.setpoint_travel_m * 1e3, m.error_integral_m_min,
+      m.dp_ik_mm, m.dt_opt_ms, m.targets_reached, m.targets);
+
+  const double total_s = since(t_all);
+  char stages[512];
+  std::snprintf(stages, sizeof stages,
+                "{\"kinematics\": %.2f, \"roadmap\": %.2f, \"session\": %.2f, \"pictures\": %.2f, "
+                "\"total\": %.2f}",
+                kinematics_s, roadmap_s, session_s, pictures_s, total_s);
+  const std::string report =
+      "{\n  \"roadmap\": " + jsonString(roadmap_path) +
+      ",\n  \"roadmap_built\": " + (built ? "true" : "false") +
+      ",\n  \"roadmap_build_s\": " + jsonNumber(build_s) +
+      ",\n  \"log\": \"session.ctrlog\",\n  \"targets\": " + std::to_string(r.targets) +
+      ",\n  \"targets_reached\": " + std::to_string(r.targets_reached) +
+      ",\n  \"completed\": " + (r.completed ? "true" : "false") +
+      ",\n  \"duration_s\": " + jsonNumber(r.duration_s) + ",\n  \"pictures\": " + pictures_json +
+      ",\n  \"metrics\": \"metrics.json\",\n  \"wall_s\": " + stages + "\n}\n";
+  writeText(dir / "demo_report.json", report);
+  std::printf("demo done in %.1f s (roadmap %.1f s, session %.1f s, pictures %.1f s): %s\n",
+              total_s, roadmap_s, session_s, pictures_s, o.out.c_str());
+  std::printf("next: ctrguide replay %s --json; ctrguide log metrics %s\n", log.c_str(),
+              log.c_str());
 }
 
 const CommandRegistrar kRegisterDemo("demo", [](CLI::App& root) {
-  auto opts = std::make_shared<DemoOptions>();
+  auto o = std::make_shared<DemoOptions>();
   CLI::App* sub = root.add_subcommand(
       "demo",
-      "Quick-start job: solves representative configurations of the default robot (retracted, "
-      "part and fully extended, rotated), prints tip, S, d_sta and stability, and writes "
-      "DIR/demo_shapes.csv (centre lines) and DIR/demo_summary.json.");
-  sub->add_option("--out", opts->out, "output directory")->capture_default_str();
-  sub->add_option("--robot", opts->robot, "robot YAML file (default: the embedded default robot)");
-  sub->callback([opts] { runDemo(*opts); });
+      "Quick-start job, the whole system on the embedded default: kinematics of the robot, the "
+      "scene's roadmap (built on first use and cached), a deterministic guided session by the "
+      "simulated operator, its replay to screenshots and a short MP4, and the metrics; all in "
+      "DIR (demo_shapes.csv, demo_summary.json, session.ctrlog, screenshot_*.png, session.mp4, "
+      "metrics.json, demo_report.json).");
+  sub->add_option("--out", o->out, "output directory")->capture_default_str();
+  sub->add_option("--robot", o->robot,
+                  "robot YAML of the kinematics part (default: the embedded default robot)");
+  sub->add_option("--scene", o->scene, "scene YAML (default: the embedded default scene)");
+  sub->add_option("--roadmap", o->roadmap, "use this roadmap of the scene instead of the cache");
+  sub->add_option("--cache", o->cache.cache_dir, "roadmap cache directory")->capture_default_str();
+  sub->add_option("--vertices", o->cache.vertices, "vertices of a roadmap built for the cache")
+      ->capture_default_str();
+  sub->add_option("--roadmap-seed", o->cache.seed, "seed of a roadmap built for the cache")
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed, "the simulated operator's seed")->capture_default_str();
+  sub->add_option("--seconds", o->seconds, "session time limit [s]")->capture_default_str();
+  sub->add_option("--video-seconds", o->video_s, "the time-lapse video's length at most [s]")
+      ->capture_default_str();
+  sub->add_option("--size", o->size, "picture size WxH")->capture_default_str();
+  sub->add_flag("--kinematics-only", o->kinematics_only, "only the kinematics part (seconds)");
+  sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->callback([o] { runDemo(*o); });
 });
 
 }  // namespace

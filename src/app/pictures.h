@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ctr/render/frame.h"
 #include "ctr/render/renderer.h"
@@ -32,18 +33,29 @@ render::RendererOptions rendererOptions(const PictureOptions& o, bool video = fa
 /// An off-screen renderer; a missing GL/OSMesa is a runtime failure (exit 1) with its reason.
 std::unique_ptr<render::Renderer> makeRenderer(const render::RendererOptions& o);
 
-/// What `replay` does with pictures: any of a video, screenshots every S seconds, one PNG at T.
+/// One picture of a log at a session time, with its own camera (empty: the --camera one).
+struct ReplayShot {
+  double at_s = 0;
+  std::string png, camera;
+};
+
+/// What `replay` does with pictures: any of a video, screenshots every S seconds, one PNG at T
+/// (`ctrguide demo` asks for several shots and a time-lapse video).
 struct ReplayPictureOptions {
   PictureOptions picture;
-  std::string video;        ///< --video OUT.mp4
-  double fps = 30;          ///< --fps
-  std::string codec;        ///< --codec avc1 | mp4v (empty: avc1, else mp4v)
-  std::string screenshots;  ///< --screenshots DIR
-  double every_s = 1;       ///< --every S
-  double at_s = -1;         ///< --at T (with --png)
-  std::string png;          ///< --png OUT
+  std::string video;              ///< --video OUT.mp4
+  double fps = 30;                ///< --fps
+  double video_speed = 1;         ///< --video-speed: session seconds per video second
+  std::string codec;              ///< --codec avc1 | mp4v (empty: avc1, else mp4v)
+  std::string screenshots;        ///< --screenshots DIR
+  double every_s = 1;             ///< --every S
+  double at_s = -1;               ///< --at T (with --png)
+  std::string png;                ///< --png OUT
+  std::vector<ReplayShot> shots;  ///< more PNGs (the program's own; no flag)
   bool quiet = false;
-  bool wanted() const { return !video.empty() || !screenshots.empty() || !png.empty(); }
+  bool wanted() const {
+    return !video.empty() || !screenshots.empty() || !png.empty() || !shots.empty();
+  }
 };
 /// Adds --video, --fps, --screenshots, --every, --at, --png and the picture options.
 void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o);

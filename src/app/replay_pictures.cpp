@@ -37,6 +37,9 @@ scene::Scene sceneOf(const session::SessionLog& log) {
 void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o) {
   sub->add_option("--video", o.video, "write the session as an MP4 video (headless)");
   sub->add_option("--fps", o.fps, "video frames per second")->capture_default_str();
+  sub->add_option("--video-speed", o.video_speed,
+                  "session seconds per video second (4: a 4x time-lapse)")
+      ->capture_default_str();
   sub->add_option("--codec", o.codec, "avc1 (H.264) | mp4v (MPEG-4 part 2: faster, larger)");
   sub->add_option("--screenshots", o.screenshots, "write a PNG every --every seconds into DIR");
   sub->add_option("--every", o.every_s, "seconds between screenshots")->capture_default_str();
@@ -49,6 +52,9 @@ void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& 
   if (!o.png.empty() && o.at_s < 0) throw UsageError{"--png needs --at T (session seconds)"};
   if (o.png.empty() && o.at_s >= 0) throw UsageError{"--at needs --png OUT"};
   if (!(o.fps > 0 && o.fps <= 240)) throw UsageError{"--fps: expected 0 < fps <= 240"};
+  if (!(o.video_speed > 0 && o.video_speed <= 1000)) {
+    throw UsageError{"--video-speed: expected 0 < X <= 1000 session seconds per video second"};
+  }
   if (!o.codec.empty() && o.codec != "avc1" && o.codec != "mp4v") {
     throw UsageError{"--codec: expected avc1 or mp4v, got '" + o.codec + "'"};
   }
@@ -66,22 +72,34 @@ void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& 
   const scene::Scene s = sceneOf(log);
   const double t0 = log.records.front().t_s, t1 = log.records.back().t_s;
   std::unique_ptr<render::Renderer> renderer;
-  if (!o.png.empty() || !o.screenshots.empty()) renderer = makeRenderer(ro);
+  if (!o.png.empty() || !o.shots.empty() || !o.screenshots.empty()) renderer = makeRenderer(ro);
   render::Frame f;
   render::Image img;
 
-  if (!o.png.empty()) {
-    if (o.at_s < t0 - 1e-9 || o.at_s > t1 + 1e-9) {
+  std::vector<ReplayShot> shots = o.shots;
+  if (!o.png.empty()) shots.push_back({o.at_s, o.png, {}});
+  for (ReplayShot& shot : shots) {  // checked before any picture is drawn
+    if (shot.at_s < t0 - 1e-9 || shot.at_s > t1 + 1e-9) {
       char b[128];
       std::snprintf(b, sizeof b, "--at: the log runs from %.3f to %.3f s", t0, t1);
       throw UsageError{b};
     }
+    if (shot.camera.empty()) shot.camera = o.picture.camera;
+    PictureOptions p = o.picture;
+    p.camera = shot.camera;
+    cameraKind(p);
+  }
+  if (!shots.empty()) {
     render::SessionFrames frames(log, s);
-    frames.frame(frames.recordAt(o.at_s), camera, f);
-    renderer->render(f, img);
-    render::writePng(o.png, img);
-    std::printf("wrote %s (t %.3f s, %dx%d, camera %s)\n", o.png.c_str(), o.at_s, img.width,
-                img.height, o.picture.camera.c_str());
+    for (const ReplayShot& shot : shots) {
+      PictureOptions p = o.picture;
+      p.camera = shot.camera;
+      frames.frame(frames.recordAt(shot.at_s), cameraKind(p), f);
+      renderer->render(f, img);
+      render::writePng(shot.png, img);
+      std::printf("wrote %s (t %.3f s, %dx%d, camera %s)\n", shot.png.c_str(), shot.at_s, img.width,
+                  img.height, shot.camera.c_str());
+    }
   }
   if (!o.screenshots.empty()) {
     std::error_code ec;
@@ -106,20 +124,23 @@ void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& 
     render::VideoWriter video(o.video, o.fps, vo.width, vo.height, o.codec);
     render::SessionFrames frames(log, s);
     ProgressLine progress("video", !o.quiet);
-    const long total = static_cast<long>(std::floor((t1 - t0) * o.fps + 1e-9)) + 1;
+    const double dt = o.video_speed / o.fps;  // session seconds per video frame
+    const long total = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9)) + 1;
     for (long k = 0; k < total; ++k) {
-      frames.frame(frames.recordAt(t0 + k / o.fps), camera, f);
+      frames.frame(frames.recordAt(std::min(t1, t0 + k * dt)), camera, f);
       renderer->render(f, img);
       video.write(img);
-      if (k % 30 == 29) progress.update(k / o.fps, t1 - t0);  // session seconds
+      if (k % 30 == 29) progress.update(k * dt, t1 - t0);  // session seconds
     }
+    progress.update(t1 - t0, t1 - t0);
     progress.finish();
     video.close();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("wrote %s (%ld frames, %.3g fps, %dx%d, %s, %s, camera %s) in %.1f s\n",
-                o.video.c_str(), total, o.fps, vo.width, vo.height, video.codec().c_str(),
-                vo.samples ? "4x MSAA" : "no MSAA", o.picture.camera.c_str(), wall);
+    std::printf("wrote %s (%ld frames, %.3g fps, %gx speed, %dx%d, %s, %s, camera %s) in %.1f s\n",
+                o.video.c_str(), total, o.fps, o.video_speed, vo.width, vo.height,
+                video.codec().c_str(), vo.samples ? "4x MSAA" : "no MSAA", o.picture.camera.c_str(),
+                wall);
   }
   std::fflush(stdout);
 }

@@ -6,11 +6,27 @@ if(TARGET ctrguide)
                    ${PROJECT_SOURCE_DIR})
   add_test(NAME app_demo_cli
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
-                   ${CMAKE_CURRENT_BINARY_DIR}/demo_out)
+                   ${CMAKE_CURRENT_BINARY_DIR}/demo_out ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap
+                   kinematics)
+  # The whole job on the fixture roadmap, a 30 s session (release only: ~25 s; minutes under
+  # ASan).
+  add_test(NAME app_demo_session
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
+                   ${CMAKE_CURRENT_BINARY_DIR}/demo_session_out
+                   ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap session)
+  set_tests_properties(app_demo_session PROPERTIES TIMEOUT 300)
+  # The roadmap cache: a small roadmap built on first use, reused, rebuilt when damaged
+  # (release only: sampling under ASan takes minutes).
+  add_test(NAME app_demo_cache
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
+                   ${CMAKE_CURRENT_BINARY_DIR}/demo_cache_out
+                   ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap cache)
+  set_tests_properties(app_demo_cache PROPERTIES TIMEOUT 300)
   add_test(NAME app_cli_table
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(app_fk_cli app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  set_tests_properties(app_fk_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  set_tests_properties(app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
   # The table runs ~80 commands, several of which generate the default scene before they find
   # the bad argument (24 s each under ASan, 3 s in release): 27 s in release, minutes under ASan.
   set_tests_properties(app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 900)
