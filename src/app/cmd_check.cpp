@@ -17,8 +17,7 @@ namespace {
 
 struct CheckOptions {
   std::string scene;
-  std::string beta_mm, phi_mm, alpha_deg;
-  bool tip_angles = false;
+  ConfigurationFlags configuration;
   bool json = false;
 };
 
@@ -30,21 +29,9 @@ void runCheck(const CheckOptions& o) {
     throw UsageError{e.what()};
   }
   const kinematics::RobotModel& model = *s.robot;
-  if (o.beta_mm.empty() == o.phi_mm.empty()) {
-    throw UsageError{"give exactly one of --beta-mm (clamp positions) and --phi-mm (extensions)"};
-  }
-  if (o.alpha_deg.empty()) throw UsageError{"--alpha-deg: required (one angle per tube)"};
   FkRequest req;
   req.arc_step = s.thresholds.arc_step_fk;
-  req.tip_angles = o.tip_angles;
-  req.s_end = o.beta_mm.empty()
-                  ? model.tubeEndsFromPhi(parseVector("--phi-mm", o.phi_mm, model.numSections(),
-                                                      "one per section, innermost first", 1e-3))
-                  : model.tubeEndsFromBeta(parseVector("--beta-mm", o.beta_mm, model.numTubes(),
-                                                       "one per tube, innermost first", 1e-3));
-  req.alpha = parseVector("--alpha-deg", o.alpha_deg, model.numTubes(),
-                          "one per tube, innermost first", kDeg);
-  checkPlacement(model, req.s_end);
+  parseConfiguration(model, o.configuration, req);
 
   kinematics::KinematicsData data(model, req.arc_step);
   FkResult r = solveFk(model, req, data);
@@ -111,13 +98,7 @@ const CommandRegistrar kRegisterCheck("check", [](CLI::App& root) {
       "decision (7). Lists are comma separated, innermost first. Exit code 0 checked (accepted or "
       "not), 1 no equilibrium found, 2 bad input.");
   sub->add_option("--scene", opts->scene, "scene YAML file (default: the embedded default scene)");
-  sub->add_option("--beta-mm", opts->beta_mm,
-                  "clamp position of each tube relative to the base plane [mm]");
-  sub->add_option("--phi-mm", opts->phi_mm, "extension of each section [mm]");
-  sub->add_option("--alpha-deg", opts->alpha_deg,
-                  "base angle of each tube [deg] (tip angles with --tip-angles)");
-  sub->add_flag("--tip-angles", opts->tip_angles,
-                "--alpha-deg gives tip angles (one tip-to-base pass)");
+  addConfigurationFlags(sub, opts->configuration);
   sub->add_flag("--json", opts->json, "print JSON: d_col_mm, d_sta_deg, inside, accepted, ...");
   sub->callback([opts] { runCheck(*opts); });
 });

@@ -200,6 +200,33 @@ FkResult solveFk(const kinematics::RobotModel& model, const FkRequest& request,
   return r;
 }
 
+void addConfigurationFlags(CLI::App* sub, ConfigurationFlags& f) {
+  sub->add_option("--beta-mm", f.beta_mm,
+                  "clamp position of each tube relative to the base plane [mm]");
+  sub->add_option("--phi-mm", f.phi_mm, "extension of each section [mm]");
+  sub->add_option("--alpha-deg", f.alpha_deg,
+                  "base angle of each tube [deg] (tip angles with --tip-angles)");
+  sub->add_flag("--tip-angles", f.tip_angles,
+                "--alpha-deg gives tip angles (one tip-to-base pass)");
+}
+
+void parseConfiguration(const kinematics::RobotModel& model, const ConfigurationFlags& f,
+                        FkRequest& req) {
+  if (f.beta_mm.empty() == f.phi_mm.empty()) {
+    throw UsageError{"give exactly one of --beta-mm (clamp positions) and --phi-mm (extensions)"};
+  }
+  if (f.alpha_deg.empty()) throw UsageError{"--alpha-deg: required (one angle per tube)"};
+  req.tip_angles = f.tip_angles;
+  req.s_end = f.beta_mm.empty()
+                  ? model.tubeEndsFromPhi(parseVector("--phi-mm", f.phi_mm, model.numSections(),
+                                                      "one per section, innermost first", 1e-3))
+                  : model.tubeEndsFromBeta(parseVector("--beta-mm", f.beta_mm, model.numTubes(),
+                                                       "one per tube, innermost first", 1e-3));
+  req.alpha = parseVector("--alpha-deg", f.alpha_deg, model.numTubes(),
+                          "one per tube, innermost first", kDeg);
+  checkPlacement(model, req.s_end);
+}
+
 std::string jsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[32];

@@ -11,6 +11,10 @@
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 
+namespace CLI {
+class App;
+}
+
 namespace ctr::app {
 
 /// Degrees to radians (the command line speaks degrees): core's constant.
@@ -41,6 +45,19 @@ void checkPlacement(const kinematics::RobotModel& model, const Eigen::VectorXd& 
 /// made for model with min_arc_step <= request.arc_step. Precondition: checkPlacement passed.
 FkResult solveFk(const kinematics::RobotModel& model, const FkRequest& request,
                  kinematics::KinematicsData& data);
+
+/// The configuration flags of `check` and `render` in the command line's units: exactly one of
+/// --beta-mm (clamp positions) and --phi-mm (extensions), --alpha-deg, --tip-angles.
+struct ConfigurationFlags {
+  std::string beta_mm, phi_mm, alpha_deg;
+  bool tip_angles = false;
+  bool given() const { return !beta_mm.empty() || !phi_mm.empty() || !alpha_deg.empty(); }
+};
+void addConfigurationFlags(CLI::App* sub, ConfigurationFlags& flags);
+/// Sets request.s_end, alpha and tip_angles from the flags and checks the placement; UsageError
+/// naming the flag for a bad value or a missing one.
+void parseConfiguration(const kinematics::RobotModel& model, const ConfigurationFlags& flags,
+                        FkRequest& request);
 
 /// A number as JSON: %.10g, or null when not finite.
 std::string jsonNumber(double v);

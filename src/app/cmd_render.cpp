@@ -20,8 +20,8 @@ namespace {
 
 struct RenderCli {
   std::string scene;
-  std::string beta_mm, phi_mm, alpha_deg, set_point_mm;
-  bool tip_angles = false;
+  ConfigurationFlags configuration;
+  std::string set_point_mm;
   int target_index = 0;
   std::string png;
   PictureOptions picture;
@@ -40,25 +40,14 @@ void runRender(const RenderCli& o) {
   const int ns = model.numSections(), nt = model.numTubes();
   FkRequest req;
   req.arc_step = s.thresholds.arc_step_fk;
-  if (o.beta_mm.empty() && o.phi_mm.empty() && o.alpha_deg.empty()) {
+  if (!o.configuration.given()) {
     req.s_end = model.tubeEndsFromPhi(s.start_phi);  // the scene's start
     req.alpha = s.start_alpha_tip;
     req.tip_angles = true;
+    checkPlacement(model, req.s_end);
   } else {
-    if (!o.beta_mm.empty() && !o.phi_mm.empty()) {
-      throw UsageError{"give at most one of --beta-mm (clamp positions) and --phi-mm (extensions)"};
-    }
-    if (o.beta_mm.empty() && o.phi_mm.empty()) throw UsageError{"--phi-mm or --beta-mm: required"};
-    if (o.alpha_deg.empty()) throw UsageError{"--alpha-deg: required (one angle per tube)"};
-    req.tip_angles = o.tip_angles;
-    req.s_end = o.beta_mm.empty()
-                    ? model.tubeEndsFromPhi(parseVector("--phi-mm", o.phi_mm, ns,
-                                                        "one per section, innermost first", 1e-3))
-                    : model.tubeEndsFromBeta(parseVector("--beta-mm", o.beta_mm, nt,
-                                                         "one per tube, innermost first", 1e-3));
-    req.alpha = parseVector("--alpha-deg", o.alpha_deg, nt, "one per tube, innermost first", kDeg);
+    parseConfiguration(model, o.configuration, req);
   }
-  checkPlacement(model, req.s_end);
   if (o.target_index < 0 || o.target_index > static_cast<int>(s.targets_W.size())) {
     throw UsageError{"--target-index: expected 1.." + std::to_string(s.targets_W.size())};
   }
@@ -101,12 +90,7 @@ const CommandRegistrar kRegisterRender("render", [](CLI::App& root) {
       "robot, targets, overlay. Configuration as in `check` (default: the scene's start). Exit "
       "code 0 written, 1 no equilibrium (picture without robot) or no OpenGL, 2 bad input.");
   sub->add_option("--scene", o->scene, "scene YAML file (default: the embedded default scene)");
-  sub->add_option("--beta-mm", o->beta_mm,
-                  "clamp position of each tube relative to the base plane [mm]");
-  sub->add_option("--phi-mm", o->phi_mm, "extension of each section [mm]");
-  sub->add_option("--alpha-deg", o->alpha_deg,
-                  "base angle of each tube [deg] (tip angles with --tip-angles)");
-  sub->add_flag("--tip-angles", o->tip_angles, "--alpha-deg gives tip angles");
+  addConfigurationFlags(sub, o->configuration);
   sub->add_option("--set-point-mm", o->set_point_mm, "draw a set-point at x,y,z (world) [mm]");
   sub->add_option("--target-index", o->target_index,
                   "show target I (1-based) as current and those before it as done");
