@@ -79,8 +79,11 @@ t_plan=$(tick_of action request_plan ui)
 [ -n "$t_next" ] && ok "N: next_target from the window at tick $t_next" || bad "no next_target (ui) event"
 [ -n "$t_plan" ] && ok "P: request_plan from the window at tick $t_plan" || bad "no request_plan (ui) event"
 if [ -n "$t_mode" ] && [ -n "$t_next" ] && [ -n "$t_plan" ]; then
-  [ "$t_mode" -lt "$t_next" ] && [ "$t_next" -lt "$t_plan" ] && ok "in the order pressed" \
-    || bad "order: mode $t_mode next $t_next plan $t_plan"
+  # Events are logged in the order applied (two keys can land in one tick on a loaded machine).
+  line_of() { awk -F, -v a="$1" '$2=="action" && $3==a && $4=="ui" {print NR; exit}' "$tmp/ev.csv"; }
+  l_mode=$(line_of switch_mode) l_next=$(line_of next_target) l_plan=$(line_of request_plan)
+  [ "$l_mode" -lt "$l_next" ] && [ "$l_next" -lt "$l_plan" ] && ok "in the order pressed" \
+    || bad "order: mode $t_mode next $t_next plan $t_plan (event lines $l_mode $l_next $l_plan)"
   # The plan answers the request at the same tick, to target 2 (index 1), and is found (code 0).
   plan=$(awk -F, -v t="$t_plan" '$1==t && $2=="plan" {print $5 "," $6 "," $7; exit}' "$tmp/ev.csv")
   case "$plan" in

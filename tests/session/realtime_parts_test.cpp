@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "../support/temp_dir.h"
+#include "ctr/core/spsc_ring.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/loop.h"
 #include "ctr/haptics/sim_device.h"
@@ -200,6 +201,82 @@ TEST(RealtimeSession, StopTokenEndsItAndTheLogKeepsEveryTick) {
                           "overruns", "ik_threads", "arms"}) {
     EXPECT_TRUE(l.summary.count(key)) << key;
   }
+}
+
+TEST(SpscRing, KeepsOrderAndRefusesWhenFull) {
+  core::SpscRing<int, 4> ring;
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.push(i));
+  EXPECT_FALSE(ring.push(99));  // full: the producer is told, never waits
+  int v = -1;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(ring.pop(v));
+    EXPECT_EQ(v, i);
+  }
+  EXPECT_FALSE(ring.pop(v));
+  // Across threads: every value arrives once, in order.
+  core::SpscRing<int, 64> r2;
+  constexpr int kN = 20000;
+  std::thread producer([&] {
+    for (int i = 0; i < kN;) {
+      if (r2.push(i)) ++i;
+    }
+  });
+  int expect = 0;
+  while (expect < kN) {
+    if (r2.pop(v)) {
+      ASSERT_EQ(v, expect);
+      ++expect;
+    }
+  }
+  producer.join();
+}
+
+// The window's path (live.h, RealtimeOptions::ui_frame) without a window: the calling thread
+// reads snapshots and sends actions; the session thread logs them with source ui.
+TEST(RealtimeSession, UiFramesReadSnapshotsAndSendActions) {
+  SessionSetup setup = freeSetup(600);
+  const std::string log = test_support::tempDir("session", "rt_ui") + "/ui.ctrlog";
+  auto live = std::make_unique<LiveChannels>();
+  RealtimeOptions ro;
+  int step = 0;
+  std::uint64_t last_tick = 0;
+  bool ticks_advance = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  ro.live = live.get();
+  ro.ui_frame = [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    const LiveSnapshot s = live->state.load();
+    if (!s.valid) return std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20);
+    if (last_tick != 0 && s.record.tick > last_tick) ticks_advance = true;
+    last_tick = s.record.tick;
+    if (step == 0) {
+      EXPECT_EQ(s.record.mode, 0);
+      EXPECT_EQ(s.targets, static_cast<int>(setup.models.targets_W.size()));
+      EXPECT_TRUE(live->actions.push({Action::kSwitchMode, ActionSource::kUi, -1}));
+      EXPECT_TRUE(live->actions.push({Action::kSelectTarget, ActionSource::kUi, 3}));
+      step = 1;
+    } else if (step == 1 && s.record.mode == 1 && s.record.target == 3) {
+      step = 2;
+      return false;  // as the window's Esc: the session ends, stopped
+    }
+    return std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20);
+  };
+  const RunResult r = runRealtime(setup, log, "", ro);
+  EXPECT_EQ(step, 2) << "the snapshot never showed the actions' effect";
+  EXPECT_TRUE(ticks_advance);
+  EXPECT_TRUE(r.stopped);
+  const LiveSnapshot end = live->state.load();
+  EXPECT_EQ(end.ended, 1);
+  const SessionLog l = readSessionLog(log);
+  int mode_ev = 0, select_ev = 0;
+  for (const Event& e : l.events) {
+    if (e.kind != EventKind::kAction || e.source != ActionSource::kUi) continue;
+    if (e.action == Action::kSwitchMode) ++mode_ev;
+    if (e.action == Action::kSelectTarget && e.code == 3) ++select_ev;
+  }
+  EXPECT_EQ(mode_ev, 1);
+  EXPECT_EQ(select_ev, 1);
+  EXPECT_EQ(l.records.back().target, 3);
 }
 
 TEST(RealtimeSession, ScriptedStepsAreProbed) {
