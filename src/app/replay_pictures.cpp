@@ -22,14 +22,13 @@ namespace ctr::app {
 namespace {
 
 scene::Scene sceneOf(const session::SessionLog& log) {
-  bool same = true;
-  scene::Scene s = render::sceneOfLog(log, &same);
-  if (!same) {
+  session::LogScene s = session::sceneFromLog(log);
+  if (!s.hash_matches) {
     std::fprintf(stderr,
                  "replay: warning: the log's scene hash is not this program's (another anatomy "
                  "generator?): the pictures may not show the session's anatomy\n");
   }
-  return s;
+  return std::move(s.scene);
 }
 
 }  // namespace

@@ -11,12 +11,6 @@
 namespace ctr::render {
 namespace {
 
-std::string hex(std::uint64_t v) {  // as the session header writes hashes
-  char b[19];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
 Eigen::Vector3d vec(const session::Vec3& v) { return {v[0], v[1], v[2]}; }
 
 Eigen::Matrix3d deviceToWorld(const session::SessionLog& log) {
@@ -30,30 +24,6 @@ Eigen::Matrix3d deviceToWorld(const session::SessionLog& log) {
 }
 
 }  // namespace
-
-scene::Scene sceneOfLog(const session::SessionLog& log, bool* hash_matches) {
-  // Any roadmap override: pictures need no roadmap (and the log's may have moved).
-  const session::SessionConfig c = session::configFromLog(log, "-");
-  scene::Scene s;
-  if (c.scene_path.empty()) {
-    s = scene::defaultScene();
-  } else {
-    const auto sec = log.sections.find("scene");
-    if (sec == log.sections.end()) {
-      throw session::SessionConfigError("session log header has no '--- scene' section");
-    }
-    const auto dir = log.header.find("scene_base_dir");
-    try {
-      s = scene::loadSceneText(sec->second, c.scene_path,
-                               dir == log.header.end() ? "." : dir->second);
-    } catch (const scene::SceneFileError& e) {
-      throw session::SessionConfigError(e.what());
-    }
-  }
-  const auto h = log.header.find("scene_hash");
-  if (hash_matches) *hash_matches = h == log.header.end() || h->second == hex(s.hash);
-  return s;
-}
 
 void recordFrame(const scene::Scene& scene, const session::SessionRecord& r,
                  const std::vector<Eigen::Vector3d>& path_W, const std::vector<std::uint8_t>& done,

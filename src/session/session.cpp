@@ -205,6 +205,32 @@ SessionConfig configFromLog(const SessionLog& log, const std::string& roadmap_ov
   return c;
 }
 
+LogScene sceneFromLog(const SessionLog& log) {
+  // Any roadmap override: the scene needs no roadmap (and the log's may have moved).
+  const SessionConfig c = configFromLog(log, "-");
+  LogScene s;
+  try {
+    if (c.scene_path.empty()) {
+      s.scene = scene::defaultScene();
+      s.text = std::string(scene::defaultSceneText());
+    } else {
+      const auto sec = log.sections.find("scene");
+      if (sec == log.sections.end()) {
+        throw SessionConfigError("session log header has no '--- scene' section");
+      }
+      s.text = sec->second;
+      const auto it = log.header.find("scene_base_dir");
+      s.base_dir = it == log.header.end() ? "." : it->second;
+      s.scene = scene::loadSceneText(s.text, c.scene_path, s.base_dir);
+    }
+  } catch (const scene::SceneFileError& e) {
+    throw SessionConfigError(e.what());
+  }
+  const auto h = log.header.find("scene_hash");
+  s.hash_matches = h == log.header.end() || h->second == hex(s.scene.hash);
+  return s;
+}
+
 namespace {
 
 // The scene and haptics texts of a log: from its header sections, so that a replay runs on what
@@ -212,36 +238,25 @@ namespace {
 SessionSetup setupFromLog(const SessionLog& log, const SessionConfig& c) {
   SessionSetup s;
   s.config = c;
-  const auto sec = [&](const char* name) -> const std::string& {
-    const auto it = log.sections.find(name);
-    if (it == log.sections.end()) {
-      throw SessionConfigError(std::string("session log header has no '--- ") + name + "' section");
-    }
-    return it->second;
-  };
+  LogScene ls = sceneFromLog(log);
+  if (!ls.hash_matches) {
+    throw SessionConfigError("the log's scene (hash " + log.header.at("scene_hash") +
+                             ") is not the one this program builds (hash " + hex(ls.scene.hash) +
+                             "): another version of the scene or of the anatomy generator");
+  }
+  s.scene = std::move(ls.scene);
+  s.scene_text = std::move(ls.text);
+  s.scene_base_dir = std::move(ls.base_dir);
+  const auto it = log.sections.find("haptics");
+  if (it == log.sections.end()) {
+    throw SessionConfigError("session log header has no '--- haptics' section");
+  }
   try {
-    if (c.scene_path.empty()) {
-      s.scene = scene::defaultScene();
-      s.scene_text = std::string(scene::defaultSceneText());
-    } else {
-      s.scene_text = sec("scene");
-      const auto it = log.header.find("scene_base_dir");
-      s.scene_base_dir = it == log.header.end() ? "." : it->second;
-      s.scene = scene::loadSceneText(s.scene_text, c.scene_path, s.scene_base_dir);
-    }
-    s.haptics_text = sec("haptics");
+    s.haptics_text = it->second;
     s.haptics = haptics::loadHapticsConfigText(
         s.haptics_text, c.haptics_path.empty() ? "<embedded default>" : c.haptics_path);
-  } catch (const scene::SceneFileError& e) {
-    throw SessionConfigError(e.what());
   } catch (const haptics::HapticsConfigError& e) {
     throw SessionConfigError(e.what());
-  }
-  const auto h = log.header.find("scene_hash");
-  if (h != log.header.end() && h->second != hex(s.scene.hash)) {
-    throw SessionConfigError("the log's scene (hash " + h->second +
-                             ") is not the one this program builds (hash " + hex(s.scene.hash) +
-                             "): another version of the scene or of the anatomy generator");
   }
   if (!c.roadmap_path.empty()) {
     try {

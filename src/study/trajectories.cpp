@@ -25,7 +25,7 @@ bool writeTrajectories(const StudyResult& res, const std::string& dir, int op, s
     if (r.op != op) continue;
     const session::SessionLog log = session::readSessionLog(r.log);
     if (log.records.empty()) continue;
-    const scene::Scene scene = render::sceneOfLog(log);
+    const scene::Scene scene = session::sceneFromLog(log).scene;
     render::Frame f;
     f.scene = &scene;
     const session::SessionRecord& last = log.records.back();

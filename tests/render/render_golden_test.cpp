@@ -179,9 +179,9 @@ TEST_F(RenderGolden, SessionLogFrame) {
   const session::SessionLog log = session::readSessionLog(log_path);
   std::filesystem::remove(log_path);
   ASSERT_GT(log.records.size(), 1000u);
-  bool same_hash = false;
-  const scene::Scene s = sceneOfLog(log, &same_hash);
-  EXPECT_TRUE(same_hash);
+  session::LogScene ls = session::sceneFromLog(log);
+  EXPECT_TRUE(ls.hash_matches);
+  const scene::Scene s = std::move(ls.scene);
   SessionFrames frames(log, s);
   Frame f;
   const std::size_t k = frames.recordAt(1.2);

@@ -16,10 +16,7 @@
 
 namespace ctr::render {
 
-/// The scene a log ran on: the embedded default, or the header's copy of the scene text (the
-/// file may have changed since). Throws session::SessionConfigError (bad input) when the header
-/// lacks it. *hash_matches (when given): whether the header's scene hash is this build's.
-scene::Scene sceneOfLog(const session::SessionLog& log, bool* hash_matches = nullptr);
+// The scene a log ran on: session::sceneFromLog (ctr/session/session.h).
 
 /// The frame of one record, as SessionFrames draws it: the robot of record, the set-point, path
 /// (drawn while record.path_id != 0), targets (done flags, the record's current one), the force

@@ -73,6 +73,17 @@ std::string sessionHeader(const SessionSetup& setup);
 /// The configuration a log's header records; roadmap_override replaces its roadmap path.
 SessionConfig configFromLog(const SessionLog& log, const std::string& roadmap_override = {});
 
+/// The scene a log's header records: the embedded default, or the header's copy of the scene
+/// text (so a replay or a picture shows what the session ran on even when the file has changed
+/// since). hash_matches: the log's scene hash is the one this program builds (false: another
+/// version of the scene or the anatomy generator). Throws SessionConfigError.
+struct LogScene {
+  scene::Scene scene;
+  std::string text, base_dir;
+  bool hash_matches = true;
+};
+LogScene sceneFromLog(const SessionLog& log);
+
 /// Progress: (session seconds done, session seconds planned); return false to stop.
 using Progress = std::function<bool(double done_s, double total_s)>;
 
