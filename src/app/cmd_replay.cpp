@@ -55,13 +55,11 @@ void runReplay(const ReplayCli& c) {
   } catch (const std::runtime_error& e) {
     throw UsageError{e.what()};
   }
-  session::SessionSetup shell;  // only the roadmap override travels in it
-  shell.config.roadmap_path = c.roadmap;
   ProgressLine progress("replay", !c.quiet && !c.json);
   const auto t0 = std::chrono::steady_clock::now();
   const bool realtime = c.speed == "1";
   const session::ReplayResult r =
-      session::replayLog(log, shell, c.out, [&](double done, double total) {
+      session::replayLog(log, c.roadmap, c.out, [&](double done, double total) {
         progress.update(done, total);
         if (realtime) {  // --speed 1: no faster than the session ran
           const auto due = t0 + std::chrono::duration<double>(done);

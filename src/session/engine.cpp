@@ -215,11 +215,8 @@ bool SessionEngine::begin(const DeviceInput& in, const std::vector<ActionRequest
   if (pressed & options_.next_button) apply({Action::kNextTarget, ActionSource::kButton});
   if (pressed & options_.mode_button) apply({Action::kSwitchMode, ActionSource::kButton});
   if (in.fault != prev_fault_) {
-    Event e;
-    e.kind = EventKind::kFault;
-    e.code = static_cast<std::int32_t>(in.fault);
-    e.text = in.fault ? "device fault: forces off, robot holds" : "device fault cleared";
-    emit(e);
+    note(EventKind::kFault, -1, static_cast<int>(in.fault),
+         in.fault ? "device fault: forces off, robot holds" : "device fault cleared");
     if (in.fault) ++faults_;
     prev_fault_ = in.fault;
   }
@@ -321,16 +318,12 @@ void SessionEngine::finish(const DeviceInput& in, bool device_ok, const IkView& 
   }
   const std::uint32_t kChange = kSupIkStale | kSupIkUnsafe | kSupDeviceFault;
   if ((sup & kChange) != (prev_sup_ & kChange)) {
-    Event e;
-    e.kind = EventKind::kSupervisor;
-    e.code = static_cast<std::int32_t>(sup & kChange);
-    e.target = current_;
-    e.text = (sup & kChange) == 0
-                 ? "robot follows q_opt again"
-                 : std::string("robot holds:") + ((sup & kSupIkStale) ? " ik_stale" : "") +
-                       ((sup & kSupIkUnsafe) ? " ik_unsafe" : "") +
-                       ((sup & kSupDeviceFault) ? " device_fault" : "");
-    emit(e);
+    note(EventKind::kSupervisor, current_, static_cast<int>(sup & kChange),
+         (sup & kChange) == 0
+             ? "robot follows q_opt again"
+             : std::string("robot holds:") + ((sup & kSupIkStale) ? " ik_stale" : "") +
+                   ((sup & kSupIkUnsafe) ? " ik_unsafe" : "") +
+                   ((sup & kSupDeviceFault) ? " device_fault" : ""));
   }
   prev_sup_ = sup;
 
@@ -339,11 +332,7 @@ void SessionEngine::finish(const DeviceInput& in, bool device_ok, const IkView& 
     const Eigen::Vector3d& t = models_.targets_W[static_cast<std::size_t>(current_)];
     settled_ = (t - tip).norm() <= options_.reach_radius ? settled_ + options_.dt : 0.0;
     if (settled_ >= options_.reach_hold_s - 1e-12) {
-      Event e;
-      e.kind = EventKind::kTargetReached;
-      e.target = current_;
-      e.text = "cauterised";
-      emit(e);
+      note(EventKind::kTargetReached, current_, 0, "cauterised");
       done_[static_cast<std::size_t>(current_)] = 1;
       ++reached_;
       advanceTarget(current_);

@@ -23,6 +23,7 @@
 #include "ctr/haptics/snapshots.h"
 #include "ctr/haptics/tick.h"
 #include "ctr/ik/pool.h"
+#include "run_summary.h"
 
 namespace ctr::session {
 
@@ -529,11 +530,7 @@ class Runner {
 
   std::string summary(const RunResult& r, const RealtimeStats& s) const {
     std::ostringstream o;
-    o << "targets = " << r.targets << "\ntargets_reached = " << r.targets_reached
-      << "\ntargets_given_up = " << r.targets_given_up << "\nfaults = " << r.faults
-      << "\nduration_s = " << num(r.duration_s) << "\nticks = " << r.ticks
-      << "\ncompleted = " << (r.completed ? 1 : 0) << "\nstopped = " << (r.stopped ? 1 : 0)
-      << "\nrealtime = 1\n";
+    o << summaryText(r) << "realtime = 1\n";
     // The loop's own keys, prefixed (its "ticks" are loop ticks, not the session's).
     std::istringstream ls(s.loop.summary());
     for (std::string line; std::getline(ls, line);) {
@@ -569,13 +566,7 @@ class Runner {
     const SessionEngine& e = *engine_;
     RunResult r;
     r.log = log_ ? log_->path() : std::string();
-    r.targets = static_cast<int>(e.targets().size());
-    r.targets_reached = e.targetsReached();
-    r.targets_given_up = e.targetsGivenUp();
-    r.faults = e.faults();
-    r.ticks = e.tick();
-    r.duration_s = e.time();
-    r.completed = r.targets > 0 && r.targets_reached == r.targets;
+    fillRunResult(e, r);
     r.stopped = stopped_;
     RealtimeStats s;
     s.loop = loop_->stats();

@@ -13,6 +13,7 @@
 #include "ctr/roadmap/local_planner.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/roadmap/scene_evaluator.h"
+#include "run_summary.h"
 
 #ifndef CTR_VERSION
 #define CTR_VERSION "unknown"
@@ -272,25 +273,6 @@ SessionSetup setupFromLog(const SessionLog& log, const SessionConfig& c) {
   return s;
 }
 
-std::string summaryText(const RunResult& r) {
-  std::ostringstream s;
-  s << "targets = " << r.targets << "\ntargets_reached = " << r.targets_reached
-    << "\ntargets_given_up = " << r.targets_given_up << "\nfaults = " << r.faults
-    << "\nduration_s = " << num(r.duration_s) << "\nticks = " << r.ticks
-    << "\ncompleted = " << (r.completed ? 1 : 0) << "\nstopped = " << (r.stopped ? 1 : 0) << "\n";
-  return s.str();
-}
-
-void finish(const SessionEngine& e, RunResult& r) {
-  r.targets = static_cast<int>(e.targets().size());
-  r.targets_reached = e.targetsReached();
-  r.targets_given_up = e.targetsGivenUp();
-  r.faults = e.faults();
-  r.ticks = e.tick();
-  r.duration_s = e.time();
-  r.completed = r.targets > 0 && r.targets_reached == r.targets;
-}
-
 }  // namespace
 
 RunResult runDeterministic(SessionSetup& setup, const std::string& log_path,
@@ -323,15 +305,14 @@ RunResult runDeterministic(SessionSetup& setup, const std::string& log_path,
       break;
     }
   }
-  finish(engine, r);
+  fillRunResult(engine, r);
   if (log) log->writeSummary(summaryText(r)), log->close();
   return r;
 }
 
-ReplayResult replayLog(const SessionLog& original, SessionSetup& setup_in,
+ReplayResult replayLog(const SessionLog& original, const std::string& roadmap_override,
                        const std::string& out_path, const Progress& progress) {
-  (void)setup_in;
-  const SessionConfig c = configFromLog(original, setup_in.config.roadmap_path);
+  const SessionConfig c = configFromLog(original, roadmap_override);
   SessionSetup setup = setupFromLog(original, c);
   std::unique_ptr<SessionLogV2Writer> log;
   if (!out_path.empty()) {
@@ -388,7 +369,7 @@ ReplayResult replayLog(const SessionLog& original, SessionSetup& setup_in,
       break;
     }
   }
-  finish(engine, rr.run);
+  fillRunResult(engine, rr.run);
   rr.identical = rr.first_diverging_tick < 0 && !rr.run.stopped;
   for (const Div& x : div) rr.divergence.emplace_back(x.name, x.max);
   if (log) {

@@ -82,8 +82,7 @@ TEST_F(SessionE2e, ReplayWritesADeterministicLogAgainByteForByte) {
   SessionSetup s = *free_;
   runDeterministic(s, a);
   const SessionLog log = readSessionLog(a);
-  SessionSetup shell;
-  const ReplayResult rr = replayLog(log, shell, r);
+  const ReplayResult rr = replayLog(log, "", r);
   EXPECT_TRUE(rr.identical);
   EXPECT_EQ(rr.first_diverging_tick, -1);
   EXPECT_EQ(bytes(a), bytes(r));
@@ -110,8 +109,7 @@ TEST_F(SessionE2e, AChangedInputDivergesFirstAtItsTick) {
       w.append(r);
     }
   }
-  SessionSetup shell;
-  const ReplayResult rr = replayLog(readSessionLog(m), shell, "");
+  const ReplayResult rr = replayLog(readSessionLog(m), "", "");
   EXPECT_FALSE(rr.identical);
   EXPECT_EQ(rr.first_diverging_tick, static_cast<long>(k));
   std::filesystem::remove(a);

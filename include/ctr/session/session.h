@@ -109,8 +109,10 @@ struct ReplayResult {
 };
 
 /// Re-runs the engine on a log's recorded inputs (device states, actions other than those the
-/// engine derives from buttons) and compares. out_path may be empty (no new log).
-ReplayResult replayLog(const SessionLog& log, SessionSetup& setup, const std::string& out_path,
-                       const Progress& progress = {});
+/// engine derives from buttons) and compares. The models come from the log's header;
+/// roadmap_override (non-empty) replaces the roadmap path it records. out_path may be empty (no
+/// new log).
+ReplayResult replayLog(const SessionLog& log, const std::string& roadmap_override,
+                       const std::string& out_path, const Progress& progress = {});
 
 }  // namespace ctr::session
