@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "ctr/core/field_visitor.h"
 #include "ctr/core/write_all.h"
 #include "ctr/haptics/crc32c.h"
 
@@ -21,46 +22,30 @@ constexpr std::uint32_t kBlockMagic = 0x314B4C42;  // "BLK1"
 constexpr std::uint16_t kBlockRecords = 1, kBlockSummary = 2;
 constexpr std::size_t kBlockHeader = 20;
 
-// Every field of a record, in file order: f(name, value&) for scalars. Names are built only
-// when kNames (the CSV header); the hot paths get nullptr and allocate nothing.
+// Every field of a record, in file order: f(name, value&) for scalars (core::FieldVisitor).
 template <bool kNames = false, class R, class F>
-void visitRecord(R& r, F&& f) {
-  static const char* kXyz[3] = {"x", "y", "z"};
-  auto vec = [&](const char* base, auto& v) {
-    for (int i = 0; i < 3; ++i) {
-      if constexpr (kNames) {
-        f((std::string(base) + "_" + kXyz[i]).c_str(), v[i]);
-      } else {
-        f(base, v[i]);
-      }
-    }
-  };
+void visitRecord(R& r, F&& fn) {
+  core::FieldVisitor<kNames, F> f{fn};
   f("tick", r.tick);
   f("t_s", r.t_s);
   f("latency_s", r.latency_s);
-  vec("p_D", r.p_D);
-  vec("v_D", r.v_D);
+  f.vec("p_D", r.p_D);
+  f.vec("v_D", r.v_D);
   f("buttons", r.buttons);
   f("device_status", r.device_status);
   f("device_seq", r.device_seq);
   f("mode", r.mode);
   f("fault", r.fault);
-  vec("p_W", r.p_W);
-  vec("f_D", r.f_D);
-  vec("f_gvf_D", r.f_gvf_D);
-  vec("f_frvf_D", r.f_frvf_D);
+  f.vec("p_W", r.p_W);
+  f.vec("f_D", r.f_D);
+  f.vec("f_gvf_D", r.f_gvf_D);
+  f.vec("f_frvf_D", r.f_frvf_D);
   f("d_path", r.d_path);
   f("d_wall", r.d_wall);
   f("ik_seq", r.ik_seq);
-  vec("ik_tip_W", r.ik_tip_W);
+  f.vec("ik_tip_W", r.ik_tip_W);
   f("ik_n_q", r.ik_n_q);
-  for (int i = 0; i < kMaxJoints; ++i) {
-    if constexpr (kNames) {
-      f(("ik_q" + std::to_string(i)).c_str(), r.ik_q[i]);
-    } else {
-      f("ik_q", r.ik_q[i]);
-    }
-  }
+  f.arr("ik_q", r.ik_q, kMaxJoints);
   f("ik_cost", r.ik_cost);
   f("ik_d_col", r.ik_d_col);
   f("ik_d_sta", r.ik_d_sta);
@@ -416,22 +401,12 @@ std::uint64_t exportCsv(const std::string& log_path, const std::string& csv_path
   SessionLogReader reader(log_path);
   std::ofstream out(csv_path);
   if (!out) throw std::runtime_error("cannot write " + csv_path);
-  LogRecord r;
-  bool first = true;
-  visitRecord<true>(r, [&](const char* name, const auto&) {
-    out << (first ? "" : ",") << name;
-    first = false;
-  });
-  out << '\n';
+  core::writeCsvHeader<LogRecord>(out, [](auto& x, auto&& f) { visitRecord<true>(x, f); });
   out.precision(9);
+  LogRecord r;
   std::uint64_t rows = 0;
   while (reader.next(r)) {
-    first = true;
-    visitRecord(r, [&](const char*, const auto& v) {
-      out << (first ? "" : ",") << +v;
-      first = false;
-    });
-    out << '\n';
+    core::writeCsvRow(out, r, [](auto& x, auto&& f) { visitRecord(x, f); });
     ++rows;
   }
   if (!out) throw std::runtime_error("writing " + csv_path + " failed");

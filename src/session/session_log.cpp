@@ -5,61 +5,45 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ctr/core/field_visitor.h"
+
 namespace ctr::session {
 namespace {
 
 // Every field in file order: f(name, value&). Names are built only when kNames (CSV header).
 template <bool kNames = false, class R, class F>
-void visitRecord(R& r, F&& f) {
-  static const char* kXyz[3] = {"x", "y", "z"};
-  auto vec = [&](const char* base, auto& v) {
-    for (int i = 0; i < 3; ++i) {
-      if constexpr (kNames) {
-        f((std::string(base) + "_" + kXyz[i]).c_str(), v[i]);
-      } else {
-        f(base, v[i]);
-      }
-    }
-  };
-  auto arr = [&](const char* base, auto& a) {
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      if constexpr (kNames) {
-        f((std::string(base) + std::to_string(i)).c_str(), a[i]);
-      } else {
-        f(base, a[i]);
-      }
-    }
-  };
+void visitRecord(R& r, F&& fn) {
+  core::FieldVisitor<kNames, F> f{fn};
   f("tick", r.tick);
   f("t_s", r.t_s);
   f("latency_s", r.latency_s);
-  vec("p_D", r.p_D);
-  vec("v_D", r.v_D);
+  f.vec("p_D", r.p_D);
+  f.vec("v_D", r.v_D);
   f("buttons", r.buttons);
   f("device_status", r.device_status);
   f("device_seq", r.device_seq);
   f("fault", r.fault);
   f("armed", r.armed);
   f("fresh", r.fresh);
-  vec("p_W", r.p_W);
-  vec("f_D", r.f_D);
-  vec("f_gvf_D", r.f_gvf_D);
-  vec("f_frvf_D", r.f_frvf_D);
+  f.vec("p_W", r.p_W);
+  f.vec("f_D", r.f_D);
+  f.vec("f_gvf_D", r.f_gvf_D);
+  f.vec("f_frvf_D", r.f_frvf_D);
   f("d_path", r.d_path);
   f("d_wall", r.d_wall);
   f("haptic_mode", r.haptic_mode);
   f("ik_improvements", r.ik_improvements);
   f("ik_age_s", r.ik_age_s);
-  vec("ik_tip_W", r.ik_tip_W);
+  f.vec("ik_tip_W", r.ik_tip_W);
   f("ik_error", r.ik_error);
   f("ik_cost", r.ik_cost);
   f("ik_d_col", r.ik_d_col);
   f("ik_d_sta", r.ik_d_sta);
   f("ik_safe", r.ik_safe);
   f("n_q", r.n_q);
-  arr("ik_q", r.ik_q);
-  arr("robot_q", r.robot_q);
-  vec("robot_tip_W", r.robot_tip_W);
+  f.arr("ik_q", r.ik_q, r.ik_q.size());
+  f.arr("robot_q", r.robot_q, r.robot_q.size());
+  f.vec("robot_tip_W", r.robot_tip_W);
   f("robot_d_col", r.robot_d_col);
   f("robot_d_sta", r.robot_d_sta);
   f("robot_step", r.robot_step);
@@ -363,21 +347,10 @@ std::uint64_t exportSessionCsv(const SessionLog& log, const std::string& csv_pat
                                const std::string& events_csv) {
   std::ofstream out(csv_path);
   if (!out) throw std::runtime_error("cannot write " + csv_path);
-  SessionRecord h;
-  bool first = true;
-  visitRecord<true>(h, [&](const char* name, const auto&) {
-    out << (first ? "" : ",") << name;
-    first = false;
-  });
-  out << '\n';
+  core::writeCsvHeader<SessionRecord>(out, [](auto& r, auto&& f) { visitRecord<true>(r, f); });
   out.precision(9);
   for (const SessionRecord& r : log.records) {
-    first = true;
-    visitRecord(r, [&](const char*, const auto& v) {
-      out << (first ? "" : ",") << +v;
-      first = false;
-    });
-    out << '\n';
+    core::writeCsvRow(out, r, [](auto& x, auto&& f) { visitRecord(x, f); });
   }
   if (!out) throw std::runtime_error("writing " + csv_path + " failed");
   if (!events_csv.empty()) {
