@@ -88,7 +88,6 @@ void runDemo(const DemoOptions& o) {
   double build_s = 0;
   if (roadmap_path.empty()) {
     RoadmapCacheRequest req = o.cache;
-    req.scene_path = o.scene;
     req.quiet = o.quiet;
     const CachedRoadmap c = cachedRoadmap(s, req);
     roadmap_path = c.path;

@@ -10,6 +10,7 @@
 #include "ctr/core/stop.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/prune.h"
+#include "ctr/roadmap/scene_evaluator.h"
 #include "ctr/roadmap/terminal.h"
 #include "scene_roadmap.h"
 
@@ -42,14 +43,13 @@ CachedRoadmap cachedRoadmap(const scene::Scene& s, const RoadmapCacheRequest& r)
                              ec.message());
 
   roadmap::BuildCliOptions o;
-  o.scene = r.scene_path.empty() ? "default" : r.scene_path;
   o.out = c.path + ".full";
   o.vertices = r.vertices;
   o.seed = r.seed;
   o.quiet = r.quiet;
-  roadmap::AcceptThresholds defaults;
-  const roadmap::SamplingProblem problem = roadmap::problemForScene(o.scene, &defaults);
-  roadmap::BuildRequest q = roadmap::makeBuildRequest(o, defaults);
+  // The scene already loaded (problemForScene would generate it again from its name).
+  const roadmap::SamplingProblem problem = roadmap::sceneProblem(s);
+  roadmap::BuildRequest q = roadmap::makeBuildRequest(o, roadmap::sceneThresholds(s));
   roadmap::printBuildProgress(q, o.quiet);
   q.stop = core::stopOnSignals();
   if (!r.quiet) {

@@ -15,7 +15,6 @@
 namespace ctr::app {
 
 struct RoadmapCacheRequest {
-  std::string scene_path;  ///< empty: the embedded default scene
   std::string cache_dir = "out/cache";
   std::uint64_t vertices = 200000;
   std::uint64_t seed = 11;
