@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -145,6 +146,19 @@ struct Variations {
   double Y[kMaxTubes][kMaxTubes];
 };
 
+/// The torsion state just before tube `tube` joins the pass (walking from the tip). Everything
+/// distal of that tube's end depends only on the tubes inside it, so a sweep that changes that
+/// tube's tip angle alone (the stability sweep of pair (tube, tube + 1)) computes this prefix
+/// once and resumes every pass from it: the same operations on the same values as a whole pass.
+template <class T>
+struct PassPrefix {
+  int tube = -1;    ///< the tube whose joining ends the prefix
+  int piece = 0;    ///< piece at which to resume
+  int present = 0;  ///< tubes joined so far
+  int steps = 0;    ///< steps taken so far
+  std::array<T, kMaxTubes> psi{}, m{}, c{}, s{};
+};
+
 /// The torsion pass from the most distal tip to s = 0. Writes alpha_base (numTubes) and the
 /// steps; with var != nullptr also J_TB (row-major numTubes^2). Returns the number of steps, or
 /// -1 if the step arrays are too small.
@@ -152,11 +166,32 @@ struct Variations {
 /// Only the tubes curved in a piece carry torsional load there: the others keep m constant and
 /// their psi moves linearly, so their sin/cos are not propagated (a tube's curved part is distal,
 /// so once straight, going towards the base, it stays straight).
+///
+/// The variations are carried only for the columns that can differ from a unit vector: those of
+/// tubes with a precurvature (a straight tube never loads the others, so its column of J_TB is
+/// e_j exactly and X, Y stay at their join values), or only column var_column when it is >= 0
+/// (then the other columns of J_TB are NaN). Rows of straight tubes keep Y = 0 and are skipped.
+/// Each carried entry takes exactly the operations it took when every column was carried.
 template <class T>
 int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, double arc_step,
                 T* alpha_base, StepArrays<T> out, Variations* var, double* J_TB,
-                double* psi_nodes = nullptr) {
+                double* psi_nodes = nullptr, int var_column = -1,
+                PassPrefix<T>* prefix_out = nullptr, const PassPrefix<T>* prefix_in = nullptr) {
   const int n = model.numTubes();
+  // A prefix carries no variations and no node angles: resuming is for one-column (the resumed
+  // tube's, which is zero before it joins) or no-Jacobian passes without twist output.
+  if ((prefix_out || prefix_in) && (psi_nodes || (var && var_column < 0))) return -1;
+  if (prefix_in && var && var_column != prefix_in->tube) return -1;
+  // Carried columns and rows, ascending (tubes join in index order, so the present ones are a
+  // prefix: cols[0..ncp) and rows[0..nrp) once `present` tubes have joined).
+  std::array<int, kMaxTubes> cols{}, rows{};
+  int ncols = 0, nrows = 0, ncp = 0, nrp = 0;
+  for (int i = 0; i < n; ++i) {
+    if (model.tube(i).kappa == 0) continue;
+    rows[nrows++] = i;
+    if (var_column < 0) cols[ncols++] = i;
+  }
+  if (var_column >= 0) cols[ncols++] = var_column;
   std::array<T, kMaxTubes> psi, m, c, s, f;
   std::array<double, kMaxTubes> k, kk, inv_gj;  // k_i, k_i kappa_i, 1/GJ_i
   for (int i = 0; i < n; ++i) {
@@ -222,7 +257,8 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
                           : -a[q] * a[r] * inv_k * (ci * value(c[j]) + si * value(s[j]));
         row[r] *= w;
       }
-      for (int col = 0; col < present; ++col) {
+      for (int cc = 0; cc < ncp; ++cc) {
+        const int col = cols[cc];
         double acc = 0;
         for (int r = 0; r < nc; ++r) acc += row[r] * var->X[cur[r]][col];
         var->Y[i][col] += acc;
@@ -230,10 +266,38 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     }
   };
 
-  for (int p = 0; p < np; ++p) {
+  int p_first = 0;
+  if (prefix_in) {
+    p_first = prefix_in->piece;
+    present = prefix_in->present;
+    ns = prefix_in->steps;
+    psi = prefix_in->psi;
+    m = prefix_in->m;
+    c = prefix_in->c;
+    s = prefix_in->s;
+    if (var) {
+      for (int i = 0; i < present; ++i) var->X[i][var_column] = var->Y[i][var_column] = 0.0;
+    }
+  }
+  auto storePrefix = [&](int p) {
+    prefix_out->piece = p;
+    prefix_out->present = present;
+    prefix_out->steps = ns;
+    prefix_out->psi = psi;
+    prefix_out->m = m;
+    prefix_out->c = c;
+    prefix_out->s = s;
+  };
+  for (int p = p_first; p < np; ++p) {
     const Piece& pc = pieces[p];
+    if (prefix_out && pc.present > prefix_out->tube) {
+      storePrefix(p);
+      return ns;
+    }
     for (int i = present; i < pc.present; ++i) join(i);
     present = pc.present;
+    while (ncp < ncols && cols[ncp] < present) ++ncp;
+    while (nrp < nrows && rows[nrp] < present) ++nrp;
     if (psi_nodes && p == 0) savePsi(0);
     double ksum = 0;
     nc = 0;
@@ -267,9 +331,10 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
         c[i] = cn;
       }
       if (var) {
-        for (int i = 0; i < present; ++i) {
+        for (int rr = 0; rr < nrp; ++rr) {
+          const int i = rows[rr];
           const double g = hv * inv_gj[i];
-          for (int col = 0; col < present; ++col) var->X[i][col] += g * var->Y[i][col];
+          for (int cc = 0; cc < ncp; ++cc) var->X[i][cols[cc]] += g * var->Y[i][cols[cc]];
         }
       }
       force();
@@ -288,6 +353,10 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
       if (psi_nodes) savePsi(ns);  // node ns in tip-to-base order (node 0 is the most distal)
     }
   }
+  if (prefix_out) {  // the tube ends at the base plane: the prefix is the whole pass
+    storePrefix(np);
+    return ns;
+  }
   for (int i = present; i < n; ++i) join(i);  // tubes ending exactly at the base plane
   // Transmission: alpha^B = psi(0) - L_t psi'(0), L_t = length - s_end.
   for (int i = 0; i < n; ++i) {
@@ -298,6 +367,11 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     for (int i = 0; i < n; ++i) {
       const double lt = model.tube(i).length - value(s_end[i]);
       for (int j = 0; j < n; ++j) J_TB[i * n + j] = var->X[i][j] - lt * inv_gj[i] * var->Y[i][j];
+    }
+    if (var_column >= 0) {
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          if (j != var_column) J_TB[i * n + j] = std::numeric_limits<double>::quiet_NaN();
     }
   }
   return ns;

@@ -1,6 +1,7 @@
 #include "ctr/kinematics/tip_to_base.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "ctr/core/units.h"
@@ -67,6 +68,8 @@ void solveTipToBase(const RobotModel& model, const Eigen::Ref<const Eigen::Vecto
                     const Eigen::Ref<const Eigen::VectorXd>& alpha_tip, const PassOptions& options,
                     KinematicsData& data) {
   const int n = model.numTubes();
+  if (options.jacobian_column >= n)
+    throw std::invalid_argument("solveTipToBase: jacobian_column beyond the robot's tubes");
   if (options.arc_step < data.min_arc_step * (1 - 1e-12))
     throw std::invalid_argument("solveTipToBase: arc step below the KinematicsData's minimum");
   data.s_end = s_end;
@@ -81,7 +84,8 @@ void solveTipToBase(const RobotModel& model, const Eigen::Ref<const Eigen::Vecto
   double ab[detail::kMaxTubes];
   const int ns = detail::torsionPass<double>(
       model, s_end.data(), alpha_tip.data(), options.arc_step, ab, arrays,
-      options.jacobian ? &var : nullptr, J, options.twist ? data.psi.data() : nullptr);
+      options.jacobian ? &var : nullptr, J, options.twist ? data.psi.data() : nullptr,
+      options.jacobian_column);
   if (ns < 0) throw std::length_error("solveTipToBase: more steps than the KinematicsData holds");
   data.num_steps = ns;
   if (options.twist) {  // reorder nodes base-to-tip
@@ -92,7 +96,8 @@ void solveTipToBase(const RobotModel& model, const Eigen::Ref<const Eigen::Vecto
   if (options.jacobian) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) data.J_TB(i, j) = J[i * n + j];
-    data.S = smallDeterminant(J, n);
+    data.S = options.jacobian_column < 0 ? smallDeterminant(J, n)
+                                         : std::numeric_limits<double>::quiet_NaN();
   }
   if (!options.shape) {
     data.num_points = 0;

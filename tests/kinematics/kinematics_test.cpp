@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -462,6 +463,48 @@ TEST(RobotModel, HashIsPinned) {
                       test::makeTube(0.15, 0.04, 5, 1.4e-3, 1.2e-3)},
                      {}, "pinned");
   EXPECT_EQ(m.hash(), 0xf363fef4b6963dceull);
+}
+
+TEST(TipToBase, OneJacobianColumnIsTheFullPassColumn) {
+  // The variational equations are carried per column; one column must give the full pass's
+  // values bit for bit, and the straight tube's column is e_0 exactly.
+  const std::uint32_t seed = test::testSeed(1414);
+  std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const RobotModel m = paperRobot();
+  KinematicsData full(m), one(m);
+  for (int s = 0; s < 200; ++s) {
+    Eigen::VectorXd phi(3), tip(4);
+    for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
+    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
+    const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
+    PassOptions o = passAt(2e-3);
+    o.shape = false;
+    solveTipToBase(m, s_end, tip, o, full);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(full.J_TB(i, 0), i == 0 ? 1.0 : 0.0);  // tube 0 is straight
+      EXPECT_EQ(full.J_TB(0, i), i == 0 ? 1.0 : 0.0);
+    }
+    for (int j = 0; j < 4; ++j) {
+      o.jacobian_column = j;
+      solveTipToBase(m, s_end, tip, o, one);
+      EXPECT_TRUE(std::isnan(one.S));
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(one.alpha_base[i], full.alpha_base[i]);
+        EXPECT_EQ(one.J_TB(i, j), full.J_TB(i, j))
+            << "sample " << s << " (" << i << ", " << j << ")";
+        for (int k = 0; k < 4; ++k) {
+          if (k == j) continue;
+          EXPECT_TRUE(std::isnan(one.J_TB(i, k)));
+        }
+      }
+    }
+  }
+  PassOptions bad = passAt(1e-3);
+  bad.jacobian_column = 4;
+  EXPECT_THROW(solveTipToBase(m, vec({0.05, 0.04, 0.03, 0.02}), vec({0, 0, 0, 0}), bad, full),
+               std::invalid_argument);
 }
 
 }  // namespace

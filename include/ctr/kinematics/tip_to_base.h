@@ -15,9 +15,13 @@ namespace ctr::kinematics {
 struct PassOptions {
   double arc_step = 1e-3;  ///< eps_Arc: largest integration step [m]
   bool jacobian = true;    ///< carry the variational equations (J_TB, S)
-  bool shape = true;       ///< integrate the centre line (points, radii, tip pose)
-  bool frames = false;     ///< also store the frame R_BC at every centre-line point
-  bool twist = false;      ///< also store psi of every tube at every node (KinematicsData::psi)
+  /// With jacobian: >= 0 carries only column jacobian_column of J_TB (d alpha^B / d alpha^T_j,
+  /// the same values the full pass gives); the other columns and S are NaN. A stability sweep
+  /// needs one column; a full J_TB costs about numTubes times as much variational work.
+  int jacobian_column = -1;
+  bool shape = true;    ///< integrate the centre line (points, radii, tip pose)
+  bool frames = false;  ///< also store the frame R_BC at every centre-line point
+  bool twist = false;   ///< also store psi of every tube at every node (KinematicsData::psi)
 };
 
 /// Per-thread scratch and results. Sized once for a model and the smallest arc step it will
