@@ -52,4 +52,26 @@ StabilityResult stabilityFast(const RobotModel& model,
                               const Eigen::Ref<const Eigen::VectorXd>& alpha_tip,
                               const StabilityOptions& options, StabilityData& data);
 
+/// The decision "d_sta >= d_sta_threshold?" with early exit (roadmap sampling, acceptance (7)).
+struct StabilityDecision {
+  bool accepted = false;  ///< d_sta >= threshold
+  /// Accepted: stabilityFast's d_sta, exactly. Rejected: d_sta of the slope that rejected, an
+  /// upper bound of the reference's d_sta (exact = false).
+  double d_sta = 0;
+  bool exact = false;
+  int passes = 0;  ///< tip-to-base passes used (each resumed past the swept tube's distal part)
+};
+
+/// Early-exit form of stabilityFast's acceptance test. First the finite-difference interval at
+/// each pair's steep end (nearest theta = pi, where the S-curve falls fastest): it is one of
+/// the reference sweep's intervals, so a slope below the threshold there rejects exactly as the
+/// reference would. Otherwise stabilityFast pair by pair, stopping at the first pair below the
+/// threshold. Accepts exactly when stabilityFast does, except where this step-1 interval proves
+/// the reference rejects and stabilityFast's search missed it.
+StabilityDecision stabilityAtLeast(const RobotModel& model,
+                                   const Eigen::Ref<const Eigen::VectorXd>& s_end,
+                                   const Eigen::Ref<const Eigen::VectorXd>& alpha_tip,
+                                   double d_sta_threshold, const StabilityOptions& options,
+                                   StabilityData& data);
+
 }  // namespace ctr::kinematics
