@@ -41,9 +41,11 @@ class SceneEvaluator final : public SampleEvaluator {
     kinematics::StabilityOptions so;
     so.arc_step = th_.arc_step_sta;
     so.angle_step = th_.angle_step_sta;
-    const kinematics::StabilityResult st =
-        kinematics::stabilityFast(*robot_, s_end_, tip_, so, sta_);
-    if (!(st.d_sta >= thr.d_sta)) return false;
+    // Only the decision matters for a rejected sample: the early-exit form (stabilityFast's
+    // value when it accepts).
+    const kinematics::StabilityDecision st =
+        kinematics::stabilityAtLeast(*robot_, s_end_, tip_, thr.d_sta, so, sta_);
+    if (!st.accepted) return false;
     out.d_col = static_cast<float>(d_col);
     out.d_sta = static_cast<float>(st.d_sta);
     return true;
