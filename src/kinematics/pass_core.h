@@ -167,11 +167,11 @@ struct PassPrefix {
 /// their psi moves linearly, so their sin/cos are not propagated (a tube's curved part is distal,
 /// so once straight, going towards the base, it stays straight).
 ///
-/// The variations are carried only for the columns that can differ from a unit vector: those of
-/// tubes with a precurvature (a straight tube never loads the others, so its column of J_TB is
-/// e_j exactly and X, Y stay at their join values), or only column var_column when it is >= 0
-/// (then the other columns of J_TB are NaN). Rows of straight tubes keep Y = 0 and are skipped.
-/// Each carried entry takes exactly the operations it took when every column was carried.
+/// The variations are carried only from the first curved tube on: a straight tube inside every
+/// curved one (the default robot's tube 0) never loads the others, so its column of J_TB is e_j
+/// exactly and its row keeps Y = 0. With var_column >= 0 only that column is carried (the other
+/// columns of J_TB are NaN). Each carried entry takes exactly the operations it took when every
+/// column was carried, so the values are the same to the bit.
 template <class T>
 int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, double arc_step,
                 T* alpha_base, StepArrays<T> out, Variations* var, double* J_TB,
@@ -182,16 +182,15 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
   // tube's, which is zero before it joins) or no-Jacobian passes without twist output.
   if ((prefix_out || prefix_in) && (psi_nodes || (var && var_column < 0))) return -1;
   if (prefix_in && var && var_column != prefix_in->tube) return -1;
-  // Carried columns and rows, ascending (tubes join in index order, so the present ones are a
-  // prefix: cols[0..ncp) and rows[0..nrp) once `present` tubes have joined).
-  std::array<int, kMaxTubes> cols{}, rows{};
-  int ncols = 0, nrows = 0, ncp = 0, nrp = 0;
-  for (int i = 0; i < n; ++i) {
-    if (model.tube(i).kappa == 0) continue;
-    rows[nrows++] = i;
-    if (var_column < 0) cols[ncols++] = i;
-  }
-  if (var_column >= 0) cols[ncols++] = var_column;
+  // Carried columns [c_lo, c_hi) and rows [r_lo, present): from the first curved tube on (a
+  // straight tube inside it keeps X = e_j, Y = 0), or the one requested column. Contiguous
+  // ranges keep the loops direct.
+  int first_curved = n;
+  for (int i = n - 1; i >= 0; --i)
+    if (model.tube(i).kappa != 0) first_curved = i;
+  const int c_lo = var_column >= 0 ? var_column : first_curved;
+  const int r_lo = first_curved;
+  int c_hi = c_lo;  // end of the carried columns present so far
   std::array<T, kMaxTubes> psi, m, c, s, f;
   std::array<double, kMaxTubes> k, kk, inv_gj;  // k_i, k_i kappa_i, 1/GJ_i
   for (int i = 0; i < n; ++i) {
@@ -257,8 +256,7 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
                           : -a[q] * a[r] * inv_k * (ci * value(c[j]) + si * value(s[j]));
         row[r] *= w;
       }
-      for (int cc = 0; cc < ncp; ++cc) {
-        const int col = cols[cc];
+      for (int col = c_lo; col < c_hi; ++col) {
         double acc = 0;
         for (int r = 0; r < nc; ++r) acc += row[r] * var->X[cur[r]][col];
         var->Y[i][col] += acc;
@@ -296,8 +294,7 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     }
     for (int i = present; i < pc.present; ++i) join(i);
     present = pc.present;
-    while (ncp < ncols && cols[ncp] < present) ++ncp;
-    while (nrp < nrows && rows[nrp] < present) ++nrp;
+    c_hi = var_column >= 0 ? (present > var_column ? var_column + 1 : var_column) : present;
     if (psi_nodes && p == 0) savePsi(0);
     double ksum = 0;
     nc = 0;
@@ -331,10 +328,9 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
         c[i] = cn;
       }
       if (var) {
-        for (int rr = 0; rr < nrp; ++rr) {
-          const int i = rows[rr];
+        for (int i = r_lo; i < present; ++i) {
           const double g = hv * inv_gj[i];
-          for (int cc = 0; cc < ncp; ++cc) var->X[i][cols[cc]] += g * var->Y[i][cols[cc]];
+          for (int col = c_lo; col < c_hi; ++col) var->X[i][col] += g * var->Y[i][col];
         }
       }
       force();
