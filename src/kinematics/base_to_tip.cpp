@@ -71,7 +71,7 @@ NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
   // on uniform samples are such trials): they run without the variational equations, and the
   // one accepted is evaluated again with them. Same values, so the same Newton path.
   PassOptions trial_pass = pass;
-  trial_pass.jacobian = false;
+  trial_pass.jacobian = options.jacobian_in_every_trial;
   NewtonOutcome out;
   double F[kMax], step[kMax], A[kMax * kMax];
   double norm = residual(model, s_end, tip, target, pass, data, F, wrap);
@@ -95,7 +95,7 @@ NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
     bool with_jacobian = true;
     for (int ls = 0; ls < 12; ++ls) {
       for (int i = 0; i < n; ++i) trial[i] = tip[i] + lambda * step[i];
-      with_jacobian = ls == 0;
+      with_jacobian = ls == 0 || options.jacobian_in_every_trial;
       new_norm =
           residual(model, s_end, trial, target, with_jacobian ? pass : trial_pass, data, F, wrap);
       if (new_norm < norm * (1 - 1e-4 * lambda) || new_norm <= options.tolerance) break;

@@ -338,6 +338,44 @@ TEST(TipToBase, StableRootsMinimiseTheDiscreteEnergy) {
   EXPECT_GE(checked, 5);
 }
 
+TEST(BaseToTip, CheapTrialsKeepTheNewtonPath) {
+  // Backtracking trials without J_TB must not change a cold solve: the same start, iterations
+  // and root, to the bit, as when every trial carries J_TB.
+  const std::uint32_t seed = test::testSeed(2026);
+  std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const RobotModel m = paperRobot();
+  KinematicsData a(m), b(m);
+  BvpOptions cheap, every;
+  cheap.shape = every.shape = false;
+  every.jacobian_in_every_trial = true;
+  int solved = 0, stable = 0;
+  for (int s = 0; s < 300; ++s) {
+    Eigen::VectorXd phi(3), tip(4);
+    for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
+    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
+    const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
+    PassOptions o;
+    solveTipToBase(m, s_end, tip, o, a);
+    const Eigen::VectorXd base = a.alpha_base;
+    const BvpResult ra = solveBaseToTip(m, s_end, base, Eigen::VectorXd(), cheap, a);
+    const BvpResult rb = solveBaseToTip(m, s_end, base, Eigen::VectorXd(), every, b);
+    ASSERT_EQ(ra.converged, rb.converged) << "sample " << s;
+    ASSERT_EQ(ra.stable, rb.stable) << "sample " << s;
+    ASSERT_EQ(ra.start_index, rb.start_index) << "sample " << s;
+    ASSERT_EQ(ra.iterations, rb.iterations) << "sample " << s;
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(a.alpha_tip[i], b.alpha_tip[i]) << "sample " << s;
+    if (ra.stable) {
+      EXPECT_EQ(a.S, b.S);
+    }
+    solved += ra.converged;
+    stable += ra.stable;
+  }
+  std::printf("%d of 300 cold solves converged, %d on a stable root\n", solved, stable);
+  EXPECT_GT(stable, 250);
+}
+
 TEST(BaseToTip, RotatingAllBaseAnglesRotatesTheShapeAboutZ) {
   const RobotModel m = paperRobot();
   KinematicsData d(m);

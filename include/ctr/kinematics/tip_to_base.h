@@ -76,6 +76,9 @@ struct BvpOptions {
   double tolerance = 1e-10;        ///< |alpha^B(alpha^T) - alpha^B| [rad], max norm
   bool shape = true;               ///< leave the shape of the chosen root in data
   bool explore_all_roots = false;  ///< run every restart to tell whether the root is unique
+  /// Carry J_TB in every backtracking trial (the solver before round 2 did): the same Newton
+  /// path at a higher cost. Kept so that tests can check the cheaper trials change nothing.
+  bool jacobian_in_every_trial = false;
 };
 
 /// Outcome of a base-to-tip solve.
