@@ -29,6 +29,7 @@
 #include "ctr/ik/optimizer.h"
 #include "ctr/ik/pool.h"
 #include "ctr/kinematics/robot_model.h"
+#include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 #ifdef CTR_IK_HAS_SCENE
 #include "ctr/ik/scene_collision.h"
@@ -114,19 +115,32 @@ void BM_TipToBasePassFk(benchmark::State& state) {
 }
 BENCHMARK(BM_TipToBasePassFk)->Unit(benchmark::kMicrosecond);
 
+/// The cost benchmarks' configurations: 64 seeded perturbations of a safe start near home
+/// (near stable configurations, as the IK meets them while tracking).
+struct CostSamples {
+  Eigen::VectorXd q0;
+  std::vector<Eigen::VectorXd> qs;
+};
+CostSamples costSamples(const ik::IkProblem& prob, ik::CostData& d) {
+  CostSamples c;
+  std::mt19937 rng(5);
+  c.q0 = safeStart(prob, rng, d);
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < 64; ++i) {
+    Eigen::VectorXd q = c.q0;
+    for (int k = 0; k < q.size(); ++k) q[k] += (k < 3 ? 1e-3 : 0.05) * g(rng);
+    c.qs.push_back(q);
+  }
+  return c;
+}
+
 void BM_CostEvaluation(benchmark::State& state) {
   auto prob = std::make_shared<ik::IkProblem>(benchProblem());
   prob->params.stability = static_cast<ik::StabilityMode>(state.range(0));
   ik::CostData d(*prob);
-  std::mt19937 rng(5);
-  const Eigen::VectorXd q0 = safeStart(*prob, rng, d);
-  std::normal_distribution<double> g(0, 1);
-  std::vector<Eigen::VectorXd> qs;
-  for (int i = 0; i < 64; ++i) {
-    Eigen::VectorXd q = q0;
-    for (int k = 0; k < q.size(); ++k) q[k] += (k < 3 ? 1e-3 : 0.05) * g(rng);
-    qs.push_back(q);
-  }
+  const CostSamples cs = costSamples(*prob, d);
+  const Eigen::VectorXd& q0 = cs.q0;
+  const std::vector<Eigen::VectorXd>& qs = cs.qs;
   const Eigen::Vector3d p = ik::evaluate(*prob, Eigen::Vector3d::Zero(), q0, d).p_WTip;
   std::size_t i = 0;
   std::vector<double> us;
@@ -143,6 +157,50 @@ void BM_CostEvaluation(benchmark::State& state) {
                                        : "gated (default)");
 }
 BENCHMARK(BM_CostEvaluation)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+/// The three parts of one cost evaluation on the same configurations, each on its own:
+/// 0 the tip-to-base pass at eps_Arc,FK with J_TB and shape, 1 the collision distance of its
+/// shape, 2 stabilityFast at eps_Arc,Sta / eps_alpha,Sta. (The evaluation adds the ramps.)
+void BM_CostPart(benchmark::State& state) {
+  const ik::IkProblem& prob = benchProblem();
+  ik::CostData d(prob);
+  const CostSamples cs = costSamples(prob, d);
+  const kinematics::RobotModel& model = *prob.robot;
+  const int ns = model.numSections(), nt = model.numTubes();
+  struct Config {
+    Eigen::VectorXd s_end, tip;
+  };
+  std::vector<Config> configs;
+  for (const Eigen::VectorXd& q : cs.qs) {
+    Config c{Eigen::VectorXd(nt), q.tail(nt)};
+    Eigen::VectorXd phi = q.head(ns);
+    for (int k = 0; k < ns; ++k) phi[k] = std::clamp(phi[k], 0.0, model.section(k).phi_max);
+    model.tubeEndsFromPhi(phi.data(), c.s_end.data());
+    configs.push_back(c);
+  }
+  kinematics::PassOptions fk;
+  fk.arc_step = prob.params.arc_step_fk;
+  kinematics::StabilityOptions so;
+  so.arc_step = prob.params.arc_step_sta;
+  so.angle_step = prob.params.angle_step_sta;
+  const int part = static_cast<int>(state.range(0));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Config& c = configs[i++ % configs.size()];
+    if (part == 0 || part == 1) {
+      if (part == 1) state.PauseTiming();
+      kinematics::solveTipToBase(model, c.s_end, c.tip, fk, d.kin);
+      if (part == 1) state.ResumeTiming();
+    }
+    if (part == 1) benchmark::DoNotOptimize(prob.collision->distance(d.kin));
+    if (part == 2)
+      benchmark::DoNotOptimize(kinematics::stabilityFast(model, c.s_end, c.tip, so, d.sta));
+  }
+  state.SetLabel(part == 0   ? "FK pass (J_TB, shape)"
+                 : part == 1 ? "collision distance"
+                             : "stabilityFast");
+}
+BENCHMARK(BM_CostPart)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // ---------------------------------------------------------------- trajectory mode
 struct Args {
@@ -374,10 +432,25 @@ int runTrajectory(const Args& a) {
   return 0;
 }
 
+/// --cost-calls N: N default cost evaluations on BM_CostEvaluation's configurations and
+/// nothing else, for instruction counts that do not depend on the machine's load:
+///   valgrind --tool=callgrind bench_ik --cost-calls N   (minus the run with N = 0)
+int runCostCalls(int calls) {
+  const ik::IkProblem& prob = benchProblem();
+  ik::CostData d(prob);
+  const CostSamples cs = costSamples(prob, d);
+  const Eigen::Vector3d p = ik::evaluate(prob, Eigen::Vector3d::Zero(), cs.q0, d).p_WTip;
+  double sum = 0;
+  for (int i = 0; i < calls; ++i) sum += ik::evaluate(prob, p, cs.qs[i % cs.qs.size()], d).cost;
+  std::printf("%d cost evaluations, mean cost %.17g\n", calls, calls > 0 ? sum / calls : 0.0);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool trajectory = false;
+  int cost_calls = -1;
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
@@ -402,8 +475,11 @@ int main(int argc, char** argv) {
       a.scene = next();
     else if (s == "--csv")
       a.csv = next();
+    else if (s == "--cost-calls")
+      cost_calls = std::stoi(next());
   }
   if (trajectory) return runTrajectory(a);
+  if (cost_calls >= 0) return runCostCalls(cost_calls);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -215,7 +215,8 @@ struct Anatomy::Impl {
   // Bounds on the nearest-Gamma distance at p from its nearest grid node g (1-Lipschitz):
   // lo <= d(p) <= hi; certain: p lies in g's surface-free ball (radius D - eps_Lat/sqrt(3)),
   // so p has g's labels. false when p lies outside the grid. (Bounds from all 8 nodes around
-  // p are tighter but cost more than they save: measured in bench/anatomy_bench.cpp.)
+  // p are tighter but cost more than they save for every point: measured in
+  // bench/anatomy_bench.cpp. cellLowerBound gives them only where a tree search would follow.)
   struct Bounds {
     double lo = 0, hi = kInf;
     bool certain = false, free = false;
@@ -230,6 +231,26 @@ struct Anatomy::Impl {
     b->certain = D - cover > dn;
     b->free = (free_label[k] & kFree) != 0;
     return true;
+  }
+  // Lower bound of d(p) from the 8 nodes of p's grid cell: max_k (D_k - |p - g_k|), each term
+  // valid by the 1-Lipschitz bound (D_k rounded down, truncated D_k are lower bounds too).
+  // Tighter than the nearest node's D - dn; collisionDistance asks for it only where that one
+  // failed to rule a point out, before paying for a tree search. -inf outside the grid.
+  double cellLowerBound(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d u = (p - g0) * inv_h;
+    const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
+    if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx + 1 < nx && fy + 1 < ny && fz + 1 < nz)) return -kInf;
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
+    const double rx[2] = {u.x() - fx, u.x() - fx - 1}, ry[2] = {u.y() - fy, u.y() - fy - 1},
+                 rz[2] = {u.z() - fz, u.z() - fz - 1};
+    double lo = -kInf;
+    for (int c = 0; c < 8; ++c) {
+      const int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
+      const std::size_t k = (static_cast<std::size_t>(iz + dz) * ny + (iy + dy)) * nx + (ix + dx);
+      const double dk = std::sqrt(rx[dx] * rx[dx] + ry[dy] * ry[dy] + rz[dz] * rz[dz]) * h;
+      lo = std::max(lo, static_cast<double>(dist[k]) - dk);
+    }
+    return lo;
   }
   Eigen::Vector3d nodePoint(int ix, int iy, int iz) const {
     return g0 + h * Eigen::Vector3d(ix, iy, iz);
@@ -784,6 +805,7 @@ double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Ve
     if (in_grid && b.certain && b.free) {
       // free for sure: value = d - mr, below cut only if d < cut + mr
       if (b.lo - mr >= cut) return kInf;
+      if (im.cellLowerBound(p) - mr >= cut) return kInf;  // the cell's 8 nodes rule it out
       bound = std::min(bound, cut + mr);
     }
     double d = kInf;
