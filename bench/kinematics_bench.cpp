@@ -3,6 +3,7 @@
 //   build/release/bench/bench_kinematics --benchmark_repetitions=5
 //   build/release/bench/bench_kinematics --percentiles
 //   build/release/bench/bench_kinematics --table3 [--max 1000000]
+//   build/release/bench/bench_kinematics --stability [N]   (d_sta forms on N uniform samples)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -187,6 +188,65 @@ void runPercentiles() {
     const Sample& s = S[i % S.size()];
     stabilityFast(robot(), s.s_end, s.tip, so, sd);
   });
+  percentiles("d_sta >= 5 deg? (early exit)", 5000, [&](int i) {
+    const Sample& s = S[i % S.size()];
+    stabilityAtLeast(robot(), s.s_end, s.tip, 5 * core::kPi / 180, so, sd);
+  });
+}
+
+// --stability N: the stability forms on N uniform seeded samples (all of them, stable or not),
+// per-call median and p99, and their agreement with the reference sweep.
+void runStability(int n) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(0, 1);
+  struct Config {
+    Eigen::VectorXd s_end, tip;
+    double ref;
+  };
+  std::vector<Config> c;
+  StabilityData sd(robot());
+  const StabilityOptions so;
+  const double thres = 5 * core::kPi / 180;
+  std::vector<double> t_ref, t_fast, t_early;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd phi(3), tip(4);
+    for (int j = 0; j < 3; ++j) phi[j] = u(rng) * robot().section(j).phi_max;
+    for (int j = 0; j < 4; ++j) tip[j] = 2 * core::kPi * (u(rng) - 0.5);
+    const Eigen::VectorXd s_end = robot().tubeEndsFromPhi(phi);
+    const auto a = std::chrono::steady_clock::now();
+    const double ref = stabilityReference(robot(), s_end, tip, so, sd).d_sta;
+    t_ref.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
+    c.push_back({s_end, tip, ref});
+  }
+  int same_fast = 0, within = 0, same_early = 0;
+  for (const Config& x : c) {
+    auto a = std::chrono::steady_clock::now();
+    const double fast = stabilityFast(robot(), x.s_end, x.tip, so, sd).d_sta;
+    auto b = std::chrono::steady_clock::now();
+    const bool early = stabilityAtLeast(robot(), x.s_end, x.tip, thres, so, sd).accepted;
+    auto e = std::chrono::steady_clock::now();
+    t_fast.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+    t_early.push_back(std::chrono::duration<double, std::micro>(e - b).count());
+    same_fast += (fast >= thres) == (x.ref >= thres);
+    within += std::abs(fast - x.ref) <= 0.1 * core::kPi / 180;
+    same_early += early == (x.ref >= thres);
+  }
+  auto row = [&](const char* name, std::vector<double>& t, const std::string& agree) {
+    std::sort(t.begin(), t.end());
+    std::printf("| %-32s | %8.2f | %8.2f | %s |\n", name, t[t.size() / 2],
+                t[static_cast<std::size_t>(t.size() * 0.99)], agree.c_str());
+  };
+  std::printf(
+      "| %d uniform samples (seed 2024) | median us | p99 us | agreement with the reference |\n",
+      n);
+  std::printf("|---|---|---|---|\n");
+  row("d_sta reference sweep", t_ref, "-");
+  row("d_sta fast", t_fast,
+      "decision (5 deg) " + std::to_string(same_fast) + "/" + std::to_string(n) +
+          ", within 0.1 deg " + std::to_string(within) + "/" + std::to_string(n));
+  row("d_sta >= 5 deg? (early exit)", t_early,
+      "decision " + std::to_string(same_early) + "/" + std::to_string(n));
 }
 
 void runTable3(long max_n) {
@@ -222,6 +282,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--percentiles") == 0) {
       ctr::kinematics::runPercentiles();
+      return 0;
+    }
+    if (std::strcmp(argv[i], "--stability") == 0) {
+      ctr::kinematics::runStability(i + 1 < argc ? std::atoi(argv[i + 1]) : 20000);
       return 0;
     }
     if (std::strcmp(argv[i], "--table3") == 0) {

@@ -779,12 +779,23 @@ double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Ve
   const Eigen::Vector3d t = X_WB.translation();
   double upper = kInf;
   int arg_upper = -1;
+  // The first pass's world points and grid bounds, kept for the exact pass (no allocation:
+  // a centre line longer than the buffer recomputes the rest).
+  constexpr int kKept = 512;
+  struct Kept {  // no initialisers: the buffer costs nothing until written
+    Eigen::Vector3d p;
+    double lo, hi;
+    bool certain, free, in_grid;
+  };
+  std::array<Kept, kKept> kept;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = R * p_B[i] + t;
     const double mr = margin + radius[i];
     Impl::Bounds b;
     double up;
-    if (im.cellBounds(p, &b)) {
+    const bool in_grid = im.cellBounds(p, &b);
+    if (i < kKept) kept[static_cast<std::size_t>(i)] = {p, b.lo, b.hi, b.certain, b.free, in_grid};
+    if (in_grid) {
       up = (b.certain && !b.free) ? -b.lo - mr : b.hi - mr;
     } else {
       up = im.has_cavity ? -mr : kInf;
@@ -797,10 +808,22 @@ double Anatomy::collisionDistance(const Eigen::Isometry3d& X_WB, const Eigen::Ve
   }
   // Exact value of point i, or +inf when it provably cannot go below `cut`.
   auto exact = [&](int i, double cut) -> double {
-    const Eigen::Vector3d p = R * p_B[i] + t;
-    const double mr = margin + radius[i];
+    Eigen::Vector3d p;
     Impl::Bounds b;
-    const bool in_grid = im.cellBounds(p, &b);
+    bool in_grid;
+    if (i < kKept) {
+      const Kept& k = kept[static_cast<std::size_t>(i)];
+      p = k.p;
+      b.lo = k.lo;
+      b.hi = k.hi;
+      b.certain = k.certain;
+      b.free = k.free;
+      in_grid = k.in_grid;
+    } else {
+      p = R * p_B[i] + t;
+      in_grid = im.cellBounds(p, &b);
+    }
+    const double mr = margin + radius[i];
     double bound = in_grid ? b.hi : kInf;
     if (in_grid && b.certain && b.free) {
       // free for sure: value = d - mr, below cut only if d < cut + mr

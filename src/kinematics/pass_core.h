@@ -157,6 +157,12 @@ struct PassPrefix {
   int present = 0;  ///< tubes joined so far
   int steps = 0;    ///< steps taken so far
   std::array<T, kMaxTubes> psi{}, m{}, c{}, s{};
+  // The pieces (they depend on s_end alone) and cos, sin of the tubes joining after `tube`
+  // (their tip angles do not change along the sweep): computed once, not per pass.
+  int num_pieces = 0;
+  std::array<T, 2 * kMaxTubes + 1> hi, lo;
+  std::array<Piece, 2 * kMaxTubes + 1> pieces;
+  std::array<T, kMaxTubes> c_join, s_join;
 };
 
 /// The torsion pass from the most distal tip to s = 0. Writes alpha_base (numTubes) and the
@@ -198,10 +204,21 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     kk[i] = k[i] * model.tube(i).kappa;
     inv_gj[i] = 1.0 / model.tube(i).torsional_stiffness;
   }
-  std::array<T, 2 * kMaxTubes + 1> hi, lo;
-  std::array<Piece, 2 * kMaxTubes + 1> pieces;
-  const int np = buildPieces(model, s_end, arc_step, hi.data(), lo.data(), pieces.data(),
-                             static_cast<int>(pieces.size()));
+  std::array<T, 2 * kMaxTubes + 1> hi_buf, lo_buf;
+  std::array<Piece, 2 * kMaxTubes + 1> pieces_buf;
+  const T* hi = hi_buf.data();
+  const T* lo = lo_buf.data();
+  const Piece* pieces = pieces_buf.data();
+  int np;
+  if (prefix_in) {
+    hi = prefix_in->hi.data();
+    lo = prefix_in->lo.data();
+    pieces = prefix_in->pieces.data();
+    np = prefix_in->num_pieces;
+  } else {
+    np = buildPieces(model, s_end, arc_step, hi_buf.data(), lo_buf.data(), pieces_buf.data(),
+                     static_cast<int>(pieces_buf.size()));
+  }
   int present = 0;
   int ns = 0;
   std::array<int, kMaxTubes> cur;   // indices of the tubes curved in this piece
@@ -215,8 +232,13 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     m[i] = T(0.0);
     using std::cos;
     using std::sin;
-    c[i] = cos(psi[i]);
-    s[i] = sin(psi[i]);
+    if (prefix_in && i > prefix_in->tube) {
+      c[i] = prefix_in->c_join[i];
+      s[i] = prefix_in->s_join[i];
+    } else {
+      c[i] = cos(psi[i]);
+      s[i] = sin(psi[i]);
+    }
     if (var) {
       for (int j = 0; j < n; ++j) {
         var->X[i][j] = (i == j) ? 1.0 : 0.0;
@@ -278,6 +300,18 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     }
   }
   auto storePrefix = [&](int p) {
+    using std::cos;
+    using std::sin;
+    prefix_out->num_pieces = np;
+    for (int q = 0; q < np; ++q) {
+      prefix_out->hi[q] = hi[q];
+      prefix_out->lo[q] = lo[q];
+      prefix_out->pieces[q] = pieces[q];
+    }
+    for (int i = prefix_out->tube + 1; i < n; ++i) {
+      prefix_out->c_join[i] = cos(alpha_tip[i]);
+      prefix_out->s_join[i] = sin(alpha_tip[i]);
+    }
     prefix_out->piece = p;
     prefix_out->present = present;
     prefix_out->steps = ns;
