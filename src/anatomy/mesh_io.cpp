@@ -120,9 +120,12 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
   checkPlyHeader(path);  // whatever the extension: assimp picks the importer by content too
 
   Assimp::Importer importer;
-  // No post-processing that hides defects (degenerate removal, validation fixes): we report
-  // them ourselves. Triangulate polygons from OBJ/PLY; points and lines are dropped below.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
+  // No post-processing at all: the steps that fix defects would hide what we report, and
+  // assimp's triangulation aborts the process (an ai_assert) on some truncated PLY files (found
+  // by the mesh fuzzer, tests/fuzz/regressions/mesh/ply_truncated_faces_triangulate). Polygons
+  // from OBJ/PLY are fanned below (what assimp does for a convex polygon); points and lines are
+  // dropped.
+  const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) fail(path, std::string("cannot read mesh: ") + importer.GetErrorString());
 
   const double scale = metresPerUnit(units);
@@ -140,19 +143,21 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
+      if (face.mNumIndices < 3 || face.mIndices == nullptr) continue;
       // assimp's structure validation is off (it would hide defects we report): check every
       // index against the vertex count ourselves.
-      for (unsigned k = 0; k < 3; ++k) {
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
-          fail(path, "triangle " + std::to_string(f) + " of mesh " + std::to_string(m) +
+          fail(path, "face " + std::to_string(f) + " of mesh " + std::to_string(m) +
                          " uses vertex " + std::to_string(face.mIndices[k]) + " of " +
                          std::to_string(mesh->mNumVertices));
         }
       }
-      tris.emplace_back(base + static_cast<int>(face.mIndices[0]),
-                        base + static_cast<int>(face.mIndices[1]),
-                        base + static_cast<int>(face.mIndices[2]));
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {  // a triangle is one fan triangle
+        tris.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                          base + static_cast<int>(face.mIndices[k]),
+                          base + static_cast<int>(face.mIndices[k + 1]));
+      }
     }
   }
   if (tris.empty()) fail(path, "no triangles (empty mesh)");
