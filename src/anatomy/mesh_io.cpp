@@ -44,8 +44,19 @@ void checkPlyHeader(const std::string& path) {
   in.seekg(0);
   std::uint64_t total = 0;
   for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
-    if (line.rfind("end_header", 0) == 0) return;
-    if (line.rfind("element", 0) != 0) continue;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ks(line);
+    std::string keyword;
+    ks >> keyword;
+    if (keyword == "end_header") return;
+    // Only the PLY header keywords: assimp's parser loops without end on some malformed header
+    // lines (found by the mesh fuzzer: tests/fuzz/regressions/mesh/ply_bad_header_keyword).
+    if (n > 0 && keyword != "format" && keyword != "comment" && keyword != "obj_info" &&
+        keyword != "element" && keyword != "property") {
+      fail(path, "PLY header line " + std::to_string(n + 1) + ": unknown keyword '" +
+                     keyword.substr(0, 40) + "'");
+    }
+    if (keyword != "element") continue;
     std::istringstream ls(line);
     std::string word, name, count;
     ls >> word >> name >> count;
