@@ -71,7 +71,7 @@ NewtonOutcome newton(const RobotModel& model, const Eigen::Ref<const Eigen::Vect
   // on uniform samples are such trials): they run without the variational equations, and the
   // one accepted is evaluated again with them. Same values, so the same Newton path.
   PassOptions trial_pass = pass;
-  trial_pass.jacobian = options.jacobian_in_every_trial;
+  trial_pass.jacobian = false;
   NewtonOutcome out;
   double F[kMax], step[kMax], A[kMax * kMax];
   double norm = residual(model, s_end, tip, target, pass, data, F, wrap);

@@ -305,9 +305,12 @@ StabilityDecision stabilityAtLeast(const RobotModel& model,
   std::array<std::optional<PairPasses>, detail::kMaxTubes> pp;
   std::array<Sweep, detail::kMaxTubes> sweeps;
   std::array<double, detail::kMaxTubes> thetas{};
-  auto reject = [&](double slope) {
+  auto countPasses = [&]() {
     for (const auto& p : pp)
       if (p) out.passes += p->passes;
+  };
+  auto reject = [&](double slope) {
+    countPasses();
     out.accepted = false;
     out.d_sta = dStaFromSigma(slope);
     out.exact = false;
@@ -335,8 +338,7 @@ StabilityDecision stabilityAtLeast(const RobotModel& model,
     if (dStaFromSigma(sigma_i) < d_sta_threshold) return reject(sigma_i);
     sigma = std::min(sigma, sigma_i);
   }
-  for (const auto& p : pp)
-    if (p) out.passes += p->passes;
+  countPasses();
   out.accepted = true;
   out.d_sta = dStaFromSigma(sigma);
   out.exact = true;
