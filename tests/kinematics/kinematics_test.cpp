@@ -215,10 +215,7 @@ TEST(BaseToTip, RoundTripOnStableRoots) {
   StabilityData sd(m);
   int stable = 0, exact = 0, cold_ok = 0;
   for (int trial = 0; trial < 500; ++trial) {
-    Eigen::VectorXd phi(3), tip(4);
-    for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
-    const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
+    const auto [phi, tip, s_end] = test::uniformSample(m, rng);
     solveTipToBase(m, s_end, tip, passAt(1e-3), d);
     // Stable by the paper's measure (S > 0 alone is necessary, not sufficient, beyond two
     // tubes: J_TB can have two negative eigenvalues).
@@ -344,7 +341,6 @@ TEST(BaseToTip, CheapTrialsKeepTheNewtonPath) {
   const std::uint32_t seed = test::testSeed(2026);
   std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
   const RobotModel m = paperRobot();
   KinematicsData a(m), b(m);
   BvpOptions cheap, every;
@@ -352,10 +348,7 @@ TEST(BaseToTip, CheapTrialsKeepTheNewtonPath) {
   every.jacobian_in_every_trial = true;
   int solved = 0, stable = 0;
   for (int s = 0; s < 300; ++s) {
-    Eigen::VectorXd phi(3), tip(4);
-    for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
-    const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
+    const auto [phi, tip, s_end] = test::uniformSample(m, rng);
     PassOptions o;
     solveTipToBase(m, s_end, tip, o, a);
     const Eigen::VectorXd base = a.alpha_base;
@@ -509,14 +502,10 @@ TEST(TipToBase, OneJacobianColumnIsTheFullPassColumn) {
   const std::uint32_t seed = test::testSeed(1414);
   std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
   const RobotModel m = paperRobot();
   KinematicsData full(m), one(m);
   for (int s = 0; s < 200; ++s) {
-    Eigen::VectorXd phi(3), tip(4);
-    for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
-    const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
+    const auto [phi, tip, s_end] = test::uniformSample(m, rng);
     PassOptions o = passAt(2e-3);
     o.shape = false;
     solveTipToBase(m, s_end, tip, o, full);

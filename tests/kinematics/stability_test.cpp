@@ -71,14 +71,11 @@ TEST(Stability, FastAndEarlyExitAgreeWithReference) {
   double worst = 0;
   long passes_ref = 0, passes_fast = 0, passes_early = 0;
   for (int s = 0; s < n; ++s) {
-    Eigen::VectorXd phi(3), tip(4);
-    for (int k = 0; k < 3; ++k) phi[k] = u(rng) * m.section(k).phi_max;
-    for (int i = 0; i < 4; ++i) tip[i] = 2 * core::kPi * (u(rng) - 0.5);
+    auto [phi, tip, s_end] = test::uniformSample(m, rng);
     // Every 8th sample with nearly aligned tubes (the IK's and the roadmap's usual case): both
     // sweeps are then short enough that stabilityFast takes every interval of the reference.
     if (s % 8 == 0)
       for (int i = 0; i < 4; ++i) tip[i] = tip[0] + (u(rng) - 0.5) * 4 * core::kPi / 180;
-    const Eigen::VectorXd s_end = m.tubeEndsFromPhi(phi);
     const StabilityResult ref = stabilityReference(m, s_end, tip, o, d);
     const StabilityResult fast = stabilityFast(m, s_end, tip, o, d);
     const StabilityDecision early = stabilityAtLeast(m, s_end, tip, thres, o, d);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "../support/test_seed.h"
+#include "ctr/core/units.h"
 
 namespace ctr::kinematics::test {
 
@@ -63,6 +64,17 @@ RobotModel paperRobot() {
 
 std::uint32_t testSeed(std::uint32_t fallback) {
   return static_cast<std::uint32_t>(test_support::envSeed(fallback));
+}
+
+UniformSample uniformSample(const RobotModel& m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  UniformSample s;
+  s.phi.resize(m.numSections());
+  s.tip.resize(m.numTubes());
+  for (int k = 0; k < m.numSections(); ++k) s.phi[k] = u(rng) * m.section(k).phi_max;
+  for (int i = 0; i < m.numTubes(); ++i) s.tip[i] = 2 * core::kPi * (u(rng) - 0.5);
+  s.s_end = m.tubeEndsFromPhi(s.phi);
+  return s;
 }
 
 }  // namespace ctr::kinematics::test

@@ -3,6 +3,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <random>
+
+#include <Eigen/Core>
 
 #include "ctr/kinematics/robot_model.h"
 
@@ -23,5 +26,12 @@ RobotModel paperRobot();
 
 /// Seed for random tests: CTR_TEST_SEED overrides the default; printed by the caller.
 std::uint32_t testSeed(std::uint32_t fallback);
+
+/// A configuration of m drawn uniformly: phi_k in [0, phi_max,k], then tip angles alpha^T_i in
+/// [-pi, pi), one rng draw each in that order (seeds keep the samples the tests always drew).
+struct UniformSample {
+  Eigen::VectorXd phi, tip, s_end;
+};
+UniformSample uniformSample(const RobotModel& m, std::mt19937& rng);
 
 }  // namespace ctr::kinematics::test
