@@ -29,8 +29,7 @@ CachedRoadmap cachedRoadmap(const scene::Scene& s, const RoadmapCacheRequest& r)
   std::error_code ec;
   if (std::filesystem::is_regular_file(c.path, ec)) {
     try {  // a file of another scene or a damaged one (full verification) is rebuilt, not used
-      c.roadmap = roadmap::Roadmap::open(c.path, {s.robot->hash(), s.anatomy->hash(), s.hash},
-                                         {/*verify=*/true});
+      c.roadmap = openRoadmapOf(s, c.path, /*verify=*/true);
       c.vertices_kept = c.roadmap->numVertices();
       return c;
     } catch (const roadmap::RoadmapFileError& e) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "command_registry.h"
+#include "ctr/roadmap/scene_evaluator.h"
 
 namespace ctr::app {
 
@@ -18,11 +19,17 @@ scene::Scene loadSceneFor(const std::string& scene_path, const std::string& road
   }
 }
 
+std::shared_ptr<const roadmap::Roadmap> openRoadmapOf(const scene::Scene& s,
+                                                      const std::string& path, bool verify) {
+  roadmap::OpenOptions o;
+  o.verify = verify;
+  return roadmap::Roadmap::open(path, roadmap::sceneIdentity(s), o);
+}
+
 std::shared_ptr<const roadmap::Roadmap> openRoadmapFor(const scene::Scene& s,
                                                        const std::string& path) {
   try {
-    return roadmap::Roadmap::open(path, {s.robot->hash(), s.anatomy->hash(), s.hash},
-                                  {/*verify=*/false});
+    return openRoadmapOf(s, path, /*verify=*/false);
   } catch (const roadmap::RoadmapFileError& e) {
     throw UsageError{e.what()};
   }

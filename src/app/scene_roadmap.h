@@ -15,7 +15,12 @@ namespace ctr::app {
 /// scene (empty path: the embedded default). roadmap_path may be empty (no check).
 scene::Scene loadSceneFor(const std::string& scene_path, const std::string& roadmap_path);
 
-/// Opens (fast open, no full verification) a roadmap that must belong to the scene.
+/// Opens a roadmap that must belong to the scene (verify: full verification of the file, else
+/// the fast open). Its errors stay roadmap::RoadmapFileError (the cache rebuilds on them).
+std::shared_ptr<const roadmap::Roadmap> openRoadmapOf(const scene::Scene& s,
+                                                      const std::string& path, bool verify);
+
+/// openRoadmapOf without full verification, its errors as UsageError (exit 2).
 std::shared_ptr<const roadmap::Roadmap> openRoadmapFor(const scene::Scene& s,
                                                        const std::string& path);
 

@@ -80,6 +80,10 @@ AcceptThresholds sceneThresholds(const scene::Scene& s) {
   return {s.thresholds.d_col, s.thresholds.d_sta};
 }
 
+ExpectedIdentity sceneIdentity(const scene::Scene& s) {
+  return {s.robot->hash(), s.anatomy->hash(), s.hash};
+}
+
 SamplingProblem sceneProblem(const scene::Scene& s) {
   SamplingProblem p;
   const auto& robot = *s.robot;

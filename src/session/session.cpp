@@ -123,9 +123,8 @@ SessionSetup buildSetup(const SessionConfig& config) {
   }
   if (!config.roadmap_path.empty()) {
     try {
-      s.roadmap = roadmap::Roadmap::open(
-          config.roadmap_path, {s.scene.robot->hash(), s.scene.anatomy->hash(), s.scene.hash},
-          {/*verify=*/false});
+      s.roadmap = roadmap::Roadmap::open(config.roadmap_path, roadmap::sceneIdentity(s.scene),
+                                         {/*verify=*/false});
     } catch (const roadmap::RoadmapFileError& e) {
       throw SessionConfigError(e.what());
     }
@@ -261,9 +260,8 @@ SessionSetup setupFromLog(const SessionLog& log, const SessionConfig& c) {
   }
   if (!c.roadmap_path.empty()) {
     try {
-      s.roadmap = roadmap::Roadmap::open(
-          c.roadmap_path, {s.scene.robot->hash(), s.scene.anatomy->hash(), s.scene.hash},
-          {/*verify=*/false});
+      s.roadmap = roadmap::Roadmap::open(c.roadmap_path, roadmap::sceneIdentity(s.scene),
+                                         {/*verify=*/false});
     } catch (const roadmap::RoadmapFileError& e) {
       throw SessionConfigError(e.what() +
                                std::string(" (give the session's roadmap with --roadmap)"));

@@ -6,6 +6,7 @@
 // Available when ctr_roadmap is built with the kinematics, anatomy and scene modules
 // (CTR_ROADMAP_WITH_SCENE).
 
+#include "ctr/roadmap/roadmap.h"
 #include "ctr/roadmap/sampler.h"
 #include "ctr/scene/scene.h"
 
@@ -17,5 +18,9 @@ SamplingProblem sceneProblem(const scene::Scene& scene);
 
 /// (7)'s thresholds of a scene.
 AcceptThresholds sceneThresholds(const scene::Scene& scene);
+
+/// The identity a roadmap of this scene must carry (robot, anatomy and scene hashes): what
+/// Roadmap::open checks for every command and session that uses the scene's roadmap.
+ExpectedIdentity sceneIdentity(const scene::Scene& scene);
 
 }  // namespace ctr::roadmap
