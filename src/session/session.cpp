@@ -339,7 +339,9 @@ ReplayResult replayLog(const SessionLog& original, const std::string& roadmap_ov
     while (ev < original.events.size() && original.events[ev].tick <= o.tick) {
       const Event& e = original.events[ev++];
       if (e.tick == o.tick && e.kind == EventKind::kAction && e.source != ActionSource::kButton) {
-        actions.push_back({e.action, e.source, e.code});
+        // The event's code is the target of a kSelectTarget only (engine.cpp, apply()).
+        actions.push_back(
+            {e.action, e.source, e.action == Action::kSelectTarget ? e.code : std::int32_t{-1}});
       }
     }
     DeviceInput in;
