@@ -148,7 +148,7 @@ void runDemo(const DemoOptions& o) {
         {t1, (dir / "screenshot_end.png").string(), "overview"}};
     p.video = (dir / "session.mp4").string();
     p.video_speed = std::max(1.0, std::ceil((t1 - t0) / o.video_s));
-    runReplayPictures(log, p);
+    runReplayPictures(session_log, log, p);
     pictures_json =
         "{\"screenshots\": [\"screenshot_start.png\", \"screenshot_middle.png\", "
         "\"screenshot_end.png\"], \"video\": \"session.mp4\", \"video_speed\": " +

@@ -9,6 +9,7 @@
 
 #include "ctr/render/frame.h"
 #include "ctr/render/renderer.h"
+#include "ctr/session/session_log.h"
 
 namespace CLI {
 class App;
@@ -62,5 +63,9 @@ void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o);
 /// Renders a session log's frames headless (no engine run): the robot of record, the set-point,
 /// the path published at that tick, the targets, forces and the overlay.
 void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& o);
+/// The same for a log already read (`ctrguide demo` reads its session's log once, for the
+/// pictures and the metrics); log_name names it in messages.
+void runReplayPictures(const session::SessionLog& log, const std::string& log_name,
+                       const ReplayPictureOptions& o);
 
 }  // namespace ctr::app

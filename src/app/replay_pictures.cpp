@@ -31,6 +31,22 @@ scene::Scene sceneOf(const session::SessionLog& log) {
   return std::move(s.scene);
 }
 
+// The options alone, before any log is read: bad flags are refused at once.
+void checkOptions(const ReplayPictureOptions& o) {
+  if (!o.png.empty() && o.at_s < 0) throw UsageError{"--png needs --at T (session seconds)"};
+  if (o.png.empty() && o.at_s >= 0) throw UsageError{"--at needs --png OUT"};
+  if (!(o.fps > 0 && o.fps <= 240)) throw UsageError{"--fps: expected 0 < fps <= 240"};
+  if (!(o.video_speed > 0 && o.video_speed <= 1000)) {
+    throw UsageError{"--video-speed: expected 0 < X <= 1000 session seconds per video second"};
+  }
+  if (!o.codec.empty() && o.codec != "avc1" && o.codec != "mp4v") {
+    throw UsageError{"--codec: expected avc1 or mp4v, got '" + o.codec + "'"};
+  }
+  if (!o.screenshots.empty() && !(o.every_s > 0)) throw UsageError{"--every: expected S > 0"};
+  (void)rendererOptions(o.picture);  // --size, --samples
+  (void)cameraKind(o.picture);       // --camera
+}
+
 }  // namespace
 
 void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o) {
@@ -48,26 +64,23 @@ void addReplayPictureOptions(CLI::App* sub, ReplayPictureOptions& o) {
 }
 
 void runReplayPictures(const std::string& log_file, const ReplayPictureOptions& o) {
-  if (!o.png.empty() && o.at_s < 0) throw UsageError{"--png needs --at T (session seconds)"};
-  if (o.png.empty() && o.at_s >= 0) throw UsageError{"--at needs --png OUT"};
-  if (!(o.fps > 0 && o.fps <= 240)) throw UsageError{"--fps: expected 0 < fps <= 240"};
-  if (!(o.video_speed > 0 && o.video_speed <= 1000)) {
-    throw UsageError{"--video-speed: expected 0 < X <= 1000 session seconds per video second"};
-  }
-  if (!o.codec.empty() && o.codec != "avc1" && o.codec != "mp4v") {
-    throw UsageError{"--codec: expected avc1 or mp4v, got '" + o.codec + "'"};
-  }
-  if (!o.screenshots.empty() && !(o.every_s > 0)) throw UsageError{"--every: expected S > 0"};
-  const render::RendererOptions ro = rendererOptions(o.picture);
-  const render::RendererOptions vo = rendererOptions(o.picture, true);
-  const render::CameraKind camera = cameraKind(o.picture);
+  checkOptions(o);
   session::SessionLog log;
   try {
     log = session::readSessionLog(log_file);
   } catch (const std::runtime_error& e) {
     throw UsageError{e.what()};
   }
-  if (log.records.empty()) throw UsageError{log_file + ": the log holds no records"};
+  runReplayPictures(log, log_file, o);
+}
+
+void runReplayPictures(const session::SessionLog& log, const std::string& log_name,
+                       const ReplayPictureOptions& o) {
+  checkOptions(o);
+  const render::RendererOptions ro = rendererOptions(o.picture);
+  const render::RendererOptions vo = rendererOptions(o.picture, true);
+  const render::CameraKind camera = cameraKind(o.picture);
+  if (log.records.empty()) throw UsageError{log_name + ": the log holds no records"};
   const scene::Scene s = sceneOf(log);
   const double t0 = log.records.front().t_s, t1 = log.records.back().t_s;
   std::unique_ptr<render::Renderer> renderer;
