@@ -22,16 +22,20 @@ struct CheckOptions {
 };
 
 void runCheck(const CheckOptions& o) {
+  // The configuration is checked against the scene's robot before the (seconds-long) anatomy
+  // is built: a bad argument is refused at once.
+  FkRequest req;
   scene::Scene s;
   try {
+    parseConfiguration(
+        o.scene.empty() ? *scene::defaultSceneRobot() : *scene::loadSceneRobot(o.scene),
+        o.configuration, req);
     s = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
   } catch (const std::runtime_error& e) {
     throw UsageError{e.what()};
   }
   const kinematics::RobotModel& model = *s.robot;
-  FkRequest req;
   req.arc_step = s.thresholds.arc_step_fk;
-  parseConfiguration(model, o.configuration, req);
 
   kinematics::KinematicsData data(model, req.arc_step);
   FkResult r = solveFk(model, req, data);

@@ -39,6 +39,19 @@ struct IkOptions {
 };
 
 void runIk(const IkOptions& o) {
+  // What needs no scene is checked before the (seconds-long) anatomy is built.
+  if (!o.target_mm.empty() && o.target_index >= 0)
+    throw UsageError{"--target-index and --target-mm exclude each other"};
+  if (o.target_mm.empty() && o.target_index < 0)
+    throw UsageError{"--target-mm (or --target-index) is required"};
+  Eigen::VectorXd target(3);
+  if (!o.target_mm.empty())
+    target = parseVector("--target-mm", o.target_mm, 3, "x,y,z in the scene's world frame", 1e-3);
+  if (!(o.time_ms > 0) || o.time_ms > 600000)
+    throw UsageError{"--time-ms: expected a budget in (0, 600000] ms"};
+  if (o.from_tip_angles && o.from_alpha_deg.empty())
+    throw UsageError{"--from-tip-angles needs --from-alpha-deg"};
+
   std::shared_ptr<const ik::IkProblem> problem;
   std::string scene_name;
   std::vector<Eigen::Vector3d> scene_targets;
@@ -61,20 +74,12 @@ void runIk(const IkOptions& o) {
 #endif
   const kinematics::RobotModel& model = *problem->robot;
   const int ns = model.numSections(), nt = model.numTubes();
-  Eigen::VectorXd target(3);
   if (o.target_index >= 0) {
-    if (!o.target_mm.empty()) throw UsageError{"--target-index and --target-mm exclude each other"};
     if (o.target_index >= static_cast<int>(scene_targets.size()))
       throw UsageError{"--target-index: the scene has " + std::to_string(scene_targets.size()) +
                        " targets"};
     target = scene_targets[o.target_index];
-  } else if (o.target_mm.empty()) {
-    throw UsageError{"--target-mm (or --target-index) is required"};
-  } else {
-    target = parseVector("--target-mm", o.target_mm, 3, "x,y,z in the scene's world frame", 1e-3);
   }
-  if (!(o.time_ms > 0) || o.time_ms > 600000)
-    throw UsageError{"--time-ms: expected a budget in (0, 600000] ms"};
 
   // Start: --from-phi-mm / --from-alpha-deg, else the cold-start search from the default start.
   Eigen::VectorXd q0 = ik::defaultStart(model);
@@ -101,8 +106,6 @@ void runIk(const IkOptions& o) {
         throw UsageError{"--from-alpha-deg: no equilibrium found for these base angles"};
       q0.tail(nt) = kd.alpha_tip;
     }
-  } else if (o.from_tip_angles) {
-    throw UsageError{"--from-tip-angles needs --from-alpha-deg"};
   }
   // The default start may be unsafe in a scene: without a given start, the cold-start search.
   if (o.from_phi_mm.empty() && o.from_alpha_deg.empty()) q0 = ik::coldStart(*problem, target, q0).q;

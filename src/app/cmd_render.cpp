@@ -30,33 +30,38 @@ struct RenderCli {
 void runRender(const RenderCli& o) {
   if (o.png.empty()) throw UsageError{"--png: required (the picture to write)"};
   const render::RendererOptions ro = rendererOptions(o.picture);
+  render::ConfigurationFrameOptions fo;
+  fo.camera = cameraKind(o.picture);
+  if (!o.set_point_mm.empty()) {
+    fo.set_point_W = parseVector("--set-point-mm", o.set_point_mm, 3, "x,y,z in the world", 1e-3);
+  }
+  // A given configuration is checked against the scene's robot before the (seconds-long)
+  // anatomy is built: a bad argument is refused at once.
+  FkRequest req;
   scene::Scene s;
   try {
+    if (o.configuration.given()) {
+      parseConfiguration(
+          o.scene.empty() ? *scene::defaultSceneRobot() : *scene::loadSceneRobot(o.scene),
+          o.configuration, req);
+    }
     s = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene);
   } catch (const std::runtime_error& e) {
     throw UsageError{e.what()};
   }
   const kinematics::RobotModel& model = *s.robot;
   const int ns = model.numSections(), nt = model.numTubes();
-  FkRequest req;
   req.arc_step = s.thresholds.arc_step_fk;
   if (!o.configuration.given()) {
     req.s_end = model.tubeEndsFromPhi(s.start_phi);  // the scene's start
     req.alpha = s.start_alpha_tip;
     req.tip_angles = true;
     checkPlacement(model, req.s_end);
-  } else {
-    parseConfiguration(model, o.configuration, req);
   }
   if (o.target_index < 0 || o.target_index > static_cast<int>(s.targets_W.size())) {
     throw UsageError{"--target-index: expected 1.." + std::to_string(s.targets_W.size())};
   }
-  render::ConfigurationFrameOptions fo;
-  fo.camera = cameraKind(o.picture);
   fo.target_index = o.target_index;
-  if (!o.set_point_mm.empty()) {
-    fo.set_point_W = parseVector("--set-point-mm", o.set_point_mm, 3, "x,y,z in the world", 1e-3);
-  }
   fo.overlay = ro.overlay;
   kinematics::KinematicsData data(model, req.arc_step);
   const FkResult r = solveFk(model, req, data);

@@ -181,20 +181,56 @@ std::uint64_t sceneHash(const Scene& s) {
   return h.digest();
 }
 
-Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
-                    const std::string& base_dir) {
-  const Reader rd(name_for_errors, base_dir);
+namespace {
+
+// The scene file's top level: valid YAML, a map, only known keys.
+YAML::Node sceneRoot(const std::string& text, const Reader& rd) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw SceneFileError(name_for_errors + ":" + std::to_string(e.mark.line + 1) +
+    throw SceneFileError(rd.file() + ":" + std::to_string(e.mark.line + 1) +
                          ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) rd.fail(root, "", "expected a map of scene keys");
   rd.checkKeys(root, "",
                {"name", "description", "robot", "anatomy", "base", "targets", "targets_mm", "start",
                 "thresholds"});
+  return root;
+}
+
+// `robot:`: "default" (the embedded robot) or a robot file relative to the scene file.
+std::shared_ptr<const kinematics::RobotModel> sceneRobot(const YAML::Node& root, const Reader& rd) {
+  const YAML::Node rn = root["robot"];
+  const std::string r = rd.text(rn, "robot");
+  try {
+    return r == "default" ? config::loadDefaultRobot() : config::loadRobotFile(rd.resolve(r));
+  } catch (const std::exception& e) {
+    rd.fail(rn, "robot", e.what());
+  }
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneFileError(path + ": cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string dirOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+constexpr const char* kDefaultSceneName = "<embedded default>/config/scenes/default.yaml";
+
+}  // namespace
+
+Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
+                    const std::string& base_dir) {
+  const Reader rd(name_for_errors, base_dir);
+  const YAML::Node root = sceneRoot(text, rd);
   Scene s;
   s.source = name_for_errors;
   s.name = root["name"].IsDefined() ? rd.text(root["name"], "name") : name_for_errors;
@@ -222,16 +258,7 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
     ao.grid_step = rd.positive(root["thresholds"], "grid_step_mm", "thresholds.", 1) * 1e-3;
   }
 
-  // robot
-  {
-    const YAML::Node rn = root["robot"];
-    const std::string r = rd.text(rn, "robot");
-    try {
-      s.robot = r == "default" ? config::loadDefaultRobot() : config::loadRobotFile(rd.resolve(r));
-    } catch (const std::exception& e) {
-      rd.fail(rn, "robot", e.what());
-    }
-  }
+  s.robot = sceneRobot(root, rd);
 
   // anatomy
   const YAML::Node an = root["anatomy"];
@@ -408,20 +435,23 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
 }
 
 Scene loadScene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneFileError(path + ": cannot open scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  return loadSceneText(ss.str(), path, dir);
+  return loadSceneText(readFile(path), path, dirOf(path));
 }
 
 Scene defaultScene() {
-  Scene s = loadSceneText(std::string(defaultSceneText()),
-                          "<embedded default>/config/scenes/default.yaml", "");
+  Scene s = loadSceneText(std::string(defaultSceneText()), kDefaultSceneName, "");
   s.source = "<embedded default>";
   return s;
+}
+
+std::shared_ptr<const kinematics::RobotModel> loadSceneRobot(const std::string& path) {
+  const Reader rd(path, dirOf(path));
+  return sceneRobot(sceneRoot(readFile(path), rd), rd);
+}
+
+std::shared_ptr<const kinematics::RobotModel> defaultSceneRobot() {
+  const Reader rd(kDefaultSceneName, "");
+  return sceneRobot(sceneRoot(std::string(defaultSceneText()), rd), rd);
 }
 
 }  // namespace ctr::scene

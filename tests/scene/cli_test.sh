@@ -38,6 +38,13 @@ dcol=$(awk -F': ' '/"d_col_mm"/ {gsub(/,/, "", $2); print $2}' "$tmp/bad.json")
 check "colliding configuration has negative d_col ($dcol)" "awk -v v='$dcol' 'BEGIN { exit !(v < 0) }'"
 "$bin" check --phi-mm 1,2 --alpha-deg 0,0,0,0 > /dev/null 2>&1; rc=$?
 check "wrong list length exits 2" "[ $rc -eq 2 ]"
+# The configuration is checked against the scene's robot before the anatomy is built: with a
+# scene whose mesh does not exist, a bad list is what gets reported, and a good one the mesh.
+printf 'robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: cavity_wall\nbase: generator\n' > "$tmp/nomesh.yaml"
+"$bin" check --scene "$tmp/nomesh.yaml" --phi-mm 1,2 --alpha-deg 0,0,0,0 > /dev/null 2> "$tmp/err.txt"; rc=$?
+check "bad list refused before the anatomy is built" "[ $rc -eq 2 ] && grep -q -- '--phi-mm' '$tmp/err.txt' && ! grep -q no_such_mesh '$tmp/err.txt'"
+"$bin" check --scene "$tmp/nomesh.yaml" --phi-mm 0,0,10 --alpha-deg 0,0,0,0 > /dev/null 2> "$tmp/err.txt"; rc=$?
+check "good list, then the missing mesh" "[ $rc -eq 2 ] && grep -q no_such_mesh '$tmp/err.txt'"
 "$bin" check --scene "$tmp/nope.yaml" --phi-mm 0,0,10 --alpha-deg 0,0,0,0 > /dev/null 2>&1; rc=$?
 check "missing scene exits 2" "[ $rc -eq 2 ]"
 "$bin" check --scene "$src/config/scenes/default.yaml" --phi-mm 0,0,10 --alpha-deg 0,0,0,0 > "$tmp/t.txt"; rc=$?

@@ -134,6 +134,31 @@ TEST(Scene, ValidationErrorsNameFileKeyAndReason) {
   expectError("nobase.yaml", std::string(kHead), "base", "missing");
 }
 
+TEST(Scene, RobotAloneIsTheSceneRobotWithoutItsAnatomy) {
+  // The robot of a scene read alone equals the full scene's, and comes without building the
+  // anatomy: a scene whose mesh file does not exist still yields its robot.
+  EXPECT_EQ(defaultSceneRobot()->hash(), defaultScene().robot->hash());
+  const std::string path = sourceDir() + "/config/scenes/default.yaml";
+  EXPECT_EQ(loadSceneRobot(path)->hash(), defaultScene().robot->hash());
+  const std::string no_mesh =
+      writeScene("robot_only.yaml",
+                 "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: "
+                 "cavity_wall\nbase: generator\n");
+  EXPECT_EQ(loadSceneRobot(no_mesh)->hash(), defaultScene().robot->hash());
+  // Its own errors name the file, the key and the reason, as loadScene's do.
+  const std::string bad_robot = writeScene("robot_bad.yaml", "robot: no_robot.yaml\n");
+  try {
+    loadSceneRobot(bad_robot);
+    ADD_FAILURE() << "loaded " << bad_robot;
+  } catch (const SceneFileError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(bad_robot), std::string::npos) << what;
+    EXPECT_NE(what.find("no_robot.yaml"), std::string::npos) << what;
+  }
+  EXPECT_THROW(loadSceneRobot(writeScene("robot_typo.yaml", "robt: default\n")), SceneFileError);
+  EXPECT_THROW(loadSceneRobot("/nonexistent/scene.yaml"), SceneFileError);
+}
+
 TEST(Scene, AcceptanceRateOfRandomConfigurations) {
   const Scene s = defaultScene();
   const std::uint32_t sd = seed(2024);

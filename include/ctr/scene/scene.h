@@ -58,6 +58,12 @@ Scene loadScene(const std::string& path);
 /// ventricle; needs no file outside the project.
 Scene defaultScene();
 
+/// The robot of a scene file (its `robot:` entry) without the anatomy, base or targets: seconds
+/// cheaper than loadScene, for checking a configuration's arguments before the scene is built.
+/// Throws SceneFileError as loadScene does for the file, its YAML and the robot entry.
+std::shared_ptr<const kinematics::RobotModel> loadSceneRobot(const std::string& path);
+/// The embedded default scene's robot (defaultScene().robot, without the anatomy).
+std::shared_ptr<const kinematics::RobotModel> defaultSceneRobot();
 /// Parses and validates scene YAML text. name_for_errors stands for the file in messages;
 /// relative mesh and robot paths resolve against base_dir. Schema: config/scenes/README.md.
 Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
