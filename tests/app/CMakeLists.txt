@@ -27,8 +27,10 @@ if(TARGET ctrguide)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(app_fk_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
   set_tests_properties(app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
-  # The table runs ~80 commands, several of which generate the default scene before they find
-  # the bad argument (24 s each under ASan, 3 s in release): 27 s in release, minutes under ASan.
+  # The table runs ~100 commands; one (ik --target-index 99999) must generate the default scene
+  # to know its targets (24 s under ASan, 3 s in release); each command's start-up (about 260
+  # shared libraries, most of them pulled in by OpenCV) takes 0.5 s in release: 52 s in release,
+  # minutes under ASan.
   set_tests_properties(app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 900)
   # The asan preset builds only target tests_sanitize (ctr_label_test_targets): make it build
   # the executable these tests run.
