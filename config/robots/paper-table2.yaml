@@ -1,4 +1,8 @@
-# CTRGuide robot file: the default robot, the paper's Table II (SPEC 1.1).
+# CTRGuide robot file: the default robot, the paper's Table II (SPEC 1.1), in the authors'
+# convention (RViMLab/RAM2017-CTR-kinematics, ctr_resources/ctr_sec3_tub4.xml is exactly Table
+# II): `transmission: none`, each tube's base angle acts at the base plane (L_t = 0), and the
+# part of a tube behind the base plane takes no part (docs/model.md: the evidence and the effect).
+# The same robot with physical transmissions: paper-table2-transmission.yaml.
 # Schema: config/robots/README.md. Tubes and sections innermost first; millimetres, units in the
 # key names. Rotations are unlimited (continuous rotary stages), so there are no angle limits.
 #
@@ -12,7 +16,8 @@
 # - Outer/inner diameters 0.8/0.5, 1.4/1.0, 2.0/1.6, 2.5/2.1 mm: the suggested outer diameters
 #   with 0.1 mm (0.05 mm for the VC pair) radial clearance between neighbours. Used for
 #   collision only; the shape depends on the relative stiffnesses alone.
-# - Total lengths (the transmission geometry; L_t = clamp to base plane = length - s_end):
+# - Total lengths: without a transmission they only bound where a clamp may stand (behind the
+#   base plane); they are those of paper-table2-transmission.yaml, where they set L_t:
 #   every tube's actuator clamp must stay behind the proximal end of the tube around it at
 #   every joint value, so that a carriage can grip it. With a 10 mm carriage clearance that
 #   needs L_inner - L_outer >= phi_max(inner section) + 10 mm:
@@ -27,6 +32,7 @@
 name: paper-table2
 description: "Leibrandt et al., Table II: ZC + FC + VC sections, 4 tubes, 7 DoF"
 poisson_ratio: 0.33
+transmission: none        # the authors' convention: alpha^B acts at the base plane
 
 tubes:
   - name: zc

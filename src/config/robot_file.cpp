@@ -413,13 +413,28 @@ std::shared_ptr<const kinematics::RobotModel> parse(const std::string& text,
            "expected a map with keys name, tubes, sections, got " +
                (root.IsNull() ? std::string("an empty document") : describe(root)));
   }
-  r.checkKeys(root, "", {"name", "description", "poisson_ratio", "tubes", "sections"});
+  r.checkKeys(root, "",
+              {"name", "description", "poisson_ratio", "transmission", "tubes", "sections"});
 
   std::string name = fs::path(file).stem().string();
   if (root["name"].IsDefined()) name = r.string(root["name"], "name");
   if (root["description"].IsDefined()) r.string(root["description"], "description");
   const YAML::Node nu_node = root["poisson_ratio"];
   const double nu = nu_node.IsDefined() ? r.poissonRatio(nu_node, "poisson_ratio") : 0.0;
+  // `transmission:` how the base angle reaches each tube (SPEC 1.2). Absent: physical, what
+  // every robot file written before the key existed means.
+  kinematics::Transmission transmission = kinematics::Transmission::kPhysical;
+  if (const YAML::Node tn = root["transmission"]; tn.IsDefined()) {
+    const std::string t = r.string(tn, "transmission");
+    if (t == "none") {
+      transmission = kinematics::Transmission::kNone;
+    } else if (t != "physical") {
+      r.fail(tn, "transmission",
+             "expected none (base angles act at the base plane) or physical (length - s_end), "
+             "got " +
+                 describe(tn));
+    }
+  }
 
   const YAML::Node tube_list = root["tubes"];
   if (!tube_list.IsDefined())
@@ -447,7 +462,7 @@ std::shared_ptr<const kinematics::RobotModel> parse(const std::string& text,
   for (const TubeEntry& t : tubes) params.push_back(t.params);
   try {
     return std::make_shared<const kinematics::RobotModel>(std::move(params), std::move(sections),
-                                                          name);
+                                                          name, transmission);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(file, "", 0, std::string("rejected by the robot model: ") + e.what());
   }
@@ -514,10 +529,35 @@ std::string defaultRobotPath() {
   return {};
 }
 
-std::string_view defaultRobotText() { return detail::kDefaultRobotText; }
+std::string_view defaultRobotText() { return detail::kEmbeddedRobots[0].text; }
 
 std::shared_ptr<const kinematics::RobotModel> loadDefaultRobot() {
   return loadRobotText(std::string(defaultRobotText()), "<embedded>/paper-table2.yaml");
+}
+
+std::vector<std::string> embeddedRobotNames() {
+  std::vector<std::string> names;
+  for (const detail::EmbeddedRobot& r : detail::kEmbeddedRobots) names.emplace_back(r.name);
+  return names;
+}
+
+std::string_view embeddedRobotText(std::string_view name) {
+  for (const detail::EmbeddedRobot& r : detail::kEmbeddedRobots) {
+    if (r.name == name) return r.text;
+  }
+  return {};
+}
+
+std::shared_ptr<const kinematics::RobotModel> loadEmbeddedRobot(std::string_view name) {
+  const std::string_view text = embeddedRobotText(name);
+  const std::string file = "<embedded>/" + std::string(name) + ".yaml";
+  if (text.empty()) {
+    std::string known;
+    for (const detail::EmbeddedRobot& r : detail::kEmbeddedRobots)
+      known += (known.empty() ? "" : ", ") + std::string(r.name);
+    throw ConfigError(file, "", 0, "expected one of the embedded robots (" + known + ")");
+  }
+  return loadRobotText(std::string(text), file);
 }
 
 }  // namespace ctr::config

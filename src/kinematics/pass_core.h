@@ -388,14 +388,14 @@ int torsionPass(const RobotModel& model, const T* s_end, const T* alpha_tip, dou
     return ns;
   }
   for (int i = present; i < n; ++i) join(i);  // tubes ending exactly at the base plane
-  // Transmission: alpha^B = psi(0) - L_t psi'(0), L_t = length - s_end.
+  // Transmission: alpha^B = psi(0) - L_t psi'(0), L_t = length - s_end (0 without one).
   for (int i = 0; i < n; ++i) {
-    const T lt = model.tube(i).length - s_end[i];
+    const T lt = model.transmissionLength(i, s_end[i]);
     alpha_base[i] = psi[i] - lt * m[i] * inv_gj[i];
   }
   if (var && J_TB) {
     for (int i = 0; i < n; ++i) {
-      const double lt = model.tube(i).length - value(s_end[i]);
+      const double lt = model.transmissionLength(i, value(s_end[i]));
       for (int j = 0; j < n; ++j) J_TB[i * n + j] = var->X[i][j] - lt * inv_gj[i] * var->Y[i][j];
     }
     if (var_column >= 0) {

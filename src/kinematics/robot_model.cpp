@@ -23,8 +23,11 @@ double bendingStiffness(double youngs_modulus, double outer_radius, double inner
 }
 
 RobotModel::RobotModel(std::vector<TubeParams> tubes, std::vector<SectionParams> sections,
-                       std::string name)
-    : name_(std::move(name)), tubes_(std::move(tubes)), sections_(std::move(sections)) {
+                       std::string name, Transmission transmission)
+    : name_(std::move(name)),
+      transmission_(transmission),
+      tubes_(std::move(tubes)),
+      sections_(std::move(sections)) {
   if (tubes_.empty()) fail("robot has no tubes");
   if (tubes_.size() > 16) fail("robot has more than 16 tubes");
   for (std::size_t i = 0; i < tubes_.size(); ++i) {
@@ -178,6 +181,10 @@ std::uint64_t RobotModel::hash() const {
     const int iv[] = {static_cast<int>(s.kind), s.first_tube, s.num_tubes};
     h.bytes(iv, sizeof(iv));
     h.f64(s.phi_max);
+  }
+  if (transmission_ == Transmission::kNone) {
+    const char tag[] = "transmission:none";
+    h.bytes(tag, sizeof(tag) - 1);
   }
   return h.digest();
 }

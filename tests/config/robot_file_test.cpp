@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -129,6 +130,48 @@ TEST(ConfigRobotFile, EmbeddedDefaultIsTheShippedFile) {
   const auto model = loadDefaultRobot();
   EXPECT_EQ(model->name(), "paper-table2");
   EXPECT_EQ(model->hash(), loadRobotFile(robotPath("paper-table2.yaml"))->hash());
+}
+
+TEST(ConfigRobotFile, DefaultFollowsTheAuthorsAndTheTransmissionFileKeepsThePhysicalModel) {
+  // paper-table2.yaml: the authors' convention (no transmission). paper-table2-transmission.yaml:
+  // the same tubes and sections with physical transmissions, as every file without the key.
+  const auto none = loadRobotFile(robotPath("paper-table2.yaml"));
+  const auto physical = loadRobotFile(robotPath("paper-table2-transmission.yaml"));
+  EXPECT_EQ(none->transmission(), kinematics::Transmission::kNone);
+  EXPECT_EQ(physical->transmission(), kinematics::Transmission::kPhysical);
+  EXPECT_EQ(physical->name(), "paper-table2-transmission");
+  ASSERT_EQ(none->numTubes(), physical->numTubes());
+  for (int i = 0; i < none->numTubes(); ++i) {
+    EXPECT_EQ(none->tube(i).length, physical->tube(i).length) << i;
+    EXPECT_EQ(none->tube(i).kappa, physical->tube(i).kappa) << i;
+    EXPECT_EQ(none->tube(i).outer_radius, physical->tube(i).outer_radius) << i;
+    EXPECT_EQ(none->tube(i).bending_stiffness, physical->tube(i).bending_stiffness) << i;
+  }
+  EXPECT_NE(none->hash(), physical->hash());
+  // A file without the key means what it meant before the key existed.
+  std::string text = readFile(robotPath("paper-table2-transmission.yaml"));
+  const std::string key = "transmission: physical\n";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.erase(text.find(key), key.size());
+  const auto keyless = loadRobotText(text, "keyless");
+  EXPECT_EQ(keyless->transmission(), kinematics::Transmission::kPhysical);
+  EXPECT_EQ(keyless->hash(), physical->hash());
+  // Both are embedded under their stems; the default is the first.
+  EXPECT_EQ(embeddedRobotNames(),
+            (std::vector<std::string>{"paper-table2", "paper-table2-transmission"}));
+  EXPECT_EQ(std::string(embeddedRobotText("paper-table2-transmission")),
+            readFile(robotPath("paper-table2-transmission.yaml")))
+      << "rebuild: the embedded robot is stale";
+  EXPECT_EQ(loadEmbeddedRobot("paper-table2-transmission")->hash(), physical->hash());
+  EXPECT_TRUE(embeddedRobotText("paper-table3").empty());
+  try {
+    loadEmbeddedRobot("paper-table3");
+    ADD_FAILURE() << "an unknown embedded robot loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("paper-table2, paper-table2-transmission"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ConfigRobotFile, DefaultRobotPathFindsTheShippedFile) {
@@ -314,6 +357,9 @@ TEST(ConfigRobotFile, BrokenFilesFailWithFileKeyAndExpectation) {
        "tubes[1].phi_max_mm: expected no phi_max_mm on a tube when sections are given"},
       {"plain tube without phi_max", v.substr(0, v.find("sections:")),
        "tubes[0].phi_max_mm: missing; expected the tube's extension limit"},
+      {"unknown transmission", "transmission: gears\n" + v,
+       "transmission: expected none (base angles act at the base plane) or physical"},
+      {"transmission not a string", "transmission: [none]\n" + v, "transmission: expected"},
       {"duplicate key", replaceOnce(v, "length_mm: 150", "length_mm: 150\n    length_mm: 160"),
        "tubes[1].length_mm: expected each key once"},
   };

@@ -132,6 +132,55 @@ TEST(TipToBase, TwoTubeSCurvePoints) {
   }
 }
 
+// SPEC 1.5 B's L_t = 0 row in the authors' convention (transmission: none): tubes 0.3 m long, whose
+// 0.2 m straight parts behind the curved 0.1 m would be a 0.2 m transmission in the physical
+// convention, snap at the L_t = 0 threshold and give the L_t = 0 S-curve.
+TEST(TipToBase, WithoutTransmissionTheBaseAnglesActAtTheBasePlane) {
+  auto sAtPiNone = [](double kappa) {
+    const RobotModel m = test::twoTubesWithoutTransmission(kappa, 0.3);
+    KinematicsData d(m, 1e-4);
+    solveTipToBase(m, vec({0.1, 0.1}), vec({core::kPi, 0.0}), passAt(1e-4), d);
+    return d.S;
+  };
+  double lo = 1, hi = 30;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (sAtPiNone(mid) > 0 ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(0.5 * (lo + hi) / 13.620532, 1.0, 1e-4);
+  // The same tubes with their 0.2 m physical transmission snap far earlier (closed form).
+  const double with_transmission = criticalKappaClosedForm(0.2);
+  EXPECT_LT(with_transmission, 0.7 * 13.620532);
+  EXPECT_LT(sAtPi(0.9 * 13.620532, 0.2), 0);
+  EXPECT_GT(sAtPiNone(0.9 * 13.620532), 0);
+
+  const double kc = 13.620532;
+  const RobotModel m = test::twoTubesWithoutTransmission(kc, 0.3);
+  KinematicsData d(m, 1e-4);
+  solveTipToBase(m, vec({0.1, 0.1}), vec({core::kPi / 2, 0.0}), passAt(1e-4), d);
+  EXPECT_NEAR(d.alpha_base[0] - d.alpha_base[1], 2.746270, 1e-5);
+  EXPECT_NEAR(d.S / 0.773207, 1.0, 1e-3);
+  // Base angles equal those of tubes that end at their clamps (L_t = 0 physically).
+  const RobotModel m0 = twoTubes(kc, 0);
+  KinematicsData d0(m0, 1e-4);
+  solveTipToBase(m0, vec({0.1, 0.1}), vec({core::kPi / 2, 0.0}), passAt(1e-4), d0);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(d.alpha_base[i], d0.alpha_base[i], 1e-12);
+}
+
+TEST(RobotModel, TransmissionEntersTheHashOnlyWhenNone) {
+  // A physical transmission hashes as before the choice existed (roadmaps keep their identity).
+  const RobotModel physical({test::makeTube(0.2, 0.05, 10, 1.0e-3, 0.8e-3),
+                             test::makeTube(0.15, 0.04, 5, 1.4e-3, 1.2e-3)},
+                            {}, "pinned", Transmission::kPhysical);
+  EXPECT_EQ(physical.hash(), 0xf363fef4b6963dceull);
+  const RobotModel none({test::makeTube(0.2, 0.05, 10, 1.0e-3, 0.8e-3),
+                         test::makeTube(0.15, 0.04, 5, 1.4e-3, 1.2e-3)},
+                        {}, "pinned", Transmission::kNone);
+  EXPECT_NE(none.hash(), physical.hash());
+  EXPECT_EQ(none.transmissionLength(0, 0.05), 0.0);
+  EXPECT_NEAR(physical.transmissionLength(0, 0.05), 0.15, 1e-15);
+}
+
 struct RowD {
   double beta[3], alpha[3], tip[3], S;
 };

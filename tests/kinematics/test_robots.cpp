@@ -29,6 +29,12 @@ RobotModel twoTubes(double kappa, double lt) {
                     {}, "two");
 }
 
+RobotModel twoTubesWithoutTransmission(double kappa, double length) {
+  return RobotModel(
+      {makeTube(length, 0.1, kappa, 1.0e-3, 0.8e-3), makeTube(length, 0.1, kappa, 1.4e-3, 1.2e-3)},
+      {}, "two-none", Transmission::kNone);
+}
+
 RobotModel threeTubes() {
   return RobotModel(
       {makeTube(0.25, 0.10, 10, 1.111e-3, 0.86e-3), makeTube(0.175, 0.075, 10, 1.4789e-3, 1.21e-3),
@@ -36,7 +42,7 @@ RobotModel threeTubes() {
       {}, "three");
 }
 
-RobotModel paperRobot() {
+RobotModel paperRobot(Transmission transmission) {
   // Relative bending stiffness 0.05 / 1 / 5 / 5 (SPEC 1.1), GJ = k / (1 + nu).
   auto tube = [](double length, double curved, double kappa, double k, double od, double id) {
     TubeParams t;
@@ -59,7 +65,7 @@ RobotModel paperRobot() {
   sections[0] = {SectionKind::kZeroCurvature, 0, 1, 0.01265};
   sections[1] = {SectionKind::kFixedCurvature, 1, 1, 0.06670};
   sections[2] = {SectionKind::kVariableCurvature, 2, 2, 0.06647};
-  return RobotModel(tubes, sections, "paper-table2");
+  return RobotModel(tubes, sections, "paper-table2", transmission);
 }
 
 std::uint32_t testSeed(std::uint32_t fallback) {

@@ -19,10 +19,15 @@ TubeParams makeTube(double length, double curved, double kappa, double od, doubl
 RobotModel oneTube(double kappa, double length, double curved);
 /// SPEC 1.5 B: two tubes of equal kappa, curved length 0.1 m, transmission lt.
 RobotModel twoTubes(double kappa, double lt);
+/// SPEC 1.5 B's tubes, each `length` long (a straight part behind the curved 0.1 m), in the
+/// authors' convention: no transmission, the base angles act at the base plane.
+RobotModel twoTubesWithoutTransmission(double kappa, double length);
 /// SPEC 1.5 D: three tubes.
 RobotModel threeTubes();
-/// The paper's Table II robot (SPEC 1.1) with the project's chosen lengths and radii.
-RobotModel paperRobot();
+/// The paper's Table II robot (SPEC 1.1) with the project's chosen lengths and radii; physical
+/// transmissions (config/robots/paper-table2-transmission.yaml) unless told otherwise
+/// (paper-table2.yaml: none).
+RobotModel paperRobot(Transmission transmission = Transmission::kPhysical);
 
 /// Seed for random tests: CTR_TEST_SEED overrides the default; printed by the caller.
 std::uint32_t testSeed(std::uint32_t fallback);

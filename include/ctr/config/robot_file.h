@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ctr/core/bad_input.h"
 #include "ctr/kinematics/robot_model.h"
@@ -58,5 +59,14 @@ std::string_view defaultRobotText();
 /// The default robot (SPEC 1.1, the paper's Table II) from the embedded text: works without
 /// the source tree. Name for errors: "<embedded>/paper-table2.yaml".
 std::shared_ptr<const kinematics::RobotModel> loadDefaultRobot();
+
+/// The robot files embedded at build time, by the stem of their config/robots file: the default
+/// "paper-table2" first, then "paper-table2-transmission" (the same robot with physical
+/// transmissions, SPEC 1.1).
+std::vector<std::string> embeddedRobotNames();
+/// An embedded robot file's text; empty if no embedded robot has that name.
+std::string_view embeddedRobotText(std::string_view name);
+/// Loads an embedded robot by name; throws ConfigError listing the known names otherwise.
+std::shared_ptr<const kinematics::RobotModel> loadEmbeddedRobot(std::string_view name);
 
 }  // namespace ctr::config

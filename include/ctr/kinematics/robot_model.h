@@ -39,12 +39,22 @@ struct SectionParams {
   double phi_max = 0;  ///< [m]
 };
 
+/// How a tube's base angle alpha^B reaches it (SPEC 1.2 base condition,
+/// alpha^B = psi(0) - L_t psi'(0)).
+enum class Transmission {
+  /// A straight transmission from the actuator clamp to the base plane, L_t = length - s_end:
+  /// it twists under the tube's torque and shortens as the tube is pushed forward.
+  kPhysical,
+  /// The authors' convention (RAM2017-CTR-kinematics): alpha^B acts at the base plane, L_t = 0.
+  kNone,
+};
+
 /// Robot model. Construction validates and throws std::invalid_argument with a reason.
 /// Joint vector q = [phi (numSections), alpha (numTubes)], innermost first.
 class RobotModel {
  public:
   RobotModel(std::vector<TubeParams> tubes, std::vector<SectionParams> sections,
-             std::string name = "robot");
+             std::string name = "robot", Transmission transmission = Transmission::kPhysical);
 
   const std::string& name() const { return name_; }
   int numTubes() const { return static_cast<int>(tubes_.size()); }
@@ -56,6 +66,13 @@ class RobotModel {
   const std::vector<SectionParams>& sections() const { return sections_; }
   /// Section index of tube i.
   int sectionOfTube(int i) const { return section_of_tube_[i]; }
+  Transmission transmission() const { return transmission_; }
+  /// Transmission length L_t of tube i whose distal end is at s_end [m]: length - s_end for a
+  /// physical transmission, 0 for none.
+  template <class T>
+  T transmissionLength(int i, const T& s_end) const {
+    return transmission_ == Transmission::kPhysical ? T(tubes_[i].length) - s_end : T(0.0);
+  }
 
   /// Distal-end arc-length positions s_end (m, numTubes) from section extensions phi (m).
   /// Convenience form (allocates the result); per-sample code uses the overload below.
@@ -81,11 +98,13 @@ class RobotModel {
   /// Neighbouring tube pairs (i, i+1) that both have curved parts: the pairs the stability
   /// measure examines.
   const std::vector<int>& curvedPairs() const { return curved_pairs_; }
-  /// Content hash of the model (robot identity in roadmap files).
+  /// Content hash of the model (robot identity in roadmap files). A physical transmission
+  /// hashes as before the choice existed, so that existing roadmaps keep their identity.
   std::uint64_t hash() const;
 
  private:
   std::string name_;
+  Transmission transmission_ = Transmission::kPhysical;
   std::vector<TubeParams> tubes_;
   std::vector<SectionParams> sections_;
   std::vector<int> section_of_tube_;
