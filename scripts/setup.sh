@@ -11,6 +11,7 @@ PACKAGES=(
   libcli11-dev             # the ctrguide command line
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev            # mesh loading (STL, OBJ, PLY)
+  libmatio-dev             # MATLAB MAT files (v5, v7.3): face-vertex structs as meshes
   libnanoflann-dev         # 3-d tree over the anatomy vertices
   libfcl-dev               # exact mesh distance, test reference
   libopenvdb-dev libtbb-dev  # procedural ventricles (volume to mesh), parallel loops
@@ -30,6 +31,7 @@ PACKAGES=(
   xvfb xdotool             # window tests on a virtual X display, with synthetic key presses
   gnuplot-nox              # the study's box plots (pngcairo terminal, from a generated script)
   strace                   # app_install: proves an installed ctrguide never touches the source tree
+  ccache                   # compiler cache shared by every clone on the machine (CMake: CTR_CCACHE)
 )
 
 missing=()

@@ -655,8 +655,8 @@ std::shared_ptr<const Anatomy> Anatomy::fromFiles(const std::vector<MeshFile>& f
   std::vector<MeshSpec> specs;
   for (const MeshFile& f : files) {
     MeshSpec s;
-    s.name = f.path;
-    s.mesh = loadMesh(f.path, f.units);
+    s.name = f.variable.empty() ? f.path : f.path + " (" + f.variable + ")";
+    s.mesh = loadMeshFile(f);
     s.role = f.role;
     specs.push_back(std::move(s));
   }

@@ -1,5 +1,6 @@
-// Mesh files: assimp for reading (STL ASCII/binary, OBJ, PLY, ...), a small binary STL writer.
-// assimp stays in this file (STYLE: heavy third-party headers only in .cpp files).
+// Mesh files: assimp for reading (STL ASCII/binary, OBJ, PLY, ...), MAT files through
+// mesh_mat.cpp (matio), a small binary STL writer. assimp stays in this file (STYLE: heavy
+// third-party headers only in .cpp files).
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -15,6 +16,7 @@
 #include <stdexcept>
 
 #include "ctr/anatomy/anatomy.h"
+#include "mesh_mat.h"
 
 namespace ctr::anatomy {
 
@@ -103,6 +105,10 @@ void checkBinaryStl(const std::string& path) {
   }
 }
 
+TriangleMesh finishMesh(const std::string& path, const std::vector<Eigen::Vector3d>& soup,
+                        const std::vector<Eigen::Vector3i>& tris, LengthUnit units,
+                        MeshReport* report);
+
 bool endsWith(const std::string& s, const std::string& suffix) {
   if (s.size() < suffix.size()) return false;
   for (std::size_t i = 0; i < suffix.size(); ++i) {
@@ -123,7 +129,29 @@ LengthUnit parseLengthUnit(const std::string& text) {
 
 double metresPerUnit(LengthUnit unit) { return unit == LengthUnit::kMillimetre ? 1e-3 : 1.0; }
 
+bool isMatFile(const std::string& path) { return endsWith(path, ".mat"); }
+
+TriangleMesh loadMatMesh(const std::string& path, const std::string& variable, LengthUnit units,
+                         MeshReport* report) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(path, "cannot open (no such file)");
+  if (st.st_size == 0) fail(path, "empty file");
+  detail::FaceVertex fv = detail::readMatFaceVertex(path, variable);
+  const double scale = metresPerUnit(units);
+  for (Eigen::Vector3d& p : fv.vertices) p *= scale;
+  return finishMesh(path, fv.vertices, fv.triangles, units, report);
+}
+
+TriangleMesh loadMeshFile(const MeshFile& file, MeshReport* report) {
+  if (isMatFile(file.path)) return loadMatMesh(file.path, file.variable, file.units, report);
+  if (!file.variable.empty()) {
+    fail(file.path, "variable '" + file.variable + "' applies to .mat files only");
+  }
+  return loadMesh(file.path, file.units, report);
+}
+
 TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* report) {
+  if (isMatFile(path)) return loadMatMesh(path, "", units, report);
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) fail(path, "cannot open (no such file)");
   if (st.st_size == 0) fail(path, "empty file");
@@ -175,6 +203,15 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
   if (non_finite > 0) {
     fail(path, std::to_string(non_finite) + " vertices have non-finite (NaN or inf) coordinates");
   }
+  return finishMesh(path, soup, tris, units, report);
+}
+
+namespace {
+
+// Every reader ends here: welded, analysed, the bounding box within 1 mm .. 1 m.
+TriangleMesh finishMesh(const std::string& path, const std::vector<Eigen::Vector3d>& soup,
+                        const std::vector<Eigen::Vector3i>& tris, LengthUnit units,
+                        MeshReport* report) {
   TriangleMesh welded = weldByPosition(soup, tris);
   MeshReport r = analyseMesh(welded, static_cast<int>(soup.size()));
   const double extent = (r.bbox_max - r.bbox_min).maxCoeff();
@@ -193,6 +230,8 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
   if (report != nullptr) *report = r;
   return welded;
 }
+
+}  // namespace
 
 void writeStl(const TriangleMesh& mesh, const std::string& path, LengthUnit units) {
   std::ofstream out(path, std::ios::binary);

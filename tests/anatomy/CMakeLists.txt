@@ -11,3 +11,10 @@ ctr_add_test(anatomy_inside_test SOURCES inside_test.cpp DEPS ctr_anatomy_test_m
 ctr_add_test(anatomy_collision_test SOURCES collision_test.cpp DEPS ctr_anatomy_test_meshes fcl
              LABELS sanitize)
 ctr_add_test(anatomy_failure_test SOURCES failure_test.cpp DEPS ctr_anatomy_test_meshes LABELS "sanitize")
+# MAT files (loadMatMesh): written at test time with matio's writer, linked to these tests only.
+ctr_add_test(anatomy_mat_test SOURCES mat_test.cpp DEPS ctr_anatomy_test_meshes PkgConfig::CTR_MATIO
+             LABELS sanitize)
+if(TARGET ctr_scene)
+  ctr_add_test(anatomy_mat_scene_test SOURCES mat_scene_test.cpp
+               DEPS ctr_scene ctr_anatomy_test_meshes PkgConfig::CTR_MATIO LABELS sanitize)
+endif()

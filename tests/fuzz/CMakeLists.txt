@@ -55,6 +55,8 @@ ctr_fuzz(device_command ctr_haptics)
 # The seed corpora's generator (run by hand: fuzz_make_corpus <tests/fuzz/corpus>).
 if(TARGET ctr_roadmap AND TARGET ctr_haptics AND TARGET ctr_anatomy)
   add_executable(fuzz_make_corpus ${CTR_FUZZ_DIR}/make_corpus.cpp)
-  target_link_libraries(fuzz_make_corpus PRIVATE ctr_roadmap ctr_haptics ctr_anatomy)
+  # matio: the MAT-file seeds of the mesh corpus (written with tests/anatomy/mat_writer.h).
+  target_link_libraries(fuzz_make_corpus PRIVATE ctr_roadmap ctr_haptics ctr_anatomy
+                                                 PkgConfig::CTR_MATIO)
   ctr_target_defaults(fuzz_make_corpus)
 endif()

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../anatomy/mat_writer.h"
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/haptics/protocol.h"
 #include "ctr/haptics/session_log.h"
@@ -85,6 +86,20 @@ int main(int argc, char** argv) {
   saveText(dir + "/mesh/cube_ascii.stl", 0, ascii);
   saveText(dir + "/mesh/cube.obj", 1, obj);
   saveText(dir + "/mesh/cube.ply", 2, ply);
+  // The same cube as MAT files (mode 3: variable FV; mode 7: no name), written by matio: v5
+  // (int32 faces), compressed v5 beside a second variable (v7.3 is not fuzzed: mesh_fuzz.cpp).
+  {
+    anatomy::TriangleMesh mm = m;
+    for (auto& v : mm.vertices) v *= 1e3;
+    anatomy::test::writeMat(tmp + ".mat", {anatomy::test::faceVertex("FV", mm, MAT_C_INT32)});
+    save(dir + "/mesh/cube_v5.mat", 3, slurp(tmp + ".mat"));
+    anatomy::test::writeMat(
+        tmp + ".mat",
+        {anatomy::test::matMatrix("Binary", std::vector<double>(6, 1.0), 2, 3, MAT_C_UINT8),
+         anatomy::test::faceVertex("FV", mm)},
+        MAT_FT_MAT5, MAT_COMPRESSION_ZLIB);
+    save(dir + "/mesh/cube_v5_compressed.mat", 7, slurp(tmp + ".mat"));
+  }
 
   // Session log: 250 records in blocks of 100, and a summary (mode 1: CRCs fixed by the harness).
   {

@@ -88,8 +88,19 @@ MeshReport analyseMesh(const TriangleMesh& mesh, int input_vertices = -1);
 /// Loads STL (ASCII or binary), OBJ or PLY with assimp, scales to metres and welds. Throws
 /// std::runtime_error "PATH: reason" when unreadable, empty, non-finite, or when the bounding
 /// box lies outside 1 mm..1 m (with a hint about `units`). Open or non-manifold edges are
-/// reported in *report, not refused here.
+/// reported in *report, not refused here. A `.mat` path is read by loadMatMesh with no
+/// variable name (the file's only face-vertex struct).
 TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* report = nullptr);
+/// Whether path names a MATLAB MAT file (extension `.mat`, any case).
+bool isMatFile(const std::string& path);
+/// Loads a face-vertex struct (MATLAB's patch form: `faces` K x 3, 1-based; `vertices` M x 3)
+/// named variable from a MAT file, v5/v6/v7 or v7.3 (HDF5), through matio; then as loadMesh:
+/// scaled to metres, welded, the same bounding-box check. Fields of any real numeric class;
+/// names `faces`/`vertices`, or failing that the same ignoring case (`Faces`, `Vertices`, as
+/// MATLAB's get(patch) gives). An empty variable picks the file's only struct with such fields.
+/// Throws std::runtime_error "PATH: reason" (docs/anatomy.md lists what is refused).
+TriangleMesh loadMatMesh(const std::string& path, const std::string& variable, LengthUnit units,
+                         MeshReport* report = nullptr);
 /// Writes binary STL, coordinates multiplied by 1/metresPerUnit(units).
 void writeStl(const TriangleMesh& mesh, const std::string& path,
               LengthUnit units = LengthUnit::kMillimetre);
@@ -110,7 +121,14 @@ struct MeshFile {
   std::string path;
   LengthUnit units = LengthUnit::kMillimetre;
   MeshRole role = MeshRole::kCavityWall;
+  /// MAT files only: the face-vertex struct's name (empty: the file's only one). Must be empty
+  /// for other formats.
+  std::string variable;
 };
+
+/// Loads one mesh file: loadMatMesh for a `.mat` path (with file.variable), else loadMesh.
+/// Throws std::runtime_error "PATH: reason", also for a variable given with a non-MAT file.
+TriangleMesh loadMeshFile(const MeshFile& file, MeshReport* report = nullptr);
 
 /// Construction options.
 struct AnatomyOptions {
@@ -130,7 +148,7 @@ class Anatomy {
   Anatomy(const Anatomy&) = delete;
   Anatomy& operator=(const Anatomy&) = delete;
 
-  /// Loads the files (loadMesh) and builds.
+  /// Loads the files (loadMeshFile) and builds.
   static std::shared_ptr<const Anatomy> fromFiles(const std::vector<MeshFile>& files,
                                                   const AnatomyOptions& options = {});
 
