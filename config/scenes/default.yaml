@@ -6,7 +6,10 @@
 # the targets and the start were chosen, and what was measured: config/scenes/README.md.
 # Schema: config/scenes/README.md. Millimetres and degrees, units in the key names.
 name: generated-hydrocephalus
-robot: default            # the embedded config/robots/paper-table2.yaml
+# The robot this scene was designed for (base pose, targets, start): the Table II robot with
+# physical transmissions, which was the default robot when it was made. It keeps that robot
+# until the default scene is remade for the default robot (config/scenes/README.md).
+robot: paper-table2-transmission  # embedded config/robots/paper-table2-transmission.yaml
 anatomy:
   - generate: hydrocephalus
     voxel_mm: 1.0
@@ -35,6 +38,9 @@ targets_mm:
 start:                    # roadmap vertex 22654 of that build: most retracted of its largest component
   phi_mm: [12.609743, 56.571883, 40.741066]
   alpha_tip_deg: [-101.127076, 82.562754, 109.516223, 78.147944]
+roadmap:                  # how this scene's roadmaps were built: the paper's schedule, mutual
+  gamma_phi: [0.12, 0.25, 0.35, 0.70, 0.90]
+  edges: mutual
 thresholds:
   d_col_mm: 1.0
   d_sta_deg: 5.0

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -19,20 +21,23 @@ using namespace ctr::roadmap;
 
 void runBuild(const BuildCliOptions& o) {
   if (o.out.empty()) throw ctr::app::UsageError{"--out: a roadmap file name is required"};
-  if (o.gammas.empty()) throw ctr::app::UsageError{"--gamma: at least one value"};
   for (double g : o.gammas) {
     if (!(g > 0 && g <= 1)) {
       throw ctr::app::UsageError{"--gamma: values must lie in (0, 1], got " + std::to_string(g)};
     }
   }
-  if (o.vertices && *o.vertices < o.gammas.size()) {
+  if (o.vertices && !o.gammas.empty() && *o.vertices < o.gammas.size()) {
     throw ctr::app::UsageError{"--vertices: at least one per gamma value"};
   }
   if (o.k_e < 1 || o.k_e > 16) throw ctr::app::UsageError{"--k-e: must be in 1..16"};
   if (o.block_size < 1) throw ctr::app::UsageError{"--block-size: must be positive"};
-  AcceptThresholds defaults;
+  SceneBuildDefaults defaults;
   const SamplingProblem problem = problemForScene(o.scene, &defaults);
   BuildRequest q = makeBuildRequest(o, defaults);
+  if (o.vertices && *o.vertices < q.stages.size()) {
+    throw ctr::app::UsageError{"--vertices: at least one per gamma value (" +
+                               std::to_string(q.stages.size()) + " in the schedule)"};
+  }
   printBuildProgress(q, o.quiet);
   q.stop = ctr::core::stopOnSignals();
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,12 +78,18 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
   build->add_option("--vertices", o->vertices,
                     "Total vertices, split over the gamma values (default 209,715 each)");
   build->add_option("--gamma", *gamma_text,
-                    "gamma_phi schedule, comma separated (default 0.12,0.25,0.35,0.70,0.90)");
+                    "gamma_phi schedule, comma separated (default: the scene's roadmap.gamma_phi, "
+                    "else 0.35,0.5,0.7,0.9,1.0)");
   build->add_option("--seed", o->seed, "Seed for a reproducible build");
   build->add_option("--threads", o->threads, "Threads (0: all cores)")->capture_default_str();
   build->add_option("--d-col-mm", o->d_col_mm, "d_col threshold of (7) [mm] (default: scene)");
   build->add_option("--d-sta-deg", o->d_sta_deg, "d_sta threshold of (7) [deg] (default: scene)");
   build->add_option("--k-e", o->k_e, "Edges kept per octant")->capture_default_str();
+  auto edges_text = std::make_shared<std::string>();
+  build->add_option("--edges", *edges_text,
+                    "which octant selections become edges: mutual (both ends selected each "
+                    "other) or union (either did); default: the scene's roadmap.edges, else "
+                    "mutual");
   build->add_option("--eps-cl-mm", o->eps_cl_mm, "h_cl threshold of (8) [mm]")
       ->capture_default_str();
   build
@@ -88,8 +99,13 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
   build->add_option("--block-size", o->block_size, "Samples per work block")->capture_default_str();
   build->add_flag("--force", o->force, "Rebuild even if --out already holds this roadmap");
   build->add_flag("--quiet", o->quiet, "No progress output");
-  build->callback([o, gamma_text]() {
+  build->callback([o, gamma_text, edges_text]() {
     if (!gamma_text->empty()) o->gammas = ctr::app::parseList("--gamma", *gamma_text);
+    try {
+      if (!edges_text->empty()) o->edge_rule = parseEdgeRule(*edges_text);
+    } catch (const std::invalid_argument& e) {
+      throw ctr::app::UsageError{std::string("--edges: ") + e.what()};
+    }
     runBuild(*o);
   });
 

@@ -48,7 +48,7 @@ CachedRoadmap cachedRoadmap(const scene::Scene& s, const RoadmapCacheRequest& r)
   o.quiet = r.quiet;
   // The scene already loaded (problemForScene would generate it again from its name).
   const roadmap::SamplingProblem problem = roadmap::sceneProblem(s);
-  roadmap::BuildRequest q = roadmap::makeBuildRequest(o, roadmap::sceneThresholds(s));
+  roadmap::BuildRequest q = roadmap::makeBuildRequest(o, roadmap::sceneBuildDefaults(s));
   roadmap::printBuildProgress(q, o.quiet);
   q.stop = core::stopOnSignals();
   if (!r.quiet) {

@@ -24,8 +24,8 @@ std::shared_ptr<const IkProblem> makeSceneProblem(const scene::Scene& scene,
   p->X_WB = scene.X_WB;
   p->params = params;
   if (scene.anatomy) {
-    anatomy::CollisionOptions co;
-    co.arc_step = params.arc_step_fk;
+    anatomy::CollisionOptions co = scene::collisionOptions(scene.thresholds, false);
+    co.arc_step = params.arc_step_fk;  // the IK's eps_Arc,FK (Table V), not the roadmap's
     p->collision = std::make_shared<SceneCollision>(scene.anatomy, scene.X_WB, co);
   } else {
     p->collision = std::make_shared<NoCollision>();

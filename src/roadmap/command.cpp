@@ -10,14 +10,18 @@
 
 namespace ctr::roadmap {
 
-SamplingProblem problemForScene(const std::string& scene, AcceptThresholds* defaults) {
+std::vector<double> defaultGammas() { return {0.35, 0.5, 0.7, 0.9, 1.0}; }
+
+EdgeRule defaultEdgeRule() { return EdgeRule::kMutual; }
+
+SamplingProblem problemForScene(const std::string& scene, SceneBuildDefaults* defaults) {
   if (scene == "synthetic") {
-    if (defaults) *defaults = AcceptThresholds{};
+    if (defaults) *defaults = SceneBuildDefaults{};
     return syntheticProblem();
   }
 #if defined(CTR_ROADMAP_WITH_SCENE) && defined(CTR_ROADMAP_WITH_KINEMATICS)
   const scene::Scene s = scene == "default" ? scene::defaultScene() : scene::loadScene(scene);
-  if (defaults) *defaults = sceneThresholds(s);
+  if (defaults) *defaults = sceneBuildDefaults(s);
   return sceneProblem(s);
 #else
   throw std::runtime_error("--scene " + scene +
@@ -26,14 +30,18 @@ SamplingProblem problemForScene(const std::string& scene, AcceptThresholds* defa
 #endif
 }
 
-BuildRequest makeBuildRequest(const BuildCliOptions& o, const AcceptThresholds& defaults) {
+BuildRequest makeBuildRequest(const BuildCliOptions& o, const SceneBuildDefaults& scene) {
   BuildRequest q;
   q.out_path = o.out;
-  AcceptThresholds thr = defaults;
+  AcceptThresholds thr = scene.thresholds;
+  const std::vector<double>& scene_gammas = scene.gammas;
   if (o.d_col_mm) thr.d_col = *o.d_col_mm * 1e-3;
   if (o.d_sta_deg) thr.d_sta = *o.d_sta_deg * kPi / 180.0;
-  const std::uint64_t total = o.vertices ? *o.vertices : 209715ull * o.gammas.size();
-  q.stages = makeSchedule(o.gammas, total, thr);
+  const std::vector<double> gammas = !o.gammas.empty()       ? o.gammas
+                                     : !scene_gammas.empty() ? scene_gammas
+                                                             : defaultGammas();
+  const std::uint64_t total = o.vertices ? *o.vertices : 209715ull * gammas.size();
+  q.stages = makeSchedule(gammas, total, thr);
   if (o.seed) {
     q.random.seeded = true;
     q.random.seed = *o.seed;
@@ -43,6 +51,7 @@ BuildRequest makeBuildRequest(const BuildCliOptions& o, const AcceptThresholds& 
   q.random.block_size = o.block_size;
   q.edges.k_e = o.k_e;
   q.edges.eps_cl = o.eps_cl_mm * 1e-3;
+  q.edges.rule = o.edge_rule ? *o.edge_rule : scene.edges ? *scene.edges : defaultEdgeRule();
   q.edges.max_candidates = o.max_candidates;
   q.threads = o.threads;
   q.force = o.force;

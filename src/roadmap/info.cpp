@@ -1,5 +1,6 @@
 #include "ctr/roadmap/info.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <vector>
@@ -10,11 +11,13 @@ namespace ctr::roadmap {
 
 std::string describeRoadmap(const Roadmap& r, bool json) {
   const std::size_t n = r.numVertices();
-  const int max_deg = 8 * r.edgeParams().k_e;
-  std::vector<std::uint64_t> hist(static_cast<std::size_t>(max_deg) + 1, 0);
+  // Mutual graphs: at most 8 k_E edges per vertex; union graphs: up to the largest degree.
+  std::size_t max_deg = 8 * static_cast<std::size_t>(r.edgeParams().k_e);
+  for (std::size_t i = 0; i < n; ++i) max_deg = std::max(max_deg, r.neighbours(i).size);
+  std::vector<std::uint64_t> hist(max_deg + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t d = r.neighbours(i).size;
-    ++hist[std::min<std::size_t>(d, static_cast<std::size_t>(max_deg))];
+    ++hist[std::min<std::size_t>(d, max_deg)];
   }
   std::uint32_t num_comp = 0;
   const auto labels = componentLabels(n, r.csrOffsets(), r.csrNeighbours(), &num_comp);
@@ -55,7 +58,8 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
                   static_cast<unsigned long long>(digest));
     os << buf;
     os << "  \"vertices\": " << n << ",\n  \"edges\": " << r.numEdges()
-       << ",\n  \"directed_selections\": " << b.planner.selected
+       << ",\n  \"directed_selections\": " << b.planner.selected << ",\n  \"edge_rule\": \""
+       << (r.edgeParams().rule == EdgeRule::kUnion ? "union" : "mutual") << "\""
        << ",\n  \"seeded\": " << (r.seeded() ? "true" : "false") << ",\n  \"seed\": " << r.seed()
        << ",\n";
     os << "  \"stages\": [";
@@ -87,8 +91,9 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
   os << "  robot '" << r.robotName() << "', scene '" << r.sceneName() << "', "
      << (r.seeded() ? "seed " + std::to_string(r.seed()) : std::string("unseeded"))
      << ", vertex digest " << std::hex << digest << std::dec << "\n";
-  os << "  vertices " << n << ", edges " << r.numEdges() << " (undirected; " << b.planner.selected
-     << " directed octant selections)\n";
+  os << "  vertices " << n << ", edges " << r.numEdges() << " (undirected, "
+     << (r.edgeParams().rule == EdgeRule::kUnion ? "union" : "mutual") << " rule; "
+     << b.planner.selected << " directed octant selections)\n";
   os << "  local planner: " << b.planner.candidates << " candidates (nearest "
      << r.edgeParams().max_candidates << " within eps_max), " << b.planner.passed
      << " met (8) unpruned\n";

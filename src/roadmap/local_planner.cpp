@@ -665,6 +665,70 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
   return g;
 }
 
+CsrGraph unionGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
+  const auto t0 = Clock::now();
+  const std::size_t slots = 8 * static_cast<std::size_t>(sel.k_e);
+  // Directed selections j -> k, both ways, then each row sorted with duplicates (a mutual pair
+  // appears twice) merged. Counting sort by source: rows need no per-row allocation.
+  std::vector<std::uint64_t> count(n + 1, 0);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t* ids = &sel.ids[(j - sel.first) * slots];
+    for (std::size_t s = 0; s < slots; ++s) {
+      if (ids[s] == Selection::kNoVertex) continue;
+      ++count[j + 1];
+      ++count[ids[s] + 1];
+    }
+  }
+  for (std::size_t j = 0; j < n; ++j) count[j + 1] += count[j];
+  std::vector<std::pair<std::uint32_t, float>> directed(count[n]);
+  {
+    std::vector<std::uint64_t> fill(count.begin(), count.end() - 1);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::uint32_t* ids = &sel.ids[(j - sel.first) * slots];
+      const float* ws = &sel.weights[(j - sel.first) * slots];
+      for (std::size_t s = 0; s < slots; ++s) {
+        if (ids[s] == Selection::kNoVertex) continue;
+        directed[fill[j]++] = {ids[s], ws[s]};
+        directed[fill[ids[s]]++] = {static_cast<std::uint32_t>(j), ws[s]};
+      }
+    }
+  }
+  std::vector<std::uint64_t> degree(n, 0);
+  parallelChunks(0, n, 0, 4096, nullptr, [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j) {
+      auto* first = directed.data() + count[j];
+      auto* last = directed.data() + count[j + 1];
+      std::sort(first, last);
+      degree[j] = static_cast<std::uint64_t>(
+          std::unique(first, last,
+                      [](const auto& a, const auto& c) { return a.first == c.first; }) -
+          first);
+    }
+  });
+  CsrGraph g;
+  g.offsets.assign(n + 1, 0);
+  for (std::size_t j = 0; j < n; ++j) g.offsets[j + 1] = g.offsets[j] + degree[j];
+  g.neighbours.resize(g.offsets[n]);
+  g.weights.resize(g.offsets[n]);
+  parallelChunks(0, n, 0, 4096, nullptr, [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j) {
+      for (std::uint64_t q = 0; q < degree[j]; ++q) {
+        g.neighbours[g.offsets[j] + q] = directed[count[j] + q].first;
+        g.weights[g.offsets[j] + q] = directed[count[j] + q].second;
+      }
+    }
+  });
+  if (stats) {
+    stats->edges = g.numEdges();
+    stats->csr_s += since(t0);
+  }
+  return g;
+}
+
+CsrGraph selectionGraph(const Selection& sel, std::size_t n, EdgeRule rule, PlannerStats* stats) {
+  return rule == EdgeRule::kUnion ? unionGraph(sel, n, stats) : mutualGraph(sel, n, stats);
+}
+
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
                    PlannerStats* stats, std::atomic<std::uint64_t>* vertices_done,
                    const std::atomic<bool>* stop) {
@@ -674,7 +738,7 @@ CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& p
   const Selection sel =
       selectNeighbours(v, c, index, params, 0, v.size(), threads, stats, vertices_done, stop);
   if (core::stopRequested(stop)) return CsrGraph{};
-  return mutualGraph(sel, v.size(), stats);
+  return selectionGraph(sel, v.size(), params.rule, stats);
 }
 
 std::vector<std::uint32_t> componentLabels(std::size_t n, const std::uint64_t* offsets,

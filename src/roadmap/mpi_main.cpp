@@ -100,7 +100,7 @@ struct Control {
 
 int coordinator(const BuildCliOptions& o, int world, const std::string& control_path,
                 std::uint64_t distributed_min) {
-  AcceptThresholds defaults;
+  SceneBuildDefaults defaults;
   SamplingProblem problem = problemForScene(o.scene, &defaults);
   BuildRequest q = makeBuildRequest(o, defaults);
   q.ranks = world;
@@ -282,7 +282,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
     ps.passed += counts[1];
     ps.selected += counts[2];
   }
-  const CsrGraph g = mutualGraph(all, n, &ps);
+  const CsrGraph g = selectionGraph(all, n, q.edges.rule, &ps);
   info.edges_s = since(te);
   info.planner = ps;
   info.total_s = info.sampling_s + info.centreline_s + info.edges_s;
@@ -376,13 +376,17 @@ int main(int argc, char** argv) {
   app.add_option("--scene", o.scene, "Scene YAML, 'default' or 'synthetic'");
   app.add_option("--out", o.out, "Output roadmap file (.rmap)")->required();
   app.add_option("--vertices", o.vertices, "Total vertices (default 209,715 per gamma value)");
-  app.add_option("--gamma", gamma_text, "gamma_phi schedule, comma separated");
+  app.add_option(
+      "--gamma", gamma_text,
+      "gamma_phi schedule, comma separated (default: the scene's, else 0.35,0.5,0.7,0.9,1.0)");
   app.add_option("--seed", o.seed, "Seed for a reproducible build");
   app.add_option("--threads", o.threads, "Threads per rank for local planning (0: all)");
   app.add_option("--d-col-mm", o.d_col_mm, "d_col threshold [mm]");
   app.add_option("--d-sta-deg", o.d_sta_deg, "d_sta threshold [deg]");
   app.add_option("--k-e", o.k_e, "Edges kept per octant");
   app.add_option("--eps-cl-mm", o.eps_cl_mm, "h_cl threshold [mm]");
+  std::string edges_text;
+  app.add_option("--edges", edges_text, "which selections become edges: mutual or union");
   app.add_option("--max-candidates", o.max_candidates, "Nearest tips per vertex (0: all)");
   app.add_option("--block-size", o.block_size, "Samples per work block (one batch)");
   app.add_option("--control", control,
@@ -395,6 +399,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   try {
     app.parse(argc, argv);
+    if (!edges_text.empty()) o.edge_rule = parseEdgeRule(edges_text);
     if (!gamma_text.empty()) {
       o.gammas.clear();
       std::stringstream ss(gamma_text);

@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <sstream>
 
@@ -77,6 +78,14 @@ struct MetaBlock {
   std::uint64_t max_candidates;
 };
 
+/// The meta block of a roadmap whose edges are not the mutual selections (EdgeRule): the
+/// version-2 block followed by the rule. Mutual roadmaps keep the plain block, so that they are
+/// the bytes they were before the rule existed; a reader takes either size.
+struct MetaBlockWithRule {
+  MetaBlock meta;
+  std::uint64_t edge_rule;
+};
+
 struct StageBlock {
   double gamma, d_col, d_sta;
   std::uint64_t target, accepted, evaluated;
@@ -113,6 +122,7 @@ std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages
   os << " edges " << e.max_candidates << ' ' << e.eps_min << ' ' << e.eps_max << ' ' << e.delta_phi
      << ' ' << e.delta_alpha << ' ' << e.eps_cl << ' ' << e.w_phi << ' ' << e.w_alpha << ' '
      << e.w_cl << ' ' << e.k_e << " step " << step;
+  if (e.rule != EdgeRule::kMutual) os << " rule " << static_cast<int>(e.rule);
   const std::string s = os.str();
   return XXH3_64bits(s.data(), s.size());
 }
@@ -177,6 +187,8 @@ void writeRoadmap(const std::string& path, const RoadmapContents& c) {
   meta.select_s = c.info.planner.select_s;
   meta.csr_s = c.info.planner.csr_s;
   meta.max_candidates = static_cast<std::uint64_t>(std::max(0, e.max_candidates));
+  const MetaBlockWithRule meta_with_rule{meta, static_cast<std::uint64_t>(e.rule)};
+  const bool with_rule = e.rule != EdgeRule::kMutual;
   std::vector<StageBlock> stages;
   for (const auto& s : c.stages) {
     stages.push_back({s.gamma, s.thresholds.d_col, s.thresholds.d_sta, s.target, s.accepted,
@@ -187,7 +199,8 @@ void writeRoadmap(const std::string& path, const RoadmapContents& c) {
   names += c.scene_name;
 
   const std::vector<Blob> blobs = {
-      {kMeta, 1, &meta, sizeof meta},
+      with_rule ? Blob{kMeta, 1, &meta_with_rule, sizeof meta_with_rule}
+                : Blob{kMeta, 1, &meta, sizeof meta},
       {kStages, sizeof(StageBlock), stages.data(), stages.size() * sizeof(StageBlock)},
       {kNames, 1, names.data(), names.size()},
       {kPhi, 8, v.phi.data(), v.phi.size() * 8},
@@ -350,9 +363,19 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   };
   const SectionEntry& meta_e = find(kMeta, "meta");
   check(meta_e, "meta");
-  if (meta_e.size != sizeof(MetaBlock)) fail(p, "meta section has the wrong size");
+  if (meta_e.size != sizeof(MetaBlock) && meta_e.size != sizeof(MetaBlockWithRule))
+    fail(p, "meta section has the wrong size");
   MetaBlock meta;
   std::memcpy(&meta, base + meta_e.offset, sizeof meta);
+  EdgeRule rule = EdgeRule::kMutual;
+  if (meta_e.size == sizeof(MetaBlockWithRule)) {
+    std::uint64_t r = 0;
+    std::memcpy(&r, base + meta_e.offset + offsetof(MetaBlockWithRule, edge_rule), sizeof r);
+    if (r != static_cast<std::uint64_t>(EdgeRule::kMutual) &&
+        r != static_cast<std::uint64_t>(EdgeRule::kUnion))
+      fail(p, "meta section names an unknown edge rule " + std::to_string(r) + " (corrupted)");
+    rule = static_cast<EdgeRule>(r);
+  }
   if (meta.num_sections_dof < 1 || meta.num_sections_dof > kMaxSections || meta.num_tubes < 1 ||
       meta.num_tubes > kMaxTubes || meta.num_vertices >= 0xFFFFFFFFull) {
     fail(p, "meta section holds impossible dimensions");
@@ -393,7 +416,8 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
                   meta.w_alpha,
                   meta.w_cl,
                   static_cast<int>(meta.k_e),
-                  static_cast<int>(meta.max_candidates)};
+                  static_cast<int>(meta.max_candidates),
+                  rule};
   info_.sampling_s = meta.sampling_s;
   info_.centreline_s = meta.centreline_s;
   info_.edges_s = meta.edges_s;
@@ -447,10 +471,14 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   offsets_ = static_cast<const std::uint64_t*>(array(kCsrOffsets, "csr_offsets", n + 1, 8));
   // CSR offsets are always checked: the accessors index with them.
   if (offsets_[0] != 0) fail(p, "CSR offsets do not start at 0 (corrupted)");
+  // A mutual graph has at most 8 k_E edges per vertex; a union graph at most one per other vertex.
+  const std::uint64_t max_degree =
+      rule == EdgeRule::kMutual ? 8u * std::uint64_t{meta.k_e} : std::max<std::uint64_t>(n, 1) - 1;
   for (std::size_t i = 0; i < n; ++i) {
-    if (offsets_[i + 1] < offsets_[i] ||
-        offsets_[i + 1] - offsets_[i] > 8u * std::uint64_t{meta.k_e}) {
-      fail(p, "CSR offsets are not monotone or exceed 8 k_E per vertex (corrupted)");
+    if (offsets_[i + 1] < offsets_[i] || offsets_[i + 1] - offsets_[i] > max_degree) {
+      fail(p, rule == EdgeRule::kMutual
+                  ? "CSR offsets are not monotone or exceed 8 k_E per vertex (corrupted)"
+                  : "CSR offsets are not monotone or exceed one edge per other vertex (corrupted)");
     }
   }
   if (offsets_[n] != meta.num_entries) fail(p, "CSR offsets disagree with the edge count");

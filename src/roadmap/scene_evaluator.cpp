@@ -30,9 +30,8 @@ class SceneEvaluator final : public SampleEvaluator {
     po.shape = true;
     kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
     if (!(kin_.S > 0)) return false;  // locally unstable: d_sta < 0 for sure
-    anatomy::CollisionOptions co;
-    co.arc_step = th_.arc_step_fk;
-    co.early_exit_below = thr.d_col;
+    anatomy::CollisionOptions co = scene::collisionOptions(th_, false);
+    co.early_exit_below = thr.d_col;  // the stage's threshold (the coordinator may change it)
     const double d_col = anatomy::collisionDistance(*anatomy_, X_WB_, kin_, co);
     if (!(d_col >= thr.d_col)) return false;
     // Keep what the shape pass gave before the stability sweep reuses scratch.
@@ -78,6 +77,14 @@ class SceneEvaluator final : public SampleEvaluator {
 
 AcceptThresholds sceneThresholds(const scene::Scene& s) {
   return {s.thresholds.d_col, s.thresholds.d_sta};
+}
+
+SceneBuildDefaults sceneBuildDefaults(const scene::Scene& s) {
+  SceneBuildDefaults d;
+  d.thresholds = sceneThresholds(s);
+  d.gammas = s.roadmap_gammas;
+  if (!s.roadmap_edges.empty()) d.edges = parseEdgeRule(s.roadmap_edges);
+  return d;
 }
 
 ExpectedIdentity sceneIdentity(const scene::Scene& s) {

@@ -5,6 +5,12 @@
 
 namespace ctr::roadmap {
 
+EdgeRule parseEdgeRule(const std::string& text) {
+  if (text == "mutual") return EdgeRule::kMutual;
+  if (text == "union") return EdgeRule::kUnion;
+  throw std::invalid_argument("expected mutual or union, got '" + text + "'");
+}
+
 std::vector<StageSpec> paperSchedule(const AcceptThresholds& thresholds) {
   std::vector<StageSpec> out;
   for (double g : {0.12, 0.25, 0.35, 0.70, 0.90}) out.push_back({g, 209715, thresholds});

@@ -163,7 +163,7 @@ Eigen::Isometry3d basePose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_
 anatomy::CollisionOptions collisionOptions(const Thresholds& t, bool early_exit) {
   anatomy::CollisionOptions o;
   o.arc_step = t.arc_step_fk;
-  o.margin = anatomy::MarginRule::kGuaranteed;
+  o.margin = t.margin;
   if (early_exit) o.early_exit_below = t.d_col;
   return o;
 }
@@ -177,6 +177,11 @@ std::uint64_t sceneHash(const Scene& s) {
        {s.thresholds.d_col, s.thresholds.d_sta, s.thresholds.arc_step_fk, s.thresholds.arc_step_sta,
         s.thresholds.angle_step_sta, s.thresholds.lattice_step}) {
     h.f64(v);
+  }
+  // The guaranteed margin hashes as before the choice existed (roadmaps keep their identity).
+  if (s.thresholds.margin == anatomy::MarginRule::kPaper) {
+    const char tag[] = "margin:paper";
+    h.bytes(tag, sizeof(tag) - 1);
   }
   return h.digest();
 }
@@ -195,16 +200,19 @@ YAML::Node sceneRoot(const std::string& text, const Reader& rd) {
   if (!root.IsMap()) rd.fail(root, "", "expected a map of scene keys");
   rd.checkKeys(root, "",
                {"name", "description", "robot", "anatomy", "base", "targets", "targets_mm", "start",
-                "thresholds"});
+                "thresholds", "roadmap"});
   return root;
 }
 
-// `robot:`: "default" (the embedded robot) or a robot file relative to the scene file.
+// `robot:`: "default" (the embedded default robot), the name of an embedded robot
+// ("paper-table2", "paper-table2-transmission"), or a robot file relative to the scene file.
 std::shared_ptr<const kinematics::RobotModel> sceneRobot(const YAML::Node& root, const Reader& rd) {
   const YAML::Node rn = root["robot"];
   const std::string r = rd.text(rn, "robot");
   try {
-    return r == "default" ? config::loadDefaultRobot() : config::loadRobotFile(rd.resolve(r));
+    if (r == "default") return config::loadDefaultRobot();
+    if (!config::embeddedRobotText(r).empty()) return config::loadEmbeddedRobot(r);
+    return config::loadRobotFile(rd.resolve(r));
   } catch (const std::exception& e) {
     rd.fail(rn, "robot", e.what());
   }
@@ -241,7 +249,7 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
     const YAML::Node th = root["thresholds"];
     rd.checkKeys(th, "thresholds",
                  {"d_col_mm", "d_sta_deg", "arc_step_fk_mm", "arc_step_sta_mm",
-                  "angle_step_sta_deg", "lattice_step_mm", "grid_step_mm"});
+                  "angle_step_sta_deg", "lattice_step_mm", "grid_step_mm", "margin"});
     if (th["d_col_mm"].IsDefined())
       t.d_col = rd.number(th["d_col_mm"], "thresholds.d_col_mm") * 1e-3;
     if (th["d_sta_deg"].IsDefined())
@@ -251,6 +259,38 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
     t.angle_step_sta =
         rd.positive(th, "angle_step_sta_deg", "thresholds.", t.angle_step_sta / kDeg) * kDeg;
     t.lattice_step = rd.positive(th, "lattice_step_mm", "thresholds.", t.lattice_step * 1e3) * 1e-3;
+    if (th["margin"].IsDefined()) {
+      const std::string m = rd.text(th["margin"], "thresholds.margin");
+      if (m == "paper") {
+        t.margin = anatomy::MarginRule::kPaper;
+      } else if (m != "guaranteed") {
+        rd.fail(th["margin"], "thresholds.margin",
+                "expected guaranteed (eps_Arc/2 + eps_Lat/sqrt(3)) or paper "
+                "(||0.5 [eps_Arc, eps_Lat]||), got '" +
+                    m + "'");
+      }
+    }
+  }
+  // roadmap: the sampling schedule a build of this scene uses unless told otherwise.
+  if (root["roadmap"].IsDefined()) {
+    const YAML::Node rm = root["roadmap"];
+    if (!rm.IsMap()) rd.fail(rm, "roadmap", "expected a map with keys gamma_phi, edges");
+    rd.checkKeys(rm, "roadmap", {"gamma_phi", "edges"});
+    if (const YAML::Node g = rm["gamma_phi"]; g.IsDefined()) {
+      if (!g.IsSequence() || g.size() == 0)
+        rd.fail(g, "roadmap.gamma_phi", "expected a non-empty list of gamma_phi values in (0, 1]");
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const std::string key = "roadmap.gamma_phi[" + std::to_string(i) + "]";
+        const double v = rd.number(g[i], key);
+        if (!(v > 0 && v <= 1)) rd.fail(g[i], key, "expected a value in (0, 1]");
+        s.roadmap_gammas.push_back(v);
+      }
+    }
+    if (const YAML::Node e = rm["edges"]; e.IsDefined()) {
+      s.roadmap_edges = rd.text(e, "roadmap.edges");
+      if (s.roadmap_edges != "mutual" && s.roadmap_edges != "union")
+        rd.fail(e, "roadmap.edges", "expected mutual or union, got '" + s.roadmap_edges + "'");
+    }
   }
   anatomy::AnatomyOptions ao;
   ao.lattice_step = t.lattice_step;
@@ -273,7 +313,8 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   for (std::size_t i = 0; i < an.size(); ++i) {
     const YAML::Node m = an[i];
     const std::string key = "anatomy[" + std::to_string(i) + "]";
-    rd.checkKeys(m, key, {"file", "units", "role", "generate", "voxel_mm", "enlargement"});
+    rd.checkKeys(m, key,
+                 {"file", "units", "role", "variable", "generate", "voxel_mm", "enlargement"});
     anatomy::MeshRole role = anatomy::MeshRole::kCavityWall;
     const std::string rs = rd.text(m["role"], key + ".role");
     if (rs == "cavity_wall")
@@ -290,6 +331,8 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
         rd.fail(m, key, "a generated anatomy cannot be combined with other meshes");
       if (role != anatomy::MeshRole::kCavityWall)
         rd.fail(m["role"], key + ".role", "generated ventricles are a cavity_wall");
+      if (m["variable"].IsDefined())
+        rd.fail(m["variable"], key + ".variable", "applies to file: entries (.mat files) only");
       anatomy::VentriclePreset preset;
       try {
         preset = anatomy::parseVentriclePreset(rd.text(m["generate"], key + ".generate"));
@@ -317,6 +360,13 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
         rd.fail(m["units"], key + ".units", e.what());
       }
       f.role = role;
+      // variable: the face-vertex struct of a MAT file (none: the file's only one).
+      if (m["variable"].IsDefined()) {
+        f.variable = rd.text(m["variable"], key + ".variable");
+        if (!anatomy::isMatFile(f.path))
+          rd.fail(m["variable"], key + ".variable", "applies to .mat files only");
+        if (f.variable.empty()) rd.fail(m["variable"], key + ".variable", "expected a name");
+      }
       files.push_back(f);
       file_nodes.push_back(m);
     }

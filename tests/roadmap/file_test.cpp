@@ -22,7 +22,7 @@ struct Built {
   CsrGraph g;
   RoadmapContents rc;
   std::vector<StageStats> stats;
-  explicit Built(std::uint64_t seed) {
+  explicit Built(std::uint64_t seed, EdgeRule rule = EdgeRule::kMutual) {
     RandomParams r;
     r.seeded = true;
     r.seed = seed;
@@ -34,6 +34,7 @@ struct Built {
     stats = out.stats;
     EdgeParams ep;
     ep.eps_max = 8e-3;
+    ep.rule = rule;
     g = planEdges(v, computeCentrelines(problem, v, 2), ep, 2);
     rc = roadmapContents(problem, r, ep, stats, v, g);
   }
@@ -91,6 +92,34 @@ TEST(RoadmapFile, RoundTrip) {
   while (dirent* e = readdir(d)) entries += e->d_name[0] != '.';
   closedir(d);
   EXPECT_EQ(entries, 1);
+}
+
+// A union roadmap keeps its rule and its degrees (no 8 k_E bound); mutual roadmaps are written
+// with the meta block they had before the rule existed, so older files open as mutual.
+TEST(RoadmapFile, UnionRoadmapKeepsItsRule) {
+  Built m(test::testSeed()), u(test::testSeed(), EdgeRule::kUnion);
+  const std::string dir = test::tempDir("rule");
+  writeRoadmap(dir + "/m.rmap", m.rc);
+  writeRoadmap(dir + "/u.rmap", u.rc);
+  auto rm = Roadmap::open(dir + "/m.rmap", {});
+  auto ru = Roadmap::open(dir + "/u.rmap", {});
+  EXPECT_EQ(rm->edgeParams().rule, EdgeRule::kMutual);
+  EXPECT_EQ(ru->edgeParams().rule, EdgeRule::kUnion);
+  EXPECT_GE(ru->numEdges(), rm->numEdges());
+  EXPECT_EQ(ru->numEdges(), u.g.numEdges());
+  EXPECT_NE(rm->paramsHash(), ru->paramsHash());
+  ru->verify();
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < u.v.size(); ++i) most = std::max(most, ru->neighbours(i).size);
+  EXPECT_EQ(most, [&] {
+    std::size_t d = 0;
+    for (std::size_t i = 0; i < u.v.size(); ++i)
+      d = std::max<std::size_t>(d, u.g.offsets[i + 1] - u.g.offsets[i]);
+    return d;
+  }());
+  // The shipped fixture (tests/data, written before the rule existed) still opens as mutual.
+  auto old = Roadmap::open(std::string(CTR_SOURCE_DIR) + "/tests/data/default-core.rmap", {});
+  EXPECT_EQ(old->edgeParams().rule, EdgeRule::kMutual);
 }
 
 TEST(RoadmapFile, RefusesOtherRobotOrScene) {

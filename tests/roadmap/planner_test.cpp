@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
@@ -156,6 +157,68 @@ TEST(Planner, SelectionIsTheKCheapestPerOctantByBruteForce) {
       }
     }
   }
+}
+
+// The union rule against the selection itself: {j, k} is an edge iff j selected k or k selected
+// j; the mutual graph is a subgraph; |union| = selections - |mutual| (a mutual pair is two
+// selections, any other edge one).
+TEST(Planner, UnionGraphIsEverySelectionAndContainsTheMutualGraph) {
+  Fixture f(test::testSeed() + 3, 2000);
+  const CandidateIndex index(f.v, f.params);
+  PlannerStats st;
+  const Selection sel = selectNeighbours(f.v, f.c, index, f.params, 0, f.v.size(), 2, &st);
+  const std::size_t n = f.v.size(), slots = 8 * static_cast<std::size_t>(f.params.k_e);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> selected;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, float> weight;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t q = 0; q < slots; ++q) {
+      const std::uint32_t k = sel.ids[j * slots + q];
+      if (k == Selection::kNoVertex) continue;
+      selected.insert({static_cast<std::uint32_t>(j), k});
+      weight[{static_cast<std::uint32_t>(j), k}] = sel.weights[j * slots + q];
+    }
+  }
+  const CsrGraph u = unionGraph(sel, n), m = mutualGraph(sel, n);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> in_union, in_mutual;
+  std::size_t above_bound = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    above_bound += u.offsets[j + 1] - u.offsets[j] > slots;
+    for (auto e = u.offsets[j]; e < u.offsets[j + 1]; ++e) {
+      const std::uint32_t k = u.neighbours[e];
+      if (e > u.offsets[j]) {
+        ASSERT_LT(u.neighbours[e - 1], k) << "row " << j << " not sorted/unique";
+      }
+      in_union.insert({static_cast<std::uint32_t>(j), k});
+      // The weight is a selection's weight of this pair (from either end).
+      auto a = weight.find({static_cast<std::uint32_t>(j), k});
+      auto b = weight.find({k, static_cast<std::uint32_t>(j)});
+      ASSERT_TRUE(a != weight.end() || b != weight.end()) << j << "-" << k << " never selected";
+      const float w = a != weight.end() ? a->second : b->second;
+      EXPECT_NEAR(u.weights[e], w, 1e-6 * w);
+    }
+    for (auto e = m.offsets[j]; e < m.offsets[j + 1]; ++e)
+      in_mutual.insert({static_cast<std::uint32_t>(j), m.neighbours[e]});
+  }
+  std::set<std::pair<std::uint32_t, std::uint32_t>> want;
+  for (const auto& [j, k] : selected) {
+    want.insert({j, k});
+    want.insert({k, j});
+  }
+  EXPECT_EQ(in_union, want);
+  for (const auto& jk : in_mutual) EXPECT_TRUE(in_union.count(jk)) << jk.first << "-" << jk.second;
+  EXPECT_EQ(u.numEdges(), selected.size() - m.numEdges());
+  EXPECT_GT(u.numEdges(), m.numEdges()) << "no one-way selection: the test shows nothing";
+  std::printf(
+      "seed %llu: %zu selections, mutual %llu, union %llu edges, %zu vertices above 8 k_E\n",
+      static_cast<unsigned long long>(test::testSeed() + 3), selected.size(),
+      static_cast<unsigned long long>(m.numEdges()), static_cast<unsigned long long>(u.numEdges()),
+      above_bound);
+  // planEdges follows the rule.
+  EdgeParams p = f.params;
+  p.rule = EdgeRule::kUnion;
+  EXPECT_EQ(planEdges(f.v, f.c, p, 2).neighbours, u.neighbours);
+  p.rule = EdgeRule::kMutual;
+  EXPECT_EQ(planEdges(f.v, f.c, p, 2).neighbours, m.neighbours);
 }
 
 TEST(Planner, CandidateCapKeepsTheNearestWithinRadius) {

@@ -132,6 +132,58 @@ TEST(Scene, ValidationErrorsNameFileKeyAndReason) {
           base_ok,
       "robot", "no_robot.yaml");
   expectError("nobase.yaml", std::string(kHead), "base", "missing");
+  expectError("margin.yaml", std::string(kHead) + base_ok + "thresholds:\n  margin: tight\n",
+              "thresholds.margin", "expected guaranteed");
+  expectError("gamma.yaml", std::string(kHead) + base_ok + "roadmap:\n  gamma_phi: [0.5, 1.5]\n",
+              "roadmap.gamma_phi[1]", "expected a value in (0, 1]");
+  expectError("gamma_empty.yaml", std::string(kHead) + base_ok + "roadmap:\n  gamma_phi: []\n",
+              "roadmap.gamma_phi", "non-empty list");
+  expectError("edges.yaml", std::string(kHead) + base_ok + "roadmap:\n  edges: both\n",
+              "roadmap.edges", "expected mutual or union");
+  expectError("roadmap_key.yaml", std::string(kHead) + base_ok + "roadmap:\n  k_e: 3\n",
+              "roadmap.k_e", "unknown key");
+  expectError("embedded_robot.yaml",
+              "robot: paper-table3\nanatomy:\n  - generate: hydrocephalus\n    role: "
+              "cavity_wall\n" +
+                  base_ok,
+              "robot", "no such file");
+}
+
+TEST(Scene, RoadmapEntryMarginAndEmbeddedRobots) {
+  // The retired default keeps the robot, schedule and edge rule it was made with.
+  const Scene d = defaultScene();
+  EXPECT_EQ(d.robot->name(), "paper-table2-transmission");
+  EXPECT_EQ(d.robot->transmission(), kinematics::Transmission::kPhysical);
+  EXPECT_EQ(d.roadmap_gammas, (std::vector<double>{0.12, 0.25, 0.35, 0.70, 0.90}));
+  EXPECT_EQ(d.roadmap_edges, "mutual");
+  EXPECT_EQ(d.thresholds.margin, anatomy::MarginRule::kGuaranteed);
+  // `robot: default` is the default robot (no transmission), `paper-table2-transmission` the
+  // embedded one; the paper's margin changes the scene's identity and the d_col options.
+  const std::string base =
+      "anatomy:\n  - generate: hydrocephalus\n    enlargement: 2.5\n"
+      "    role: cavity_wall\nbase: generator\n";
+  const Scene a = loadScene(writeScene("a.yaml", "robot: default\n" + base));
+  EXPECT_EQ(a.robot->transmission(), kinematics::Transmission::kNone);
+  EXPECT_TRUE(a.roadmap_gammas.empty());
+  EXPECT_TRUE(a.roadmap_edges.empty());
+  const Scene b = loadScene(writeScene("b.yaml", "robot: paper-table2-transmission\n" + base));
+  EXPECT_EQ(b.robot->hash(), d.robot->hash());
+  EXPECT_NE(a.hash, b.hash);
+  const Scene c = loadScene(
+      writeScene("c.yaml", "robot: paper-table2\n" + base +
+                               "thresholds:\n  margin: paper\nroadmap:\n  gamma_phi: [0.4, 1]\n"
+                               "  edges: union\n"));
+  EXPECT_EQ(c.robot->hash(), a.robot->hash());
+  EXPECT_EQ(c.thresholds.margin, anatomy::MarginRule::kPaper);
+  EXPECT_EQ(collisionOptions(c.thresholds).margin, anatomy::MarginRule::kPaper);
+  EXPECT_EQ(collisionOptions(a.thresholds).margin, anatomy::MarginRule::kGuaranteed);
+  EXPECT_NE(c.hash, a.hash) << "the margin changes which configurations are safe";
+  EXPECT_EQ(c.roadmap_gammas, (std::vector<double>{0.4, 1.0}));
+  EXPECT_EQ(c.roadmap_edges, "union");
+  // The schedule and the edge rule are a build's choice, not the vertices' validity.
+  const Scene e = loadScene(
+      writeScene("e.yaml", "robot: default\n" + base + "roadmap:\n  gamma_phi: [0.4, 1]\n"));
+  EXPECT_EQ(e.hash, a.hash);
 }
 
 TEST(Scene, RobotAloneIsTheSceneRobotWithoutItsAnatomy) {
@@ -142,8 +194,8 @@ TEST(Scene, RobotAloneIsTheSceneRobotWithoutItsAnatomy) {
   EXPECT_EQ(loadSceneRobot(path)->hash(), defaultScene().robot->hash());
   const std::string no_mesh =
       writeScene("robot_only.yaml",
-                 "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: "
-                 "cavity_wall\nbase: generator\n");
+                 "robot: paper-table2-transmission\nanatomy:\n  - file: no_such_mesh.stl\n"
+                 "    units: mm\n    role: cavity_wall\nbase: generator\n");
   EXPECT_EQ(loadSceneRobot(no_mesh)->hash(), defaultScene().robot->hash());
   // Its own errors name the file, the key and the reason, as loadScene's do.
   const std::string bad_robot = writeScene("robot_bad.yaml", "robot: no_robot.yaml\n");

@@ -18,23 +18,35 @@ struct BuildCliOptions {
   std::string scene = "default";          ///< scene YAML, "default" (defaultScene) or "synthetic"
   std::string out;                        ///< FILE.rmap
   std::optional<std::uint64_t> vertices;  ///< total; default 209,715 per gamma value
-  std::vector<double> gammas = {0.12, 0.25, 0.35, 0.70, 0.90};
+  /// gamma_phi schedule; empty: the scene's (`roadmap: gamma_phi:`), else defaultGammas().
+  std::vector<double> gammas;
   std::optional<std::uint64_t> seed;
   int threads = 0;
   std::optional<double> d_col_mm, d_sta_deg;  ///< default: the scene's thresholds
   int k_e = 2;
   double eps_cl_mm = 3.0;
+  std::optional<EdgeRule> edge_rule;  ///< --edges; default: the scene's, else defaultEdgeRule()
   int max_candidates = 0;
   std::uint32_t block_size = 4096;
   bool force = false;
   bool quiet = false;  ///< the program prints no progress (makeBuildRequest sets no callbacks)
 };
 
-/// The sampling problem of --scene (throws std::runtime_error for a bad scene).
-SamplingProblem problemForScene(const std::string& scene, AcceptThresholds* defaults);
+/// The builder's gamma_phi schedule for a scene that names none: {0.35, 0.5, 0.7, 0.9, 1.0}.
+/// The paper's {0.12, 0.25, 0.35, 0.70, 0.90} (paperSchedule) needs ~3,300 samples per vertex
+/// at 0.12 for the default robot in the authors' anatomy (0.03 % accepted): its 1M roadmap
+/// would take hours on 2 cores (docs/roadmap.md: the schedule, measured).
+std::vector<double> defaultGammas();
+
+/// The builder's edge rule for a scene that names none.
+EdgeRule defaultEdgeRule();
+
+/// The sampling problem of --scene (throws std::runtime_error for a bad scene) and what the
+/// scene says about its build (defaults may be null).
+SamplingProblem problemForScene(const std::string& scene, SceneBuildDefaults* defaults);
 
 /// Build request from options (draws entropy when unseeded), without progress, log or stop:
-/// the caller adds those.
-BuildRequest makeBuildRequest(const BuildCliOptions& options, const AcceptThresholds& defaults);
+/// the caller adds those. Each choice: the option, else the scene's, else the builder's default.
+BuildRequest makeBuildRequest(const BuildCliOptions& options, const SceneBuildDefaults& scene);
 
 }  // namespace ctr::roadmap

@@ -1,10 +1,9 @@
 #pragma once
 // The local planner of SPEC 3 / paper III-B: candidates from a box query that bounds (8) in
 // (tip, phi, alpha^B) (k-d tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant
-// of (p_k - p_j), and an undirected CSR graph in which an edge {j, k} is kept iff each endpoint
-// selected the other
-// ([decision] mutual selection: it keeps the graph undirected with at most 8 k_E edges per
-// vertex, the bound the paper states; the union of selections has no degree bound).
+// of (p_k - p_j), and an undirected CSR graph of the selections by EdgeParams::rule: an edge
+// {j, k} when each endpoint selected the other (mutual: at most 8 k_E edges per vertex) or when
+// either did (union: every selection an edge, no degree bound). docs/roadmap.md measures both.
 
 #include <atomic>
 #include <cstdint>
@@ -71,7 +70,7 @@ struct PlannerStats {
   std::uint64_t candidates = 0;  ///< pairs examined (both directions)
   std::uint64_t passed = 0;      ///< of those, meeting (8)
   std::uint64_t selected = 0;    ///< directed selections (the paper counts these, we think)
-  std::uint64_t edges = 0;       ///< undirected edges kept (mutual)
+  std::uint64_t edges = 0;       ///< undirected edges kept (by EdgeParams::rule)
   double select_s = 0, csr_s = 0;
 };
 
@@ -155,6 +154,14 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const Candi
 /// Mutual selections -> CSR (needs the selection of every vertex).
 CsrGraph mutualGraph(const Selection& selection, std::size_t num_vertices,
                      PlannerStats* stats = nullptr);
+/// Union of the selections -> CSR: {j, k} when j selected k or k selected j, with the (9)
+/// weight of the selection (the same both ways: (9) is symmetric). Needs every vertex's
+/// selection.
+CsrGraph unionGraph(const Selection& selection, std::size_t num_vertices,
+                    PlannerStats* stats = nullptr);
+/// The graph of the selections by rule (mutualGraph or unionGraph).
+CsrGraph selectionGraph(const Selection& selection, std::size_t num_vertices, EdgeRule rule,
+                        PlannerStats* stats = nullptr);
 /// Everything: index, selection, CSR. Stopped by the token: an empty graph.
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
                    PlannerStats* stats = nullptr,

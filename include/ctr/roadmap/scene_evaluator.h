@@ -19,6 +19,10 @@ SamplingProblem sceneProblem(const scene::Scene& scene);
 /// (7)'s thresholds of a scene.
 AcceptThresholds sceneThresholds(const scene::Scene& scene);
 
+/// What the scene says about its roadmap build: thresholds, `roadmap: gamma_phi:` and
+/// `roadmap: edges:` (empty where it says nothing).
+SceneBuildDefaults sceneBuildDefaults(const scene::Scene& scene);
+
 /// The identity a roadmap of this scene must carry (robot, anatomy and scene hashes): what
 /// Roadmap::open checks for every command and session that uses the scene's roadmap.
 ExpectedIdentity sceneIdentity(const scene::Scene& scene);

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,18 @@ void drawEntropy(RandomParams& params);
 /// Weight units: w = f_ee[m] + w_phi[1/m] sum|dphi|[m] + w_alpha[1/deg] sum|dalpha^B|[deg]
 /// + w_cl[1/m] h_cl[m], a dimensionless number (the paper's units as printed). Since every
 /// term is >= 0, w >= f_ee in metres: the tip distance in metres is an admissible A* heuristic.
+/// Which selections of the local planner become edges (docs/roadmap.md, connectivity).
+enum class EdgeRule : std::uint8_t {
+  /// {j, k} iff j selected k and k selected j: at most 8 k_E edges per vertex.
+  kMutual = 0,
+  /// {j, k} iff j selected k or k selected j: every selection is an edge (the paper's count of
+  /// 8,337,665 "edges" for 1,048,576 vertices is of selections); no degree bound.
+  kUnion = 1,
+};
+
+/// "mutual" or "union" to the rule; throws std::invalid_argument naming both otherwise.
+EdgeRule parseEdgeRule(const std::string& text);
+
 struct EdgeParams {
   double eps_min = 0.2e-3;                  ///< smallest tip distance f_ee [m]
   double eps_max = 4e-3;                    ///< largest tip distance f_ee [m]
@@ -80,6 +93,15 @@ struct EdgeParams {
   /// max_candidates with the nearest tips (0, the default: all). An approximation that bounds
   /// the cost but may lose edges (docs/benchmarks.md, local planning).
   int max_candidates = 0;
+  EdgeRule rule = EdgeRule::kMutual;  ///< which selections become edges
+};
+
+/// What a scene says about building its roadmap (the scene file's `roadmap:` and thresholds);
+/// an empty field leaves the choice to the builder (command.h: defaultGammas, defaultEdgeRule).
+struct SceneBuildDefaults {
+  AcceptThresholds thresholds;    ///< the scene's (7) thresholds
+  std::vector<double> gammas;     ///< `roadmap: gamma_phi:`
+  std::optional<EdgeRule> edges;  ///< `roadmap: edges:`
 };
 
 /// One accepted configuration. Rotations compared by the local planner are the actuator base

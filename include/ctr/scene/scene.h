@@ -27,6 +27,9 @@ struct Thresholds {
   double arc_step_sta = 2e-3;                 ///< eps_Arc,Sta [m]
   double angle_step_sta = core::kPi / 180.0;  ///< eps_alpha,Sta [rad]
   double lattice_step = 1e-3;                 ///< eps_Lat [m]
+  /// Margin of (1) (`margin: guaranteed | paper`): SPEC 2's guaranteed eps_Arc/2 + eps_Lat/sqrt(3)
+  /// by default, the paper's ||0.5 [eps_Arc, eps_Lat]|| for comparison with its figures.
+  anatomy::MarginRule margin = anatomy::MarginRule::kGuaranteed;
 };
 
 struct Scene {
@@ -41,6 +44,12 @@ struct Scene {
   /// depend on it).
   Eigen::VectorXd start_phi, start_alpha_tip;
   Thresholds thresholds;
+  /// gamma_phi schedule of (5) a roadmap build of this scene uses when none is given
+  /// (`roadmap: gamma_phi:` in the file); empty: the builder's default. Not part of the hash
+  /// (the schedule is part of a build's request, not of the vertices' validity).
+  std::vector<double> roadmap_gammas;
+  /// Edge rule of a roadmap build (`roadmap: edges:`, "mutual" or "union"); empty: the builder's.
+  std::string roadmap_edges;
   /// Hash of everything that changes roadmap validity (robot, anatomy, X_WB, thresholds).
   std::uint64_t hash = 0;
 };
@@ -75,7 +84,7 @@ std::string_view defaultSceneText();
 /// [rad]; roll 0 puts x_B along the part of world +z (superior) orthogonal to z_B.
 Eigen::Isometry3d basePose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_W, double roll);
 
-/// d_col options of the scene: eps_Arc,FK, the guaranteed margin, and (with early_exit) the
+/// d_col options of the scene: eps_Arc,FK, the scene's margin rule, and (with early_exit) the
 /// d_col threshold as early exit.
 anatomy::CollisionOptions collisionOptions(const Thresholds& thresholds, bool early_exit = true);
 
