@@ -1,15 +1,19 @@
 // `ctrguide scene check`: is a scene a task the robot can do (APP.md 1)? Per target the nearest
 // roadmap vertex tip and the vertices within d^T,thres, whether consecutive targets are joined
-// by roadmap paths, and the acceptance (7) of uniform samples and per gamma_phi.
+// by roadmap paths, and the acceptance (7) of uniform samples and per gamma_phi; for each target
+// not covered, why (the nearest tip over reach, d_col, d_sta and both, and the verdict).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cmd_fk.h"
 #include "command_registry.h"
 #include "ctr/core/seeds.h"
+#include "ctr/roadmap/command.h"
 #include "ctr/roadmap/feasibility.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/scene/scene.h"
@@ -27,14 +31,51 @@ struct SceneCheckOptions {
   std::size_t min_candidates = 1;
   int suggest_targets = 0;
   double floor_max_mm = 7.0;
+  std::vector<double> gammas;               ///< empty: FeasibilityOptions' (the roadmap schedule)
+  std::uint64_t diagnose_samples = 200000;  ///< 0: no diagnosis of uncovered targets
   bool json = false;
 };
+
+// A distance of the diagnosis [mm] ("none" when no configuration met the set's constraints).
+std::string diagMm(const roadmap::NearestConfiguration& c) {
+  if (!c.found) return "none found";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f mm", c.distance * 1e3);
+  return buf;
+}
+
+// The "diagnosis" object of a target in --json.
+std::string diagnosisJson(const roadmap::TargetDiagnosis& d) {
+  if (!d.diagnosed) return "null";
+  const auto& s = d.safe;
+  const double deg = 180.0 / core::kPi;
+  std::string j = "{\"nearest_reach_mm\": " + jsonNumber(d.reach.distance * 1e3);
+  j += ", \"nearest_d_col_mm\": " + jsonNumber(d.d_col.distance * 1e3);
+  j += ", \"nearest_d_sta_mm\": " + jsonNumber(d.d_sta.distance * 1e3);
+  j += ", \"nearest_safe_mm\": " + jsonNumber(s.distance * 1e3);
+  j += ", \"safe_d_col_mm\": " + (s.found ? jsonNumber(s.d_col * 1e3) : std::string("null"));
+  j += ", \"safe_d_sta_deg\": " + (s.found ? jsonNumber(s.d_sta * deg) : std::string("null"));
+  j += ", \"safe_phi_mm\": " + (s.found ? jsonArray(s.phi * 1e3) : std::string("null"));
+  j +=
+      ", \"safe_alpha_tip_deg\": " + (s.found ? jsonArray(s.alpha_tip * deg) : std::string("null"));
+  j += ", \"safe_tip_mm\": " + (s.found ? jsonArray(s.p_WTip * 1e3) : std::string("null"));
+  j += ", \"verdict\": " + jsonString(roadmap::verdictText(d.verdict));
+  j += ", \"evaluations\": " + std::to_string(d.evaluations) + "}";
+  return j;
+}
 
 void runSceneCheck(const SceneCheckOptions& o) {
   if (!(o.target_radius_mm > 0 && o.target_radius_mm <= 10)) {
     throw UsageError{"--target-radius-mm: must lie in (0, 10]"};
   }
   if (o.threads < 0) throw UsageError{"--threads: must be >= 0"};
+  if (o.diagnose_samples > roadmap::kMaxDiagnoseSamples) {
+    throw UsageError{"--diagnose-samples: must lie in [0, " +
+                     std::to_string(roadmap::kMaxDiagnoseSamples) + "] (0: no diagnosis)"};
+  }
+  for (double g : o.gammas) {
+    if (!(g > 0 && g <= 10)) throw UsageError{"--gamma: every gamma_phi must lie in (0, 10]"};
+  }
   if (o.suggest_targets > 0 && o.roadmap.empty()) {
     throw UsageError{"--suggest-targets: needs --roadmap FILE"};
   }
@@ -47,6 +88,14 @@ void runSceneCheck(const SceneCheckOptions& o) {
   fo.threads = o.threads;
   fo.target_radius = o.target_radius_mm * 1e-3;
   fo.min_candidates = o.min_candidates;
+  fo.diagnose_samples = o.diagnose_samples;
+  // Acceptance at the gamma_phi values a build of this scene would use, unless told otherwise.
+  if (!o.gammas.empty()) {
+    fo.gammas = o.gammas;
+  } else {
+    fo.gammas = !s.roadmap_gammas.empty() ? s.roadmap_gammas : roadmap::defaultGammas();
+    fo.gammas.erase(std::remove(fo.gammas.begin(), fo.gammas.end(), 1.0), fo.gammas.end());
+  }
   if (o.suggest_targets > 0) {
     if (!rm) throw UsageError{"--suggest-targets: needs --roadmap FILE"};
     roadmap::TargetSuggestionOptions so;
@@ -91,11 +140,13 @@ void runSceneCheck(const SceneCheckOptions& o) {
       const auto& t = r.targets[k];
       std::printf(
           "%s\n    {\"index\": %d, \"target_mm\": %s, \"distance_from_base_mm\": %s, "
-          "\"nearest_mm\": %s, \"nearest_vertex\": %lld, \"candidates\": %zu}",
+          "\"nearest_mm\": %s, \"nearest_vertex\": %lld, \"candidates\": %zu, "
+          "\"diagnosis\": %s}",
           k ? "," : "", t.index, jsonArray(t.p_WT * 1e3).c_str(),
           jsonNumber(t.distance_from_base * 1e3).c_str(),
           rm ? jsonNumber(t.nearest * 1e3).c_str() : "null",
-          static_cast<long long>(t.nearest_vertex), t.candidates);
+          static_cast<long long>(t.nearest_vertex), t.candidates,
+          diagnosisJson(t.diagnosis).c_str());
     }
     std::printf("\n  ],\n  \"samples\": %llu,\n  \"uniform_acceptance\": %s,\n",
                 static_cast<unsigned long long>(o.samples),
@@ -127,6 +178,20 @@ void runSceneCheck(const SceneCheckOptions& o) {
         std::printf("       -         -\n");
       }
     }
+    for (const auto& t : r.targets) {
+      const auto& d = t.diagnosis;
+      if (!d.diagnosed) continue;
+      std::printf(
+          "target %d: not covered (%zu vertices within %.3g mm): nearest tip reachable %s, "
+          "with d_col %s, with d_sta %s, safe %s",
+          t.index + 1, t.candidates, o.target_radius_mm, diagMm(d.reach).c_str(),
+          diagMm(d.d_col).c_str(), diagMm(d.d_sta).c_str(), diagMm(d.safe).c_str());
+      if (d.safe.found) {
+        std::printf(" (d_col %.2f mm, d_sta %.2f deg)", d.safe.d_col * 1e3,
+                    d.safe.d_sta * 180.0 / core::kPi);
+      }
+      std::printf(" -> %s\n", roadmap::verdictText(d.verdict));
+    }
     for (const auto& a : r.acceptance) {
       std::printf("acceptance %s %-5.2f %8.3f %%  (%llu of %llu samples)\n",
                   a.gamma == 1.0 ? "uniform  " : "gamma_phi", a.gamma, 100.0 * a.rate(),
@@ -155,7 +220,16 @@ const CommandRegistrar kRegisterScene("scene", [](CLI::App& root) {
                   "samples per acceptance estimate (uniform and each gamma_phi; 0: none)")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{100000000}));
   sub->add_option("--seed", opts->seed, "sampling seed (default 1)");
+  sub->add_option("--gamma", opts->gammas,
+                  "gamma_phi values to estimate acceptance at, comma-separated (default: the "
+                  "schedule a roadmap build of the scene uses; Table IV's: 0.1,0.4,0.7)")
+      ->delimiter(',');
   sub->add_option("--threads", opts->threads, "sampling threads (0: all cores)");
+  sub->add_option("--diagnose-samples", opts->diagnose_samples,
+                  "samples of the diagnosis of each uncovered target: the nearest tip over reach, "
+                  "d_col, d_sta and both, and which stops it (default 200000; 0: off; at most " +
+                      std::to_string(roadmap::kMaxDiagnoseSamples) + ")")
+      ->check(CLI::Range(std::uint64_t{0}, roadmap::kMaxDiagnoseSamples));
   sub->add_option("--target-radius-mm", opts->target_radius_mm, "d^T,thres [mm] (default 1)");
   sub->add_option("--min-candidates", opts->min_candidates,
                   "vertices within the radius a target needs (default 1)")
@@ -168,7 +242,8 @@ const CommandRegistrar kRegisterScene("scene", [](CLI::App& root) {
                   "--suggest-targets: tips at most this far above the cavity floor (default 7)")
       ->check(CLI::Range(0.5, 50.0));
   sub->add_flag("--json", opts->json,
-                "print JSON: scene, targets (index, target_mm, nearest_mm, candidates), "
+                "print JSON: scene, targets (index, target_mm, nearest_mm, candidates, "
+                "diagnosis), "
                 "uniform_acceptance, feasible");
   sub->callback([opts] { runSceneCheck(*opts); });
 });

@@ -1,14 +1,21 @@
 #include "ctr/roadmap/feasibility.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iterator>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
+#include <utility>
 
+#include "ctr/anatomy/anatomy.h"
+#include "ctr/core/units.h"
+#include "ctr/kinematics/stability.h"
+#include "ctr/kinematics/tip_to_base.h"
 #include "ctr/roadmap/local_planner.h"
 #include "ctr/roadmap/scene_evaluator.h"
 
@@ -25,7 +32,432 @@ std::uint32_t largestComponent(const Roadmap& roadmap, std::vector<std::uint32_t
   return static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
 }
 
+int resolveThreads(int threads) {
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// ---- Diagnosis of uncovered targets -------------------------------------------------------
+
+constexpr int kMaxJ = core::kMaxJoints;
+using Config = std::array<double, kMaxJ>;  // phi (sections) then alpha^T (tubes)
+
+// The four constraint sets, in TargetDiagnosis order.
+enum Set { kReach = 0, kCol = 1, kSta = 2, kSafe = 3, kNumSets = 4 };
+constexpr bool needsCol(int set) { return set == kCol || set == kSafe; }
+constexpr bool needsSta(int set) { return set == kSta || set == kSafe; }
+
+constexpr std::uint32_t kDiagnosisStage = 0x44494147;  // "DIAG": its own blockEngine streams
+constexpr std::uint64_t kDiagnosisBlock = 1024;
+constexpr int kStarts = 8;                    // local-search starts per target and set
+constexpr std::size_t kMaxStartEvals = 4096;  // stage 1b: nearest samples evaluated per target
+constexpr int kNeighbourSamples = 256;        // stage 2: samples around a containing set's best
+constexpr double kSigmaMax = 10, kSigmaMin = 1e-3, kGrow = 1.5;
+const double kShrink = std::pow(kGrow, -0.25);  // 1/5 success rule
+constexpr double kCloseEnough = 1e-6;           // [m]: a search stops this near the target
+
+// Per-thread evaluation of one configuration: tip, d_col, d_sta (the scene evaluator's
+// functions, with its discretisations). Owns its scratch; nothing allocated per call.
+class Probe {
+ public:
+  explicit Probe(const scene::Scene& s)
+      : robot_(*s.robot),
+        anatomy_(*s.anatomy),
+        X_WB_(s.X_WB),
+        th_(s.thresholds),
+        kin_(robot_, s.thresholds.arc_step_fk),
+        sta_(robot_, s.thresholds.arc_step_sta),
+        s_end_(robot_.numTubes()),
+        tip_(robot_.numTubes()) {
+    so_.arc_step = th_.arc_step_sta;
+    so_.angle_step = th_.angle_step_sta;
+  }
+
+  int numSections() const { return robot_.numSections(); }
+  int numTubes() const { return robot_.numTubes(); }
+
+  // Tip-to-base pass with the shape (the tip needs it); with the Jacobian when S is wanted.
+  const Eigen::Vector3d& pass(const double* q, bool jacobian) {
+    const int ns = robot_.numSections(), nt = robot_.numTubes();
+    for (int i = 0; i < nt; ++i) tip_[i] = q[ns + i];
+    robot_.tubeEndsFromPhi(q, s_end_.data());
+    kinematics::PassOptions po;
+    po.arc_step = th_.arc_step_fk;
+    po.jacobian = jacobian;
+    po.shape = true;
+    kinematics::solveTipToBase(robot_, s_end_, tip_, po, kin_);
+    return kin_.p_BTip;
+  }
+  const Eigen::Vector3d& tipB() const { return kin_.p_BTip; }  // of the last pass
+  // On the last pass: d_col >= threshold (early exit below it).
+  bool colOk() const {
+    return anatomy::collisionDistance(anatomy_, X_WB_, kin_, scene::collisionOptions(th_, true)) >=
+           th_.d_col;
+  }
+  // On the last pass (made with the Jacobian): S > 0 and d_sta >= threshold.
+  bool staOk() {
+    if (!(kin_.S > 0)) return false;
+    return kinematics::stabilityAtLeast(robot_, s_end_, tip_, th_.d_sta, so_, sta_).accepted;
+  }
+  // The set's constraints on q (one pass).
+  bool feasible(const double* q, int set) {
+    pass(q, needsSta(set));
+    if (needsCol(set) && !colOk()) return false;
+    if (needsSta(set) && !staOk()) return false;
+    return true;
+  }
+  // Everything reported about q.
+  void report(const double* q, NearestConfiguration& out) {
+    const int ns = robot_.numSections(), nt = robot_.numTubes();
+    pass(q, true);
+    out.S = kin_.S;
+    out.p_WTip = X_WB_ * kin_.p_BTip;
+    out.d_col =
+        anatomy::collisionDistance(anatomy_, X_WB_, kin_, scene::collisionOptions(th_, false));
+    out.d_sta = kinematics::stabilityFast(robot_, s_end_, tip_, so_, sta_).d_sta;
+    out.phi = Eigen::Map<const Eigen::VectorXd>(q, ns);
+    out.alpha_tip = Eigen::Map<const Eigen::VectorXd>(q + ns, nt);
+  }
+  bool accepted(const NearestConfiguration& c, int set) const {
+    if (needsCol(set) && !(c.d_col >= th_.d_col)) return false;
+    if (needsSta(set) && !(c.S > 0 && c.d_sta >= th_.d_sta)) return false;
+    return true;
+  }
+
+ private:
+  const kinematics::RobotModel& robot_;
+  const anatomy::Anatomy& anatomy_;
+  Eigen::Isometry3d X_WB_;
+  scene::Thresholds th_;
+  kinematics::KinematicsData kin_;
+  kinematics::StabilityData sta_;
+  kinematics::StabilityOptions so_;
+  Eigen::VectorXd s_end_, tip_;
+};
+
+// Runs fn(probe, i) for i in [0, count) on `threads` threads, each with its own Probe; the
+// first exception is rethrown after all have stopped.
+template <class F>
+void parallelFor(const scene::Scene& s, std::size_t count, int threads, F fn) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    try {
+      Probe probe(s);
+      for (std::size_t i; (i = next.fetch_add(1)) < count;) fn(probe, i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = count;
+    }
+  };
+  const int n = std::max(1, std::min<int>(threads, static_cast<int>(count)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// splitmix64: independent, portable streams for the local searches.
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// A standard normal from two 32-bit draws (Box-Muller; portable, unlike std::normal_distribution).
+double gaussian(std::mt19937_64& engine) {
+  const double u1 = unitFromBits(static_cast<std::uint32_t>(engine()));
+  const double u2 = unitFromBits(static_cast<std::uint32_t>(engine()));
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * core::kPi * u2);
+}
+
+struct Start {
+  Config q{};
+  double distance = INFINITY;
+};
+
+// The unit step of the searches per joint: 2 % of phi_max [m], 0.05 rad (~3 degrees).
+Config stepScale(const SamplingProblem& problem) {
+  const int ns = problem.dims.num_sections, nt = problem.dims.num_tubes;
+  Config scale{};
+  for (int k = 0; k < ns; ++k) scale[k] = std::max(1e-5, 0.02 * problem.phi_max[k]);
+  for (int i = 0; i < nt; ++i) scale[ns + i] = 0.05;
+  return scale;
+}
+
+// (1+1)-ES from `start` with at most `budget` evaluations: a Gaussian step scaled per joint,
+// phi clamped to [0, phi_max]; kept only if the tip comes nearer and the set's constraints hold.
+// Returns the evaluations used; `best` holds the best configuration and its distance.
+std::uint64_t localSearch(Probe& probe, const SamplingProblem& problem, const Eigen::Vector3d& p_BT,
+                          int set, const Start& start, double sigma, std::uint64_t budget,
+                          std::mt19937_64& engine, Start& best) {
+  const int ns = problem.dims.num_sections, nt = problem.dims.num_tubes, nj = ns + nt;
+  const Config scale = stepScale(problem);
+  Start x = start;
+  std::uint64_t used = 0;
+  Config y{};
+  while (used < budget && sigma > kSigmaMin && x.distance > kCloseEnough) {
+    for (int j = 0; j < nj; ++j) y[j] = x.q[j] + sigma * scale[j] * gaussian(engine);
+    for (int k = 0; k < ns; ++k) y[k] = std::clamp(y[k], 0.0, problem.phi_max[k]);
+    // Cheapest first: the tip (one pass), then the constraints only for a nearer tip. A nearer
+    // tip that fails them is tried once more at half the step (the feasible side of a
+    // constraint boundary is where the nearest tips of the constrained sets lie).
+    bool ok = false;
+    double d = INFINITY;
+    for (int tries = 0; tries < 2 && !ok && used < budget; ++tries) {
+      if (tries == 1) {
+        for (int j = 0; j < nj; ++j) y[j] = 0.5 * (x.q[j] + y[j]);
+      }
+      ++used;
+      d = (probe.pass(y.data(), needsSta(set)) - p_BT).norm();
+      if (!(d < x.distance)) break;
+      ok = (!needsCol(set) || probe.colOk()) && (!needsSta(set) || probe.staOk());
+    }
+    if (ok) {
+      x.q = y;
+      x.distance = d;
+      sigma = std::min(kSigmaMax, sigma * kGrow);
+    } else {
+      sigma *= kShrink;
+    }
+  }
+  if (x.distance < best.distance) best = x;
+  return used;
+}
+
+// The nearest of kNeighbourSamples configurations around `centre` (Gaussian steps of 0.25 to
+// 8 times the local search's unit step, geometrically) that meet the set's constraints;
+// `nearest` keeps distance infinity when none does. Returns the evaluations used.
+std::uint64_t neighbourStart(Probe& probe, const SamplingProblem& problem,
+                             const Eigen::Vector3d& p_BT, int set, const Start& centre,
+                             std::mt19937_64& engine, Start& nearest) {
+  const int ns = problem.dims.num_sections, nt = problem.dims.num_tubes, nj = ns + nt;
+  const Config scale = stepScale(problem);
+  Config y{};
+  for (int m = 0; m < kNeighbourSamples; ++m) {
+    const double sigma = 0.25 * std::pow(32.0, static_cast<double>(m) / (kNeighbourSamples - 1));
+    for (int j = 0; j < nj; ++j) y[j] = centre.q[j] + sigma * scale[j] * gaussian(engine);
+    for (int k = 0; k < ns; ++k) y[k] = std::clamp(y[k], 0.0, problem.phi_max[k]);
+    const double d = (probe.pass(y.data(), needsSta(set)) - p_BT).norm();
+    if (!(d < nearest.distance)) continue;
+    if ((!needsCol(set) || probe.colOk()) && (!needsSta(set) || probe.staOk())) {
+      nearest.q = y;
+      nearest.distance = d;
+    }
+  }
+  return kNeighbourSamples;
+}
+
+double wrapPi(double a) {
+  const double w = std::remainder(a, 2.0 * core::kPi);  // [-pi, pi]
+  return w <= -core::kPi ? w + 2.0 * core::kPi : w;
+}
+
+CoverageVerdict verdictOf(const TargetDiagnosis& d, double radius) {
+  auto within = [radius](const NearestConfiguration& c) { return c.found && c.distance <= radius; };
+  if (!within(d.reach)) return CoverageVerdict::kOutOfReach;
+  if (within(d.safe)) return CoverageVerdict::kTooFewSamples;
+  const bool col = within(d.d_col), sta = within(d.d_sta);
+  if (col && !sta) return CoverageVerdict::kDSta;
+  if (sta && !col) return CoverageVerdict::kDCol;
+  return CoverageVerdict::kDColAndDSta;
+}
+
 }  // namespace
+
+const char* verdictText(CoverageVerdict v) {
+  switch (v) {
+    case CoverageVerdict::kOutOfReach:
+      return "out of reach";
+    case CoverageVerdict::kDCol:
+      return "d_col";
+    case CoverageVerdict::kDSta:
+      return "d_sta";
+    case CoverageVerdict::kDColAndDSta:
+      return "d_col and d_sta";
+    case CoverageVerdict::kTooFewSamples:
+      return "safe configurations exist; the roadmap has too few samples there";
+    case CoverageVerdict::kNotDiagnosed:
+      break;
+  }
+  return "not diagnosed";
+}
+
+std::vector<TargetDiagnosis> diagnoseTargets(const scene::Scene& scene,
+                                             const std::vector<Eigen::Vector3d>& targets_W,
+                                             const FeasibilityOptions& o, const Roadmap* roadmap) {
+  std::vector<TargetDiagnosis> out(targets_W.size());
+  if (o.diagnose_samples > kMaxDiagnoseSamples) {
+    throw std::invalid_argument("diagnoseTargets: diagnose_samples " +
+                                std::to_string(o.diagnose_samples) + " above the limit " +
+                                std::to_string(kMaxDiagnoseSamples));
+  }
+  if (o.diagnose_evaluations < 1) {
+    throw std::invalid_argument("diagnoseTargets: diagnose_evaluations must be >= 1");
+  }
+  if (o.diagnose_samples == 0 || targets_W.empty()) return out;
+  const SamplingProblem problem = sceneProblem(scene);
+  const int ns = problem.dims.num_sections, nt = problem.dims.num_tubes, nj = ns + nt;
+  const int threads = resolveThreads(o.threads);
+  const std::size_t n = o.diagnose_samples, num_targets = targets_W.size();
+  const Eigen::Isometry3d X_BW = scene.X_WB.inverse();
+  std::vector<Eigen::Vector3d> p_BT;  // targets in the base frame, where tips are
+  for (const auto& p : targets_W) p_BT.push_back(X_BW * p);
+
+  // Stage 1: configurations and their tips, uniform and each gamma by turns per block.
+  std::vector<double> mix = {1.0};
+  for (double g : o.gammas) mix.push_back(g);
+  std::vector<double> cfg(n * nj);
+  std::vector<float> tip(n * 3);
+  RandomParams random;
+  random.seeded = true;
+  random.seed = o.seed;
+  const std::size_t blocks = (n + kDiagnosisBlock - 1) / kDiagnosisBlock;
+  parallelFor(scene, blocks, threads, [&](Probe& probe, std::size_t b) {
+    std::mt19937 engine = blockEngine(random, kDiagnosisStage, b);
+    const double gamma = mix[b % mix.size()];
+    const std::size_t end = std::min<std::size_t>(n, (b + 1) * kDiagnosisBlock);
+    for (std::size_t i = b * kDiagnosisBlock; i < end; ++i) {
+      double* q = &cfg[i * nj];
+      drawSample(engine, problem, gamma, q, q + ns);
+      const Eigen::Vector3d& p = probe.pass(q, false);
+      for (int c = 0; c < 3; ++c) tip[i * 3 + c] = static_cast<float>(p[c]);
+    }
+  });
+
+  // The roadmap's nearest vertex per target: a safe start (re-checked, not trusted).
+  std::vector<std::int64_t> vertex(num_targets, -1);
+  if (roadmap && roadmap->numVertices() > 0) {
+    std::vector<double> best(num_targets, INFINITY);
+    for (std::size_t i = 0; i < roadmap->numVertices(); ++i) {
+      const Eigen::Vector3d t = roadmap->tip(i);
+      for (std::size_t k = 0; k < num_targets; ++k) {
+        const double d = (t - p_BT[k]).norm();
+        if (d < best[k]) best[k] = d, vertex[k] = static_cast<std::int64_t>(i);
+      }
+    }
+  }
+
+  // Stage 1b: per target, the nearest samples in order of distance until each set has starts.
+  std::vector<std::array<std::vector<Start>, kNumSets>> starts(num_targets);
+  parallelFor(scene, num_targets, threads, [&](Probe& probe, std::size_t k) {
+    const Eigen::Vector3f p = p_BT[k].cast<float>();
+    std::vector<std::pair<float, std::uint32_t>> order(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3f t(tip[i * 3], tip[i * 3 + 1], tip[i * 3 + 2]);
+      order[i] = {(t - p).norm(), static_cast<std::uint32_t>(i)};
+    }
+    const std::size_t m = std::min(n, kMaxStartEvals);
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(m), order.end());
+    auto& st = starts[k];
+    auto take = [&](const double* q, double distance, int set) {
+      Start s;
+      std::copy(q, q + nj, s.q.begin());
+      s.distance = distance;
+      st[set].push_back(s);
+    };
+    auto full = [&](int set) { return st[set].size() >= static_cast<std::size_t>(kStarts); };
+    for (std::size_t j = 0; j < m && !(full(kCol) && full(kSta) && full(kSafe)); ++j) {
+      const double* q = &cfg[order[j].second * static_cast<std::size_t>(nj)];
+      const double d = (probe.pass(q, true) - p_BT[k]).norm();
+      ++out[k].evaluations;
+      const bool col = probe.colOk();
+      const bool sta = (!full(kSta) || (col && !full(kSafe))) && probe.staOk();
+      if (!full(kReach)) take(q, d, kReach);
+      if (col && !full(kCol)) take(q, d, kCol);
+      if (sta && !full(kSta)) take(q, d, kSta);
+      if (col && sta && !full(kSafe)) take(q, d, kSafe);
+    }
+    if (vertex[k] >= 0) {
+      const auto i = static_cast<std::size_t>(vertex[k]);
+      Config q{};
+      for (int c = 0; c < ns; ++c) q[c] = roadmap->phi(i)[c];
+      for (int c = 0; c < nt; ++c) q[ns + c] = roadmap->alphaTip(i)[c];
+      ++out[k].evaluations;
+      for (int set = kReach; set < kNumSets; ++set) {
+        if (probe.feasible(q.data(), set)) take(q.data(), (probe.tipB() - p_BT[k]).norm(), set);
+      }
+    }
+  });
+
+  // Stage 2: per target and set, the local search from each start, then from the best again;
+  // in three rounds (reach; d_col and d_sta; safe) so that each constrained set also starts
+  // from feasible configurations sampled around the nearest tips of the sets containing it
+  // (stage-1 samples near a target can all lie in a basin away from the nearest safe tips).
+  std::vector<std::array<NearestConfiguration, kNumSets>> found(num_targets);
+  std::vector<std::array<Start, kNumSets>> best_of(num_targets);
+  std::vector<std::array<std::uint64_t, kNumSets>> used(num_targets);
+  auto search = [&](Probe& probe, std::size_t k, int set) {
+    std::mt19937_64 engine(mix64(o.seed ^ mix64(k * kNumSets + static_cast<std::uint64_t>(set))));
+    std::vector<Start> st = starts[k][set];
+    std::uint64_t spent = 0;
+    // Starts around the nearest tips of the containing sets, found in the earlier rounds.
+    auto around = [&](int from) {
+      if (!(best_of[k][from].distance < INFINITY)) return;
+      Start nearest;
+      spent += neighbourStart(probe, problem, p_BT[k], set, best_of[k][from], engine, nearest);
+      if (nearest.distance < INFINITY) st.push_back(nearest);
+    };
+    if (set == kCol || set == kSta) around(kReach);
+    if (set == kSafe) around(kCol), around(kSta);
+    if (st.empty()) return;
+    const auto budget = static_cast<std::uint64_t>(o.diagnose_evaluations) + spent;
+    const std::uint64_t share = std::max<std::uint64_t>(1, (budget - spent) / (st.size() + 1));
+    Start best;
+    for (const Start& s0 : st) {
+      spent += localSearch(probe, problem, p_BT[k], set, s0, 1.0, std::min(share, budget - spent),
+                           engine, best);
+    }
+    // Polish the best with what is left, from a smaller step, while it keeps improving.
+    for (double before = INFINITY; spent < budget && best.distance < before;) {
+      before = best.distance;
+      const Start from = best;
+      spent += localSearch(probe, problem, p_BT[k], set, from, 0.1, budget - spent, engine, best);
+    }
+    used[k][set] = spent;
+    best_of[k][set] = best;
+    // Report the configuration with tip angles in (-pi, pi], every value recomputed on it.
+    Config q = best.q;
+    for (int i = 0; i < nt; ++i) q[ns + i] = wrapPi(q[ns + i]);
+    NearestConfiguration& c = found[k][set];
+    probe.report(q.data(), c);
+    if (!probe.accepted(c, set)) probe.report(best.q.data(), c);  // the wrap crossed a boundary
+    c.found = probe.accepted(c, set);
+    c.distance = (c.p_WTip - targets_W[k]).norm();
+    if (!c.found) c.distance = INFINITY;
+  };
+  parallelFor(scene, num_targets, threads,
+              [&](Probe& probe, std::size_t k) { search(probe, k, kReach); });
+  parallelFor(scene, num_targets * 2, threads, [&](Probe& probe, std::size_t job) {
+    search(probe, job / 2, job % 2 == 0 ? kCol : kSta);
+  });
+  parallelFor(scene, num_targets, threads,
+              [&](Probe& probe, std::size_t k) { search(probe, k, kSafe); });
+  for (std::size_t k = 0; k < num_targets; ++k) {
+    TargetDiagnosis& d = out[k];
+    d.diagnosed = true;
+    d.reach = found[k][kReach];
+    d.d_col = found[k][kCol];
+    d.d_sta = found[k][kSta];
+    d.safe = found[k][kSafe];
+    // The sets nest (safe within d_col and within d_sta, each within reach): a configuration
+    // found for a smaller set that is nearer is the better answer for the larger one too.
+    auto keepNearer = [](NearestConfiguration& to, const NearestConfiguration& from) {
+      if (from.found && from.distance < to.distance) to = from;
+    };
+    keepNearer(d.d_col, d.safe);
+    keepNearer(d.d_sta, d.safe);
+    keepNearer(d.reach, d.d_col);
+    keepNearer(d.reach, d.d_sta);
+    for (std::uint64_t u : used[k]) d.evaluations += u;
+    d.verdict = verdictOf(d, o.target_radius);
+  }
+  return out;
+}
 
 AcceptanceEstimate estimateAcceptance(const scene::Scene& scene, double gamma,
                                       std::uint64_t samples, std::uint64_t seed, int threads) {
@@ -152,6 +584,19 @@ FeasibilityReport checkFeasibility(const scene::Scene& scene, const Roadmap* roa
       }
     }
     prev_components = std::move(comps);
+  }
+  // Why each uncovered target is not covered.
+  std::vector<std::size_t> uncovered;
+  std::vector<Eigen::Vector3d> uncovered_W;
+  for (std::size_t k = 0; k < r.targets.size(); ++k) {
+    if (r.targets[k].candidates < o.min_candidates) {
+      uncovered.push_back(k);
+      uncovered_W.push_back(r.targets[k].p_WT);
+    }
+  }
+  if (o.diagnose_samples > 0 && !uncovered.empty()) {
+    const auto diag = diagnoseTargets(scene, uncovered_W, o, roadmap);
+    for (std::size_t j = 0; j < uncovered.size(); ++j) r.targets[uncovered[j]].diagnosis = diag[j];
   }
   r.feasible = r.every_target_covered && r.visitable_in_order;
   return r;

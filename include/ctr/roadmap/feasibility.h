@@ -2,9 +2,13 @@
 // Is a scene a task? (APP.md 1 [decision]: a scene is only a task if the robot can do it.)
 // Per target: the nearest roadmap vertex tip and the vertices within d^T,thres; whether the
 // targets can be visited in order along roadmap paths (consecutive targets' candidates share a
-// connected component); the acceptance rate (7) of uniform samples and per gamma_phi.
+// connected component); the acceptance rate (7) of uniform samples and per gamma_phi; for
+// each target that is not covered, why (diagnoseTargets: the nearest tip over reach, d_col,
+// d_sta and both, and which constraint stops it; docs/roadmap.md, "Why a target is not
+// covered").
 // Available when ctr_roadmap is built with the scene module (CTR_ROADMAP_WITH_SCENE).
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,6 +30,56 @@ struct FeasibilityOptions {
   int threads = 0;                          ///< 0: all cores
   /// Vertices within target_radius a target needs to count as reachable.
   std::size_t min_candidates = 1;
+  /// Diagnosis of uncovered targets: stage-1 samples drawn as the builder draws them, uniform
+  /// and each of `gammas` in turn per block (0: no diagnosis; at most kMaxDiagnoseSamples).
+  std::uint64_t diagnose_samples = 200000;
+  /// Diagnosis: local-search evaluations per target and constraint set (stage 2; >= 1).
+  int diagnose_evaluations = 3000;
+};
+
+/// Largest FeasibilityOptions::diagnose_samples (stage 1 keeps every sample: ~70 bytes each).
+inline constexpr std::uint64_t kMaxDiagnoseSamples = 5000000;
+
+/// Why a target is not covered: what stops the configurations nearest to it.
+enum class CoverageVerdict {
+  kNotDiagnosed,
+  kOutOfReach,     ///< no configuration within the joint limits puts the tip within the radius
+  kDCol,           ///< within the radius: d_col fails where d_sta can be met
+  kDSta,           ///< within the radius: d_sta fails where d_col can be met
+  kDColAndDSta,    ///< within the radius: not both (each alone can be met, or neither can)
+  kTooFewSamples,  ///< safe configurations exist within the radius; the roadmap lacks them
+};
+
+/// "out of reach", "d_col", "d_sta", "d_col and d_sta", "safe configurations exist; the
+/// roadmap has too few samples there", "not diagnosed".
+const char* verdictText(CoverageVerdict verdict);
+
+/// The nearest tip found to a target over the configurations that meet one set of constraints.
+/// Every value is recomputed on the configuration reported (no stale numbers).
+struct NearestConfiguration {
+  bool found = false;          ///< some configuration met the set's constraints
+  double distance = INFINITY;  ///< |p_WTip - p_WT| [m]
+  Eigen::VectorXd phi;         ///< per section [m]
+  Eigen::VectorXd alpha_tip;   ///< tip angles alpha^T per tube, in (-pi, pi] [rad]
+  Eigen::Vector3d p_WTip = Eigen::Vector3d::Zero();  ///< tip, world [m]
+  /// d_col (1), exact (no early exit; scene::collisionOptions(thresholds, false)) [m].
+  double d_col = 0;
+  /// d_sta (4) by stabilityFast [rad]; a locally unstable configuration (S <= 0) fails the
+  /// d_sta constraint whatever this says.
+  double d_sta = 0;
+  double S = 0;  ///< det J_TB (> 0: locally stable)
+};
+
+/// Per target: the nearest tip found over four constraint sets, all within the joint limits.
+/// Distances are those of configurations found (upper bounds of the true nearest).
+struct TargetDiagnosis {
+  bool diagnosed = false;
+  NearestConfiguration reach;  ///< any configuration (joint limits only)
+  NearestConfiguration d_col;  ///< d_col >= d_col^thres only
+  NearestConfiguration d_sta;  ///< d_sta >= d_sta^thres (and S > 0) only
+  NearestConfiguration safe;   ///< both: acceptance (7), what a roadmap vertex must meet
+  CoverageVerdict verdict = CoverageVerdict::kNotDiagnosed;
+  std::uint64_t evaluations = 0;  ///< configurations evaluated for this target (stages 1b, 2)
 };
 
 struct TargetCoverage {
@@ -36,6 +90,8 @@ struct TargetCoverage {
   std::int64_t nearest_vertex = -1;                ///< its id
   std::size_t candidates = 0;                      ///< vertices within target_radius
   std::int64_t component = -1;  ///< component shared with the previous target (-1: none)
+  /// Why not covered (candidates < min_candidates and FeasibilityOptions::diagnose_samples > 0).
+  TargetDiagnosis diagnosis;
 };
 
 struct AcceptanceEstimate {
@@ -55,7 +111,9 @@ struct FeasibilityReport {
 };
 
 /// Checks a scene against a roadmap built for it (null: acceptance only, feasible = false with
-/// the reason). The roadmap must belong to the scene (caller checks the hashes).
+/// the reason). The roadmap must belong to the scene (caller checks the hashes). Targets with
+/// fewer than min_candidates vertices get a diagnosis (diagnoseTargets) unless
+/// diagnose_samples is 0.
 FeasibilityReport checkFeasibility(const scene::Scene& scene, const Roadmap* roadmap,
                                    const FeasibilityOptions& options);
 
@@ -83,6 +141,23 @@ std::vector<Eigen::Vector3d> suggestFloorTargets(const scene::Scene& scene, cons
 /// A task's start: the most retracted vertex (least sum of phi) of the largest connected
 /// component (-1 for an empty roadmap).
 std::int64_t suggestStartVertex(const Roadmap& roadmap);
+
+/// Why targets (world [m]) are not covered, measured: stage 1 draws diagnose_samples
+/// configurations as the builder does (blockEngine streams of `seed`; uniform and each of
+/// `gammas` by turns per block of 1024) and keeps their tips; stage 1b, per target, evaluates
+/// d_col and d_sta on the nearest of them in order of distance until each constrained set has
+/// 8 starts; stage 2, per target and set, a (1+1)-evolution strategy in (phi, alpha^T) from
+/// those starts, the roadmap's nearest vertex (when given) and configurations sampled around
+/// the nearest tips of the sets containing it, phi clamped to [0, phi_max], a step kept only if
+/// the tip comes nearer and the set's constraints hold (docs/roadmap.md, "Why a target is not
+/// covered").
+/// Deterministic for a seed whatever `threads`; allocates nothing per sample. Throws
+/// std::invalid_argument for diagnose_samples above kMaxDiagnoseSamples or
+/// diagnose_evaluations < 1. diagnose_samples 0: every entry is left undiagnosed.
+std::vector<TargetDiagnosis> diagnoseTargets(const scene::Scene& scene,
+                                             const std::vector<Eigen::Vector3d>& targets_W,
+                                             const FeasibilityOptions& options,
+                                             const Roadmap* roadmap = nullptr);
 
 /// Acceptance (7) of `samples` draws of (5)-(6) with this gamma_phi (seeded, on `threads`).
 AcceptanceEstimate estimateAcceptance(const scene::Scene& scene, double gamma,
