@@ -15,6 +15,18 @@ option(CTR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CTR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CTR_WITH_MPI "Build the MPI roadmap builder (ctrguide-mpi)" ON)
 set(CTR_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread'")
+option(CTR_CCACHE "Compile through ccache when it is installed (docs/benchmarks.md: CI time)" ON)
+
+# A compiler cache shared by every clone on this machine: paths under the source tree are
+# rewritten relative (CCACHE_BASEDIR) and the working directory is not hashed, so a fresh clone
+# in another folder hits the objects of an earlier build with the same flags.
+if(CTR_CCACHE)
+  find_program(CTR_CCACHE_PROGRAM ccache)
+  if(CTR_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+        CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros ${CTR_CCACHE_PROGRAM})
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CtrModule)

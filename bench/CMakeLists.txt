@@ -12,7 +12,7 @@ foreach(src IN LISTS CTR_BENCH_SOURCES)
         target_link_libraries(bench_${module} PRIVATE ctr_${extra})
       endif()
     endforeach()
-    target_compile_definitions(bench_${module} PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    ctr_use_test_source_dir(bench_${module})  # CTR_SOURCE_DIR: no checkout path in the objects
     ctr_target_defaults(bench_${module})
   endif()
 endforeach()

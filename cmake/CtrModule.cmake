@@ -28,12 +28,29 @@ function(ctr_add_module name)
   ctr_target_defaults(ctr_${name})
 endfunction()
 
+# ctr_use_test_source_dir(<target>): CTR_SOURCE_DIR in the target's sources is a call of
+# ctr::test_support::sourceDir() (tests/support/source_dir.h), not a string of this checkout's
+# path, so that the target's objects are the same in every clone (ccache hits across folders).
+function(ctr_use_test_source_dir target)
+  if(NOT TARGET ctr_test_source_dir)
+    add_library(ctr_test_source_dir STATIC ${PROJECT_SOURCE_DIR}/tests/support/source_dir.cpp)
+    target_compile_definitions(ctr_test_source_dir PRIVATE
+                               CTR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    ctr_target_defaults(ctr_test_source_dir)
+  endif()
+  target_link_libraries(${target} PRIVATE ctr_test_source_dir)
+  target_compile_options(${target} PRIVATE -include
+                                           ${PROJECT_SOURCE_DIR}/tests/support/source_dir.h)
+  target_compile_definitions(${target} PRIVATE
+                             "CTR_SOURCE_DIR=::ctr::test_support::sourceDir()")
+endfunction()
+
 # ctr_add_test(<name> SOURCES ... DEPS ...): one GoogleTest executable registered with CTest.
 function(ctr_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  ctr_use_test_source_dir(${name})
   ctr_target_defaults(${name})
   # One label string: gtest_discover_tests splits a list of labels into property names (only
   # the first label reached CTest). The presets select by regex (ctest -L sanitize / threads),
