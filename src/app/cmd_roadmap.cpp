@@ -79,7 +79,7 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
                     "Total vertices, split over the gamma values (default 209,715 each)");
   build->add_option("--gamma", *gamma_text,
                     "gamma_phi schedule, comma separated (default: the scene's roadmap.gamma_phi, "
-                    "else 0.35,0.5,0.7,0.9,1.0)");
+                    "else 0.25,0.3,0.35,0.5,1.0)");
   build->add_option("--seed", o->seed, "Seed for a reproducible build");
   build->add_option("--threads", o->threads, "Threads (0: all cores)")->capture_default_str();
   build->add_option("--d-col-mm", o->d_col_mm, "d_col threshold of (7) [mm] (default: scene)");

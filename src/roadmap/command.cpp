@@ -10,7 +10,7 @@
 
 namespace ctr::roadmap {
 
-std::vector<double> defaultGammas() { return {0.35, 0.5, 0.7, 0.9, 1.0}; }
+std::vector<double> defaultGammas() { return {0.25, 0.3, 0.35, 0.5, 1.0}; }
 
 EdgeRule defaultEdgeRule() { return EdgeRule::kMutual; }
 

@@ -378,7 +378,7 @@ int main(int argc, char** argv) {
   app.add_option("--vertices", o.vertices, "Total vertices (default 209,715 per gamma value)");
   app.add_option(
       "--gamma", gamma_text,
-      "gamma_phi schedule, comma separated (default: the scene's, else 0.35,0.5,0.7,0.9,1.0)");
+      "gamma_phi schedule, comma separated (default: the scene's, else 0.25,0.3,0.35,0.5,1.0)");
   app.add_option("--seed", o.seed, "Seed for a reproducible build");
   app.add_option("--threads", o.threads, "Threads per rank for local planning (0: all)");
   app.add_option("--d-col-mm", o.d_col_mm, "d_col threshold [mm]");

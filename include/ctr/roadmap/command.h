@@ -32,7 +32,7 @@ struct BuildCliOptions {
   bool quiet = false;  ///< the program prints no progress (makeBuildRequest sets no callbacks)
 };
 
-/// The builder's gamma_phi schedule for a scene that names none: {0.35, 0.5, 0.7, 0.9, 1.0}.
+/// The builder's gamma_phi schedule for a scene that names none: {0.25, 0.3, 0.35, 0.5, 1.0}.
 /// The paper's {0.12, 0.25, 0.35, 0.70, 0.90} (paperSchedule) needs ~3,300 samples per vertex
 /// at 0.12 for the default robot in the authors' anatomy (0.03 % accepted): its 1M roadmap
 /// would take hours on 2 cores (docs/roadmap.md: the schedule, measured).
