@@ -18,16 +18,6 @@
 namespace ctr::anatomy {
 namespace {
 
-std::string sourceDir() {
-  const char* env = std::getenv("CTR_SOURCE_DIR");
-  return env != nullptr ? env : CTR_SOURCE_DIR;
-}
-
-bool exists(const std::string& p) {
-  struct stat st {};
-  return ::stat(p.c_str(), &st) == 0;
-}
-
 // A directory of this test process holding cube.mat (a 40 mm cube, mm, struct FV) and cube.stl.
 const std::string& sceneDir() {
   static const std::string dir = [] {
@@ -102,9 +92,9 @@ TEST(MatScene, VariableRefusedWhereItDoesNotApply) {
 
 TEST(MatScene, AuthorsSceneOnTheirAnatomyMat) {
   // tro2015-ventriclesHC.yaml with its PLY replaced by the authors' published anatomy.mat.
-  const std::string dir = sourceDir() + "/../shared/assets/anatomy/tro2015-ventriclesHC";
+  const std::string dir = test::authorsDataDir();
   const std::string yaml = dir + "/tro2015-ventriclesHC.yaml";
-  if (!exists(yaml) || !exists(dir + "/original/anatomy.mat"))
+  if (!test::fileExists(yaml) || !test::fileExists(dir + "/original/anatomy.mat"))
     GTEST_SKIP() << "../shared is absent (" << dir << "): not checked";
   std::ifstream in(yaml);
   std::string text{std::istreambuf_iterator<char>(in), {}};

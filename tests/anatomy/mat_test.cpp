@@ -25,16 +25,6 @@ using test::matStruct;
 using test::tempDir;
 using test::writeMat;
 
-std::string sourceDir() {
-  const char* env = std::getenv("CTR_SOURCE_DIR");
-  return env != nullptr ? env : CTR_SOURCE_DIR;
-}
-
-bool exists(const std::string& p) {
-  struct stat st {};
-  return ::stat(p.c_str(), &st) == 0;
-}
-
 // A path of this test process (ctest runs the tests of one binary as parallel processes).
 std::string matPath(const std::string& name) {
   return tempDir() + "/" + std::to_string(::getpid()) + "_" + name;
@@ -90,9 +80,9 @@ TriangleMesh readAsciiPly(const std::string& path) {
 }
 
 TEST(MatMesh, AuthorsAnatomyEqualsItsPly) {
-  const std::string dir = sourceDir() + "/../shared/assets/anatomy/tro2015-ventriclesHC";
+  const std::string dir = test::authorsDataDir();
   const std::string mat = dir + "/original/anatomy.mat";
-  if (!exists(mat)) GTEST_SKIP() << "../shared is absent (" << mat << "): not checked";
+  if (!test::fileExists(mat)) GTEST_SKIP() << "../shared is absent (" << mat << "): not checked";
   MeshReport r;
   const TriangleMesh m = loadMatMesh(mat, "FV", LengthUnit::kMetre, &r);
   const TriangleMesh ply = readAsciiPly(dir + "/ventriclesHC.ply");  // mm, 0-based
