@@ -12,6 +12,7 @@
 #include <iterator>
 
 #include "ctr/scene/scene.h"
+#include "authors_data.h"
 #include "mat_writer.h"
 #include "test_meshes.h"
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "ctr/anatomy/anatomy.h"
+#include "authors_data.h"
 #include "mat_writer.h"
 #include "test_meshes.h"
 

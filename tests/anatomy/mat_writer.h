@@ -3,7 +3,6 @@
 // linked to them privately, as to ctr_anatomy).
 
 #include <matio.h>
-#include <sys/stat.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -14,17 +13,6 @@
 #include "ctr/anatomy/anatomy.h"
 
 namespace ctr::anatomy::test {
-
-/// The authors' ventriclesHC data beside the checkout (../shared; GPL data, never copied into
-/// the project): tests that use it skip when it is absent.
-inline std::string authorsDataDir() {
-  return std::string(CTR_SOURCE_DIR) + "/../shared/assets/anatomy/tro2015-ventriclesHC";
-}
-
-inline bool fileExists(const std::string& p) {
-  struct stat st {};
-  return ::stat(p.c_str(), &st) == 0;
-}
 
 /// A rows x cols matrix of the given class from row-major values (stored column-major, as
 /// MATLAB does). The caller owns the result (Mat_VarFree, or hand it to a struct).
