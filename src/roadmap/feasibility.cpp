@@ -5,15 +5,14 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <iterator>
-#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <utility>
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/core/units.h"
+#include "ctr/core/worker_error.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 #include "ctr/roadmap/local_planner.h"
@@ -140,24 +139,12 @@ class Probe {
 template <class F>
 void parallelFor(const scene::Scene& s, std::size_t count, int threads, F fn) {
   std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    try {
-      Probe probe(s);
-      for (std::size_t i; (i = next.fetch_add(1)) < count;) fn(probe, i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = count;
-    }
-  };
+  core::WorkerError error;
   const int n = std::max(1, std::min<int>(threads, static_cast<int>(count)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  core::runOnThreads(n, error, [&] {
+    Probe probe(s);
+    for (std::size_t i; !error.failed() && (i = next.fetch_add(1)) < count;) fn(probe, i);
+  });
 }
 
 // splitmix64: independent, portable streams for the local searches.
@@ -472,38 +459,25 @@ AcceptanceEstimate estimateAcceptance(const scene::Scene& scene, double gamma,
   random.seed = seed;
   constexpr std::uint64_t kBlock = 1024;
   const std::uint64_t blocks = (samples + kBlock - 1) / kBlock;
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<std::uint64_t> next{0}, accepted{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    try {
-      auto ev = problem.make_evaluator();
-      double phi[kMaxSections], alpha[kMaxTubes];
-      VertexRecord v;
-      std::uint64_t mine = 0;
-      for (std::uint64_t b; (b = next.fetch_add(1)) < blocks;) {
-        // The block streams of the roadmap builder; the gamma is folded into the stage word so
-        // each gamma has its own stream.
-        std::mt19937 engine = blockEngine(random, static_cast<std::uint32_t>(gamma * 1e6), b);
-        const std::uint64_t n = std::min(kBlock, samples - b * kBlock);
-        for (std::uint64_t i = 0; i < n; ++i) {
-          drawSample(engine, problem, gamma, phi, alpha);
-          if (ev->evaluate(phi, alpha, thr, v)) ++mine;
-        }
+  core::WorkerError error;
+  core::runOnThreads(resolveThreads(threads), error, [&] {
+    auto ev = problem.make_evaluator();
+    double phi[kMaxSections], alpha[kMaxTubes];
+    VertexRecord v;
+    std::uint64_t mine = 0;
+    for (std::uint64_t b; !error.failed() && (b = next.fetch_add(1)) < blocks;) {
+      // The block streams of the roadmap builder; the gamma is folded into the stage word so
+      // each gamma has its own stream.
+      std::mt19937 engine = blockEngine(random, static_cast<std::uint32_t>(gamma * 1e6), b);
+      const std::uint64_t n = std::min(kBlock, samples - b * kBlock);
+      for (std::uint64_t i = 0; i < n; ++i) {
+        drawSample(engine, problem, gamma, phi, alpha);
+        if (ev->evaluate(phi, alpha, thr, v)) ++mine;
       }
-      accepted += mine;
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = blocks;  // the others stop at their next block
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+    accepted += mine;
+  });
   out.accepted = accepted;
   return out;
 }
