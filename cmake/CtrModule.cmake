@@ -45,9 +45,17 @@ function(ctr_use_test_source_dir target)
                              "CTR_SOURCE_DIR=::ctr::test_support::sourceDir()")
 endfunction()
 
-# ctr_add_test(<name> SOURCES ... DEPS ...): one GoogleTest executable registered with CTest.
+# ctr_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [COST seconds] [ONE_PROCESS_SANITIZED]):
+# one GoogleTest executable registered with CTest, each of its tests a CTest test of its own.
+# COST (each of its tests' wall time, the larger of release and ASan, measured) orders
+# `ctest -j`: the longest tests start first, so that on a fresh clone (no CTestCostData yet) no
+# long test starts last and keeps one core idle. ONE_PROCESS_SANITIZED: in a sanitizer build the
+# executable is one CTest test instead (all its tests in one process), for executables whose
+# tests each generate the same scene: the per-process anatomy cache then generates it once
+# instead of once per test, the slowest thing under ASan (docs/benchmarks.md "CI time"). Release
+# keeps one process per test.
 function(ctr_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ONE_PROCESS_SANITIZED" "COST" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   ctr_use_test_source_dir(${name})
@@ -62,7 +70,15 @@ function(ctr_add_test name)
   if(labels)
     list(APPEND props LABELS "${labels}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  if(T_COST)
+    list(APPEND props COST ${T_COST})
+  endif()
+  if(T_ONE_PROCESS_SANITIZED AND CTR_SANITIZER)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ${props})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  endif()
   # Sanitizer presets build only the tests that run under them (tests_sanitize, tests_threads).
   foreach(label IN LISTS T_LABELS)
     set_property(GLOBAL APPEND PROPERTY CTR_TESTS_${label} ${name})

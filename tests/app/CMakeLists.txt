@@ -14,24 +14,24 @@ if(TARGET ctrguide)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
                    ${CMAKE_CURRENT_BINARY_DIR}/demo_session_out
                    ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap session)
-  set_tests_properties(app_demo_session PROPERTIES TIMEOUT 300)
+  set_tests_properties(app_demo_session PROPERTIES TIMEOUT 300 COST 32)
   # The roadmap cache: a small roadmap built on first use, reused, rebuilt when damaged
   # (release only: sampling under ASan takes minutes).
   add_test(NAME app_demo_cache
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_cli_test.sh $<TARGET_FILE:ctrguide>
                    ${CMAKE_CURRENT_BINARY_DIR}/demo_cache_out
                    ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap cache)
-  set_tests_properties(app_demo_cache PROPERTIES TIMEOUT 300)
+  set_tests_properties(app_demo_cache PROPERTIES TIMEOUT 300 COST 19)
   add_test(NAME app_cli_table
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(app_fk_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
+  set_tests_properties(app_fk_cli PROPERTIES LABELS "sanitize" TIMEOUT 120 COST 25)
   set_tests_properties(app_demo_cli PROPERTIES LABELS "sanitize" TIMEOUT 120)
   # The table runs ~100 commands; one (ik --target-index 99999) must generate the default scene
   # to know its targets (24 s under ASan, 3 s in release); each command's start-up (about 260
   # shared libraries, most of them pulled in by OpenCV) takes 0.5 s in release: 52 s in release,
   # minutes under ASan.
-  set_tests_properties(app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 900)
+  set_tests_properties(app_cli_table PROPERTIES LABELS "sanitize" TIMEOUT 900 COST 125)
   # The asan preset builds only target tests_sanitize (ctr_label_test_targets): make it build
   # the executable these tests run.
   set_property(GLOBAL APPEND PROPERTY CTR_TESTS_sanitize ctrguide)
@@ -51,5 +51,5 @@ if(TARGET ctrguide)
                    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ctrguide>
                    ${ctr_expect_mpi})
   # 77: strace missing or not allowed to trace here (the source-tree check could not be made).
-  set_tests_properties(app_install PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(app_install PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 COST 27)
 endif()

@@ -15,7 +15,7 @@ if(TARGET ctrguide)
   add_test(NAME render_cli
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(render_cli PROPERTIES TIMEOUT 300)
+  set_tests_properties(render_cli PROPERTIES TIMEOUT 300 COST 45)
 endif()
 # The session window under Xvfb with real key events (xdotool): skips (77) without xvfb-run,
 # xdotool or a GLX 3.3 core context. Not sanitize/threads: it runs the real-time session.
@@ -27,7 +27,7 @@ if(TARGET ctrguide AND TARGET ctr_session)
     add_test(NAME render_window
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window_test.sh $<TARGET_FILE:ctrguide>
                      ${PROJECT_SOURCE_DIR} $<TARGET_FILE:image_compare>)
-    set_tests_properties(render_window PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+    set_tests_properties(render_window PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 COST 24
                          LABELS "window")
   endif()
 endif()

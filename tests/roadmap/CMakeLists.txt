@@ -3,7 +3,8 @@ ctr_add_test(roadmap_test
   DEPS ctr_roadmap
   LABELS "sanitize;threads")
 if(TARGET ctr_scene AND TARGET ctr_kinematics AND TARGET ctr_anatomy)
-  ctr_add_test(roadmap_scene_test SOURCES scene_test.cpp DEPS ctr_roadmap LABELS "sanitize")
+  ctr_add_test(roadmap_scene_test SOURCES scene_test.cpp DEPS ctr_roadmap LABELS "sanitize" COST 26
+               ONE_PROCESS_SANITIZED)
   if(TARGET ctr_anatomy_test_meshes)
     ctr_add_test(roadmap_feasibility_diagnosis_test SOURCES feasibility_diagnosis_test.cpp
                  DEPS ctr_roadmap ctr_anatomy_test_meshes LABELS "sanitize;threads")

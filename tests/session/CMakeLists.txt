@@ -2,7 +2,8 @@
 # the IK and the robot. Release suite only (tens of seconds of simulated following).
 ctr_add_test(task_e2e_test
   SOURCES task_e2e_test.cpp
-  DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik ctr_haptics)
+  DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik ctr_haptics
+  COST 45)
 ctr_add_test(session_robot_test
   SOURCES robot_test.cpp
   DEPS ctr_session ctr_ik
@@ -25,7 +26,8 @@ ctr_add_test(session_realtime_parts_test
 if(TARGET ctrguide)
   ctr_add_test(session_realtime_e2e_test
     SOURCES realtime_e2e_test.cpp
-    DEPS ctr_session ctr_haptics)
+    DEPS ctr_session ctr_haptics
+    COST 36)
   target_compile_definitions(session_realtime_e2e_test PRIVATE
                              CTR_CTRGUIDE="$<TARGET_FILE:ctrguide>")
   add_dependencies(session_realtime_e2e_test ctrguide)
