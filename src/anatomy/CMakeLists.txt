@@ -13,6 +13,7 @@ find_package(OpenVDB REQUIRED)
 
 ctr_add_module(anatomy
   SOURCES mesh_io.cpp mesh_mat.cpp mesh_ops.cpp anatomy.cpp collision.cpp generator.cpp
+          tip_route.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS ctr_core assimp::assimp nanoflann::nanoflann OpenVDB::openvdb Threads::Threads
                PkgConfig::CTR_MATIO ZLIB::ZLIB)

@@ -11,10 +11,13 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
+#include "ctr/anatomy/tip_route.h"
 #include "ctr/ik/scene_collision.h"
+#include "ctr/planner/path_quality.h"
 #include "ctr/planner/planner.h"
 #include "ctr/roadmap/scene_evaluator.h"
 #include "ctr/scene/scene.h"
+#include "ctr/scene/tip_route_options.h"
 #include "ctr/session/follow.h"
 #include "scene_roadmap.h"
 
@@ -123,6 +126,26 @@ void runPlan(const PlanOptions& o) {
   }
   const planner::PlanResult r = pl->plan(start, p_WT);
   const int ns = s.robot->numSections(), nt = s.robot->numTubes();
+  // Path quality (issue 20): the tip's shortest free route between the path's ends and the
+  // guidance curve's self-approach (samples more than 5 mm apart along it).
+  double route_mm = 0, ratio = 0, self_mm = 0;
+  bool have_route = false, have_self = false;
+  if (r.status == planner::PlanStatus::found && r.samples.size() >= 2) {
+    std::vector<Eigen::Vector3d> curve;
+    curve.reserve(r.samples.size());
+    for (const auto& p : r.samples) curve.push_back(p.p_W);
+    const double sa = planner::selfApproach(curve, 5e-3);
+    have_self = std::isfinite(sa);
+    self_mm = sa * 1e3;
+    const anatomy::TipRouter router(s.anatomy, scene::tipRouteOptions(s));
+    const anatomy::TipRoute route = router.route(curve.front(), curve.back());
+    if (route.status == anatomy::TipRouteStatus::found && route.length > 0) {
+      have_route = true;
+      route_mm = route.length * 1e3;
+      ratio = r.path_length / route.length;
+    }
+  }
+  auto orNull = [](bool have, double v) { return have ? jsonNumber(v) : std::string("null"); };
 
   if (!o.csv.empty()) {
     std::ofstream out(o.csv);
@@ -197,6 +220,9 @@ void runPlan(const PlanOptions& o) {
     std::printf("],\n  \"path_length_mm\": %s,\n  \"cost\": %s,\n  \"query_ms\": %s",
                 jsonNumber(r.path_length * 1e3).c_str(), jsonNumber(r.cost).c_str(),
                 jsonNumber(r.query_time_s * 1e3).c_str());
+    std::printf(",\n  \"tip_route_mm\": %s,\n  \"route_ratio\": %s,\n  \"self_approach_mm\": %s",
+                orNull(have_route, route_mm).c_str(), orNull(have_route, ratio).c_str(),
+                orNull(have_self, self_mm).c_str());
     if (o.follow) {
       std::printf(",\n  \"follow_status\": %s", jsonString(!followed   ? "not_run"
                                                            : f.reached ? "reached"
@@ -223,6 +249,11 @@ void runPlan(const PlanOptions& o) {
                   planner::toString(r.source_method));
       std::printf("path          %zu vertices, %.2f mm smoothed (%zu samples), cost %.4f\n",
                   r.path_vertices.size(), r.path_length * 1e3, r.samples.size(), r.cost);
+      if (have_route) {
+        std::printf("tip route     %.2f mm (shortest free route; path / route %.3f)\n", route_mm,
+                    ratio);
+      }
+      if (have_self) std::printf("self-approach %.2f mm (samples > 5 mm apart)\n", self_mm);
     }
     std::printf("query         %.3f ms\n", r.query_time_s * 1e3);
     if (followed) {
@@ -265,7 +296,8 @@ const CommandRegistrar kRegisterPlan("plan", [](CLI::App& root) {
   sub->add_option("--csv", opts->csv, "write the path's samples with their joint values");
   sub->add_flag("--json", opts->json,
                 "print JSON: status, source_vertex, target_vertex, path_vertices, path_tip_mm, "
-                "path_length_mm, cost, query_ms (+ follow_status, final_error_mm, ...)");
+                "path_length_mm, cost, query_ms, tip_route_mm, route_ratio, self_approach_mm (null "
+                "when undefined) (+ follow_status, final_error_mm, ...)");
   sub->callback([opts] { runPlan(*opts); });
 });
 

@@ -3,6 +3,7 @@
 // "<file>[:line]: <key>: <reason>".
 
 #include "ctr/scene/scene.h"
+#include "ctr/scene/tip_route_options.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -158,6 +159,13 @@ Eigen::Isometry3d basePose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_
   X.linear().col(2) = z;
   X.translation() = p_W;
   return X;
+}
+
+anatomy::TipRouteOptions tipRouteOptions(const Scene& s) {
+  anatomy::TipRouteOptions o;
+  o.clearance = s.thresholds.d_col + (s.robot ? s.robot->tube(0).outer_radius : 0.0);
+  o.grid_step = 0.5e-3;
+  return o;
 }
 
 anatomy::CollisionOptions collisionOptions(const Thresholds& t, bool early_exit) {

@@ -18,3 +18,5 @@ if(TARGET ctr_scene)
   ctr_add_test(anatomy_mat_scene_test SOURCES mat_scene_test.cpp
                DEPS ctr_scene ctr_anatomy_test_meshes PkgConfig::CTR_MATIO LABELS sanitize)
 endif()
+ctr_add_test(anatomy_tip_route_test SOURCES tip_route_test.cpp DEPS ctr_anatomy_test_meshes
+             LABELS sanitize)

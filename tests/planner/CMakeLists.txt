@@ -1,5 +1,5 @@
 ctr_add_test(planner_test
-  SOURCES astar_test.cpp spline_test.cpp
+  SOURCES astar_test.cpp spline_test.cpp path_quality_test.cpp
   DEPS ctr_planner
   LABELS "sanitize")
 ctr_add_test(planner_pool_test
