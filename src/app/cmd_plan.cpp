@@ -39,6 +39,7 @@ struct PlanOptions {
   double speed_mm_s = 5.0;
   std::string csv;
   bool json = false;
+  bool post_process = false;
 };
 
 /// The start: phi and tip angles (and, from them, alpha^B and the tip in world).
@@ -118,6 +119,7 @@ void runPlan(const PlanOptions& o) {
     throw UsageError{"--heuristic: expected tip, joint or landmarks, got '" + o.heuristic + "'"};
   }
   po.threads = o.threads;
+  po.post_process = o.post_process;
   std::unique_ptr<planner::Planner> pl;
   try {
     pl = std::make_unique<planner::Planner>(rm, roadmap::sceneProblem(s), s.X_WB, po);
@@ -220,6 +222,13 @@ void runPlan(const PlanOptions& o) {
     std::printf("],\n  \"path_length_mm\": %s,\n  \"cost\": %s,\n  \"query_ms\": %s",
                 jsonNumber(r.path_length * 1e3).c_str(), jsonNumber(r.cost).c_str(),
                 jsonNumber(r.query_time_s * 1e3).c_str());
+    if (o.post_process) {
+      std::printf(
+          ",\n  \"improved\": %s,\n  \"raw_path_length_mm\": %s,\n  \"improve_ms\": %s,\n  "
+          "\"shortcut_evaluations\": %d,\n  \"shortcuts_taken\": %d",
+          r.improved ? "true" : "false", jsonNumber(r.raw_path_length * 1e3).c_str(),
+          jsonNumber(r.times.improve_s * 1e3).c_str(), r.shortcut.evaluations, r.shortcut.taken);
+    }
     std::printf(",\n  \"tip_route_mm\": %s,\n  \"route_ratio\": %s,\n  \"self_approach_mm\": %s",
                 orNull(have_route, route_mm).c_str(), orNull(have_route, ratio).c_str(),
                 orNull(have_self, self_mm).c_str());
@@ -293,6 +302,9 @@ const CommandRegistrar kRegisterPlan("plan", [](CLI::App& root) {
   sub->add_flag("--follow", opts->follow,
                 "follow the path headless (IK + rate-limited robot, simulated clock)");
   sub->add_option("--speed-mm-s", opts->speed_mm_s, "set-point speed with --follow (default 5)");
+  sub->add_flag("--post-process", opts->post_process,
+                "shortcut the A* path in joint space, every configuration checked by (7), then "
+                "smooth it (issue 20; docs/planner.md)");
   sub->add_option("--csv", opts->csv, "write the path's samples with their joint values");
   sub->add_flag("--json", opts->json,
                 "print JSON: status, source_vertex, target_vertex, path_vertices, path_tip_mm, "

@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 
 #include "ctr/planner/search.h"
+#include "ctr/planner/shortcut.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/roadmap/sampler.h"
 
@@ -68,6 +69,14 @@ struct PlannerOptions {
   bool allow_source_fallback = true;
   double source_fallback_radius = 10e-3;  ///< [m]
   int source_fallback_count = 64;         ///< nearest tips examined by the fallback
+  /// Post-processing (issue 20, shortcut.h): shortcut the A* path in joint space, every
+  /// configuration checked by (7), then smooth the tips of the checked chain. Needs the
+  /// problem's evaluator (else skipped). The raw path stays in PlanResult::raw_samples.
+  bool post_process = false;
+  ShortcutOptions shortcut;
+  /// Spline control points along an improved chain: one every this much tip travel [m] (the
+  /// chain's checked points in between stay the samples' warm starts).
+  double control_spacing = 1e-3;
 };
 
 /// The robot's current configuration (the query's start).
@@ -109,7 +118,7 @@ struct PathSample {
 };
 
 struct PlanTimes {
-  double source_s = 0, targets_s = 0, search_s = 0, smooth_s = 0;
+  double source_s = 0, targets_s = 0, search_s = 0, smooth_s = 0, improve_s = 0;
 };
 
 struct PlanResult {
@@ -131,6 +140,11 @@ struct PlanResult {
   std::vector<std::uint32_t> targets;    ///< V^T in selection order (10)
   std::uint64_t expanded = 0;            ///< vertices A* closed, all searches together
   PlanTimes times;
+  // Post-processing (PlannerOptions::post_process).
+  bool improved = false;  ///< samples follow a shortcut chain (else the A* path's tips)
+  ShortcutStats shortcut;
+  std::vector<PathSample> raw_samples;  ///< the A* path smoothed, before post-processing
+  double raw_path_length = 0;           ///< their polyline length [m]
 };
 
 /// The query engine over one roadmap.

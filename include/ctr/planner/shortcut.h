@@ -1,0 +1,75 @@
+#pragma once
+// Post-processing of an A* vertex path (issue 20), as OMPL's PathSimplifier does after a graph
+// search: shortcutting with vertex reduction in joint space (phi, alpha^T), every configuration
+// between two kept points checked by the acceptance test (7) of the roadmap (its evaluator, the
+// strictest thresholds of its stages) at a step adapted so that the centre line moves by less
+// than a fraction of the clearance left between two checks (docs/planner.md: why that step).
+// A shortcut is kept only when it shortens the tip's path and does not raise (9) summed along
+// it; a path that cannot be improved safely stays as A* found it. Deterministic: no random
+// choices (a greedy farthest-first order).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctr/roadmap/roadmap.h"
+#include "ctr/roadmap/sampler.h"
+
+namespace ctr::planner {
+
+struct ShortcutOptions {
+  /// Between two checks the centre line (every point, tip included) may move by at most this
+  /// fraction of the d_col slack (d_col - d_col^thres) of the earlier check, and d_sta change by
+  /// at most this fraction of its slack; a step that moved more is halved and re-checked.
+  double slack_fraction = 0.5;
+  /// A shortcut whose step would fall below this fraction of the segment is given up (the
+  /// configuration is too close to (7)'s limit to certify in reasonable time).
+  double min_step = 1.0 / 4096;
+  /// First step: at most this change of any phi [m] and of any alpha^T [rad].
+  double first_phi_step = 0.5e-3;
+  double first_alpha_step = 2.0 * 3.14159265358979323846 / 180.0;
+  /// Evaluations of (7) allowed per path (the improvement stops, keeping what it has).
+  int max_evaluations = 4000;
+};
+
+/// A configuration of the improved path, checked by (7).
+struct ChainPoint {
+  std::array<double, roadmap::kMaxSections> phi{};
+  std::array<double, roadmap::kMaxTubes> alpha_tip{};
+  std::array<double, roadmap::kMaxTubes> alpha_base{};
+  Eigen::Vector3d p_BTip = Eigen::Vector3d::Zero();  ///< base frame [m]
+  double d_col = 0, d_sta = 0;                       ///< (1) [m], (4) [rad]
+  std::uint32_t vertex = 0xffffffffu;       ///< roadmap vertex, or 0xffffffff between vertices
+  std::uint32_t path_index = 0;             ///< the last path vertex at or before this point
+  std::vector<Eigen::Vector3d> centreline;  ///< base frame, the roadmap's centre-line step
+};
+
+struct ShortcutStats {
+  int evaluations = 0;                     ///< (7) evaluations
+  int tried = 0, taken = 0;                ///< shortcuts tried / kept
+  double cost_before = 0, cost_after = 0;  ///< (9) summed along the path / the chain
+  double tip_before = 0, tip_after = 0;    ///< tip polyline length [m]
+  bool improved = false;                   ///< some shortcut was kept
+  bool budget_exhausted = false;
+};
+
+/// The improved chain for `path` (roadmap vertices, consecutive: edges). Every returned point
+/// passed (7) under `thresholds`; consecutive points obey the step rule above. Without an
+/// improvement the chain holds the path's vertices themselves (re-evaluated).
+std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& roadmap,
+                                     roadmap::SampleEvaluator& evaluator,
+                                     const roadmap::AcceptThresholds& thresholds,
+                                     const std::vector<std::uint32_t>& path,
+                                     const ShortcutOptions& options, ShortcutStats* stats);
+
+/// The strictest (7) thresholds over the roadmap's stages (what every vertex passed at least).
+roadmap::AcceptThresholds strictestThresholds(const roadmap::Roadmap& roadmap);
+
+/// Largest distance between corresponding centre-line points (by index from the base; the
+/// shorter line's tip stands in for its missing points) [m].
+double centrelineDisplacement(const std::vector<Eigen::Vector3d>& a,
+                              const std::vector<Eigen::Vector3d>& b);
+
+}  // namespace ctr::planner

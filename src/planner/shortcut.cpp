@@ -1,0 +1,235 @@
+#include "ctr/planner/shortcut.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ctr/planner/weight.h"
+
+namespace ctr::planner {
+
+roadmap::AcceptThresholds strictestThresholds(const roadmap::Roadmap& r) {
+  roadmap::AcceptThresholds t;
+  if (r.stages().empty()) return t;
+  t.d_col = -1e300;
+  t.d_sta = -1e300;
+  for (const auto& s : r.stages()) {
+    t.d_col = std::max(t.d_col, s.thresholds.d_col);
+    t.d_sta = std::max(t.d_sta, s.thresholds.d_sta);
+  }
+  return t;
+}
+
+double centrelineDisplacement(const std::vector<Eigen::Vector3d>& a,
+                              const std::vector<Eigen::Vector3d>& b) {
+  if (a.empty() || b.empty()) return 0;
+  const std::size_t n = std::max(a.size(), b.size());
+  double m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& pa = a[std::min(i, a.size() - 1)];
+    const Eigen::Vector3d& pb = b[std::min(i, b.size() - 1)];
+    m = std::max(m, (pa - pb).norm());
+  }
+  return m;
+}
+
+namespace {
+
+struct Context {
+  const roadmap::Roadmap& r;
+  roadmap::SampleEvaluator& ev;
+  const roadmap::AcceptThresholds& thr;
+  const ShortcutOptions& o;
+  ShortcutStats& st;
+  roadmap::Dims dims;
+  double cl_step;
+};
+
+/// Evaluates (7) at (phi, alpha_tip); fills p with the record and its centre line.
+bool evaluate(Context& c, const double* phi, const double* alpha_tip, ChainPoint& p) {
+  ++c.st.evaluations;
+  roadmap::VertexRecord rec;
+  for (int k = 0; k < c.dims.num_sections; ++k) rec.phi[static_cast<std::size_t>(k)] = phi[k];
+  for (int i = 0; i < c.dims.num_tubes; ++i) {
+    rec.alpha_tip[static_cast<std::size_t>(i)] = alpha_tip[i];
+  }
+  if (!c.ev.evaluate(rec.phi.data(), rec.alpha_tip.data(), c.thr, rec)) return false;
+  p.phi = rec.phi;
+  p.alpha_tip = rec.alpha_tip;
+  p.alpha_base = rec.alpha_base;
+  p.p_BTip = Eigen::Vector3d(rec.tip[0], rec.tip[1], rec.tip[2]);
+  p.d_col = rec.d_col;
+  p.d_sta = rec.d_sta;
+  c.ev.centreline(p.phi.data(), p.alpha_tip.data(), c.cl_step, p.centreline);
+  return true;
+}
+
+double weight9(const Context& c, const ChainPoint& a, const ChainPoint& b) {
+  ConfigView va, vb;
+  va.phi = a.phi.data();
+  va.alpha_base = a.alpha_base.data();
+  va.tip = a.p_BTip.data();
+  va.centreline = &a.centreline;
+  vb.phi = b.phi.data();
+  vb.alpha_base = b.alpha_base.data();
+  vb.tip = b.p_BTip.data();
+  vb.centreline = &b.centreline;
+  PairTerms t = pairTerms(c.dims, va, vb);
+  addCentrelines(t, va, vb);
+  return t.weight(c.r.edgeParams());
+}
+
+/// Walks the joint-space segment a -> b (phi linear, alpha^T along the shorter way), checking
+/// (7) with the adaptive step; on success `out` holds the checked points after a, b last.
+bool checkSegment(Context& c, const ChainPoint& a, const ChainPoint& b,
+                  std::vector<ChainPoint>& out) {
+  out.clear();
+  const int ns = c.dims.num_sections, nt = c.dims.num_tubes;
+  std::array<double, roadmap::kMaxSections> dphi{};
+  std::array<double, roadmap::kMaxTubes> dalpha{};
+  double max_phi = 0, max_alpha = 0;
+  for (int k = 0; k < ns; ++k) {
+    dphi[static_cast<std::size_t>(k)] =
+        b.phi[static_cast<std::size_t>(k)] - a.phi[static_cast<std::size_t>(k)];
+    max_phi = std::max(max_phi, std::abs(dphi[static_cast<std::size_t>(k)]));
+  }
+  for (int i = 0; i < nt; ++i) {
+    dalpha[static_cast<std::size_t>(i)] = wrapAngle(b.alpha_tip[static_cast<std::size_t>(i)] -
+                                                    a.alpha_tip[static_cast<std::size_t>(i)]);
+    max_alpha = std::max(max_alpha, std::abs(dalpha[static_cast<std::size_t>(i)]));
+  }
+  double dt = 1.0;
+  if (max_phi > 0) dt = std::min(dt, c.o.first_phi_step / max_phi);
+  if (max_alpha > 0) dt = std::min(dt, c.o.first_alpha_step / max_alpha);
+  double t = 0;
+  const ChainPoint* cur = &a;
+  ChainPoint next;
+  std::array<double, roadmap::kMaxSections> phi{};
+  std::array<double, roadmap::kMaxTubes> alpha{};
+  while (t < 1.0) {
+    if (c.st.evaluations >= c.o.max_evaluations) {
+      c.st.budget_exhausted = true;
+      return false;
+    }
+    const double tn = std::min(1.0, t + dt);
+    for (int k = 0; k < ns; ++k) {
+      phi[static_cast<std::size_t>(k)] =
+          a.phi[static_cast<std::size_t>(k)] + tn * dphi[static_cast<std::size_t>(k)];
+    }
+    for (int i = 0; i < nt; ++i) {
+      alpha[static_cast<std::size_t>(i)] = wrapAngle(a.alpha_tip[static_cast<std::size_t>(i)] +
+                                                     tn * dalpha[static_cast<std::size_t>(i)]);
+    }
+    if (tn == 1.0) {  // b itself: its own joint values (no rounding), already checked
+      next = b;
+    } else if (!evaluate(c, phi.data(), alpha.data(), next)) {
+      return false;  // a configuration on the segment fails (7): no shortcut
+    }
+    const double moved = centrelineDisplacement(cur->centreline, next.centreline);
+    const double sta_moved = std::abs(next.d_sta - cur->d_sta);
+    const bool small = moved <= c.o.slack_fraction * (cur->d_col - c.thr.d_col) &&
+                       sta_moved <= c.o.slack_fraction * (cur->d_sta - c.thr.d_sta);
+    if (!small) {
+      dt *= 0.5;
+      if (dt < c.o.min_step) return false;
+      continue;
+    }
+    next.vertex = tn == 1.0 ? b.vertex : 0xffffffffu;
+    next.path_index = a.path_index;
+    out.push_back(next);
+    cur = &out.back();
+    t = tn;
+    dt *= 1.5;
+  }
+  return true;
+}
+
+double tipLength(const std::vector<ChainPoint>& pts, std::size_t from, std::size_t to) {
+  double l = 0;
+  for (std::size_t i = from + 1; i <= to; ++i) l += (pts[i].p_BTip - pts[i - 1].p_BTip).norm();
+  return l;
+}
+
+}  // namespace
+
+std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
+                                     const roadmap::AcceptThresholds& thr,
+                                     const std::vector<std::uint32_t>& path,
+                                     const ShortcutOptions& o, ShortcutStats* stats_out) {
+  ShortcutStats st;
+  Context c{r, ev, thr, o, st, r.dims(), r.centrelineStep() > 0 ? r.centrelineStep() : 1e-3};
+  // The path's vertices as chain points: their stored joints, tips and (7) values, centre
+  // lines recomputed (one shape pass each).
+  std::vector<ChainPoint> verts(path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    ChainPoint& p = verts[i];
+    const std::uint32_t v = path[i];
+    for (int k = 0; k < c.dims.num_sections; ++k) p.phi[static_cast<std::size_t>(k)] = r.phi(v)[k];
+    for (int j = 0; j < c.dims.num_tubes; ++j) {
+      p.alpha_tip[static_cast<std::size_t>(j)] = r.alphaTip(v)[j];
+      p.alpha_base[static_cast<std::size_t>(j)] = r.alphaBase(v)[j];
+    }
+    p.p_BTip = r.tip(v);
+    p.d_col = r.dCol(v);
+    p.d_sta = r.dSta(v);
+    p.vertex = v;
+    p.path_index = static_cast<std::uint32_t>(i);
+    ev.centreline(p.phi.data(), p.alpha_tip.data(), c.cl_step, p.centreline);
+  }
+  std::vector<double> cum_cost(path.size(), 0.0);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    cum_cost[i] = cum_cost[i - 1] + weight9(c, verts[i - 1], verts[i]);
+  }
+  st.cost_before = path.empty() ? 0 : cum_cost.back();
+  st.tip_before = path.empty() ? 0 : tipLength(verts, 0, path.size() - 1);
+  std::vector<ChainPoint> chain;
+  if (!path.empty()) chain.push_back(verts[0]);
+  std::vector<ChainPoint> seg;
+  std::size_t i = 0;
+  const std::size_t last = path.empty() ? 0 : path.size() - 1;
+  while (i < last) {
+    bool taken = false;
+    // Farthest first, then halving the jump: a long shortcut saves the most.
+    for (std::size_t j = last; j >= i + 2; j = i + (j - i) / 2) {
+      if (st.budget_exhausted) break;
+      ++st.tried;
+      if (!checkSegment(c, verts[i], verts[j], seg)) {
+        if (j == i + 2) break;
+        continue;
+      }
+      double cost = weight9(c, verts[i], seg.front());
+      double tip = (seg.front().p_BTip - verts[i].p_BTip).norm();
+      for (std::size_t k = 1; k < seg.size(); ++k) {
+        cost += weight9(c, seg[k - 1], seg[k]);
+        tip += (seg[k].p_BTip - seg[k - 1].p_BTip).norm();
+      }
+      const bool better = tip < tipLength(verts, i, j) && cost <= cum_cost[j] - cum_cost[i];
+      if (better) {
+        for (auto& p : seg) {
+          p.path_index = static_cast<std::uint32_t>(i);
+          chain.push_back(std::move(p));
+        }
+        chain.back().path_index = static_cast<std::uint32_t>(j);
+        ++st.taken;
+        st.improved = true;
+        i = j;
+        taken = true;
+        break;
+      }
+      if (j == i + 2) break;
+    }
+    if (!taken) {
+      chain.push_back(verts[i + 1]);
+      ++i;
+    }
+  }
+  st.tip_after = 0;
+  st.cost_after = 0;
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    st.tip_after += (chain[k].p_BTip - chain[k - 1].p_BTip).norm();
+    st.cost_after += weight9(c, chain[k - 1], chain[k]);
+  }
+  if (stats_out) *stats_out = st;
+  return chain;
+}
+
+}  // namespace ctr::planner

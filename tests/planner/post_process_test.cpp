@@ -1,0 +1,117 @@
+// Post-processing (issue 20) on a roadmap built by the real builder on the synthetic scene: the
+// shortcut chain never lengthens the path in (9) nor in tip length, every chain point and every
+// sample's warm start passes (7) when re-evaluated apart from the planner, and so do eight
+// configurations between every two consecutive chain points (the step rule's claim, checked
+// finer than it checks); results are deterministic.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ctr/planner/planner.h"
+#include "ctr/planner/shortcut.h"
+#include "ctr/planner/weight.h"
+#include "ctr/roadmap/build.h"
+#include "ctr/roadmap/synthetic.h"
+#include "test_util.h"
+
+namespace ctr::planner {
+namespace {
+
+TEST(PlannerPostProcess, SafeShorterDeterministic) {
+  const auto seed = test::testSeed();
+  roadmap::SamplingProblem problem = roadmap::syntheticProblem();
+  roadmap::BuildRequest q;
+  q.out_path = test::tempDir("post") + "/s.rmap";
+  q.stages = roadmap::makeSchedule({0.3, 0.6, 0.9}, 3000, {});
+  q.random.seeded = true;
+  q.random.seed = seed;
+  q.random.block_size = 256;
+  q.edges.eps_max = 12e-3;  // loose windows: one large component at 3000 vertices (pool_test)
+  q.edges.delta_phi = 40e-3;
+  q.edges.delta_alpha = roadmap::kPi;
+  q.edges.eps_cl = 20e-3;
+  q.threads = 2;
+  ASSERT_TRUE(roadmap::buildRoadmap(problem, q).complete);
+  const auto r = roadmap::Roadmap::open(q.out_path);
+  PlannerOptions o;
+  o.threads = 1;
+  o.target_radius = 6e-3;
+  Planner raw(r, problem, Eigen::Isometry3d::Identity(), o);
+  o.post_process = true;
+  Planner post(r, problem, Eigen::Isometry3d::Identity(), o);
+  auto ev = problem.make_evaluator();
+  const roadmap::AcceptThresholds thr = strictestThresholds(*r);
+  const roadmap::Dims dims = r->dims();
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::uint32_t> pick(
+      0, static_cast<std::uint32_t>(r->numVertices() - 1));
+  int found = 0, improved = 0, between = 0;
+  for (int k = 0; k < 25; ++k) {
+    const std::uint32_t a = pick(rng), b = pick(rng);
+    const Eigen::Vector3d target = Eigen::Vector3d(r->tip(b));
+    const PlanResult p0 = raw.plan(raw.vertexConfiguration(a), target);
+    const PlanResult p1 = post.plan(post.vertexConfiguration(a), target);
+    ASSERT_EQ(p0.status, p1.status);
+    if (p1.status != PlanStatus::found) continue;
+    ++found;
+    EXPECT_EQ(p0.path_vertices, p1.path_vertices);
+    EXPECT_EQ(p0.cost, p1.cost);
+    // Never longer: the chain in (9) and in tip length, the guidance curve in length.
+    EXPECT_LE(p1.shortcut.cost_after, p1.shortcut.cost_before * (1 + 1e-12) + 1e-15);
+    EXPECT_LE(p1.shortcut.tip_after, p1.shortcut.tip_before * (1 + 1e-12) + 1e-15);
+    EXPECT_LE(p1.path_length, p0.path_length * (1 + 1e-12));
+    if (p1.improved) {
+      ++improved;
+      EXPECT_LT(p1.path_length, p0.path_length);
+      EXPECT_EQ(p1.raw_samples.size(), p0.samples.size());
+    }
+    // Every sample's warm start passes (7), re-evaluated here.
+    for (const PathSample& s : p1.samples) {
+      roadmap::VertexRecord rec;
+      ASSERT_TRUE(ev->evaluate(s.phi.data(), s.alpha_tip.data(), thr, rec));
+    }
+    // The chain itself, and eight configurations between each two of its points.
+    ShortcutStats st;
+    const auto chain = shortcutPath(*r, *ev, thr, p1.path_vertices, o.shortcut, &st);
+    EXPECT_EQ(st.improved, p1.shortcut.improved);
+    EXPECT_EQ(chain.back().vertex, p1.path_vertices.back());
+    for (std::size_t c = 0; c < chain.size(); ++c) {
+      roadmap::VertexRecord rec;
+      ASSERT_TRUE(ev->evaluate(chain[c].phi.data(), chain[c].alpha_tip.data(), thr, rec));
+      const bool edge = c > 0 && chain[c].vertex != 0xffffffffu &&
+                        chain[c - 1].vertex != 0xffffffffu &&
+                        chain[c].path_index == chain[c - 1].path_index + 1;
+      if (c == 0 || edge) continue;  // an A* edge kept as it is: not a shortcut's claim
+      for (int m = 1; m < 8; ++m) {
+        const double t = m / 8.0;
+        std::array<double, roadmap::kMaxSections> phi{};
+        std::array<double, roadmap::kMaxTubes> alpha{};
+        for (int s = 0; s < dims.num_sections; ++s) {
+          const auto u = static_cast<std::size_t>(s);
+          phi[u] = chain[c - 1].phi[u] + t * (chain[c].phi[u] - chain[c - 1].phi[u]);
+        }
+        for (int s = 0; s < dims.num_tubes; ++s) {
+          const auto u = static_cast<std::size_t>(s);
+          alpha[u] = chain[c - 1].alpha_tip[u] +
+                     t * wrapAngle(chain[c].alpha_tip[u] - chain[c - 1].alpha_tip[u]);
+        }
+        ASSERT_TRUE(ev->evaluate(phi.data(), alpha.data(), thr, rec)) << "query " << k;
+        ++between;
+      }
+    }
+    // Deterministic.
+    const PlanResult p2 = post.plan(post.vertexConfiguration(a), target);
+    ASSERT_EQ(p2.samples.size(), p1.samples.size());
+    for (std::size_t s = 0; s < p1.samples.size(); ++s) {
+      ASSERT_EQ(p2.samples[s].p_W, p1.samples[s].p_W);
+      ASSERT_EQ(p2.samples[s].phi, p1.samples[s].phi);
+    }
+  }
+  std::printf("%d found, %d improved, %d configurations between chain points re-checked\n", found,
+              improved, between);
+  EXPECT_GT(found, 10);
+  EXPECT_GT(improved, 0);
+}
+
+}  // namespace
+}  // namespace ctr::planner
