@@ -7,6 +7,7 @@ set(CTR_CMD_NEEDS_demo config scene roadmap session)  # + render for its picture
 set(CTR_CMD_NEEDS_check scene)
 set(CTR_CMD_NEEDS_scene scene roadmap)
 set(CTR_CMD_NEEDS_plan planner session ik scene)
+set(CTR_CMD_NEEDS_plan_quality planner scene)
 set(CTR_CMD_NEEDS_log haptics)
 set(CTR_CMD_NEEDS_device haptics)
 set(CTR_CMD_NEEDS_replay session)
