@@ -63,6 +63,9 @@ void buildModels(SessionSetup& s) {
   if (s.roadmap) {
     planner::PlannerOptions po;
     po.threads = 1;  // deterministic, and the session's other threads keep their cores
+    // Issue 20: the guidance path shortcut in joint space (every configuration checked by (7))
+    // and smoothed; A*'s raw path wanders (route ratio 3.6 at the median on the fixture).
+    po.post_process = true;
     try {
       s.models.planner = std::make_shared<const planner::Planner>(
           s.roadmap, roadmap::sceneProblem(s.scene), s.scene.X_WB, po);
