@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "ctr/core/stop.h"
+#include "ctr/roadmap/goal.h"
 
 namespace ctr::roadmap {
 namespace {
@@ -15,7 +16,8 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-std::vector<StageStats> specsAsStats(const std::vector<StageSpec>& stages) {
+std::vector<StageStats> specsAsStats(const SamplingProblem& problem, const BuildRequest& request) {
+  const std::vector<StageSpec>& stages = request.stages;
   std::vector<StageStats> out;
   for (const auto& s : stages) {
     StageStats st;
@@ -24,6 +26,7 @@ std::vector<StageStats> specsAsStats(const std::vector<StageSpec>& stages) {
     st.target = s.count;
     out.push_back(st);
   }
+  if (hasGoalStage(problem, request.goal)) out.push_back(goalStageSpec(request.goal));
   return out;
 }
 }  // namespace
@@ -37,13 +40,14 @@ bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request) {
                            {problem.robot_hash, problem.anatomy_hash, problem.scene_hash});
     // Seeded builds are identified by their parameters; unseeded ones cannot be compared
     // (fresh entropy), so an existing file counts as done if everything else matches.
-    const auto h = paramsHash(problem.dims, specsAsStats(request.stages), request.random,
-                              request.edges, problem.centreline_step);
+    const std::uint64_t goal = goalHash(problem, request.goal);
+    const auto h = paramsHash(problem.dims, specsAsStats(problem, request), request.random,
+                              request.edges, problem.centreline_step, goal);
     if (request.random.seeded) return r->paramsHash() == h;
     RandomParams probe = request.random;
     probe.seeded = false;
-    return r->paramsHash() == paramsHash(problem.dims, specsAsStats(request.stages), probe,
-                                         request.edges, problem.centreline_step);
+    return r->paramsHash() == paramsHash(problem.dims, specsAsStats(problem, request), probe,
+                                         request.edges, problem.centreline_step, goal);
   } catch (const RoadmapFileError&) {
     return false;
   }
@@ -114,8 +118,10 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
   log("writing " + request.out_path + " ...");
   // The file hashes the schedule as requested (targets), not as achieved: see alreadyBuilt.
-  writeRoadmap(request.out_path,
-               roadmapContents(problem, request.random, request.edges, stats, vertices, g, info));
+  RoadmapContents rc =
+      roadmapContents(problem, request.random, request.edges, stats, vertices, g, info);
+  rc.goal_hash = goalHash(problem, request.goal);
+  writeRoadmap(request.out_path, rc);
   ::unlink(journalPath(request.out_path).c_str());
   rep.complete = true;
   rep.stats = stats;
@@ -123,6 +129,18 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   rep.vertices = vertices.size();
   rep.edges = g.numEdges();
   return rep;
+}
+
+bool appendGoalStage(const SamplingProblem& problem, const BuildRequest& request,
+                     VertexSet& vertices, std::vector<StageStats>& stats) {
+  if (!hasGoalStage(problem, request.goal)) return true;
+  const auto stage = static_cast<std::uint32_t>(stats.size());
+  GoalStageResult g =
+      sampleGoalStage(problem, request.goal, request.random, stage, vertices, request.stop);
+  if (!g.complete) return false;
+  for (const auto& v : g.vertices) vertices.append(v);
+  stats.push_back(g.stats);
+  return true;
 }
 
 BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
@@ -154,6 +172,17 @@ BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
     rep.blocks_resumed = out.blocks_resumed;
     return rep;
   }
+  const bool goal = hasGoalStage(problem, request.goal);
+  if (request.log && goal) {
+    request.log("goal-biased stage: " + std::to_string(problem.targets_B.size()) + " targets ...");
+  }
+  if (!appendGoalStage(problem, request, out.vertices, out.stats)) {
+    BuildReport rep;
+    rep.stats = out.stats;
+    rep.blocks_resumed = out.blocks_resumed;
+    return rep;
+  }
+  if (goal) info.sampling_s += out.stats.back().wall_s;
   BuildReport rep = finishRoadmap(problem, request, out.vertices, out.stats, info);
   rep.blocks_resumed = out.blocks_resumed;
   return rep;

@@ -646,8 +646,15 @@ std::string formatSummary(const std::vector<StageStats>& stats) {
         "samples/core-s\n";
   char buf[256];
   for (const auto& s : stats) {
-    std::snprintf(buf, sizeof buf, "%9.2f %10llu / %8llu %12llu %11.3f%% %9.1f %8.1f %12.0f\n",
-                  s.gamma, static_cast<unsigned long long>(s.accepted),
+    // gamma 0: the goal-biased stage (goal.h), whose evaluations are walk and cluster steps.
+    if (s.gamma == 0) {
+      os << "     goal";
+    } else {
+      std::snprintf(buf, sizeof buf, "%9.2f", s.gamma);
+      os << buf;
+    }
+    std::snprintf(buf, sizeof buf, " %10llu / %8llu %12llu %11.3f%% %9.1f %8.1f %12.0f\n",
+                  static_cast<unsigned long long>(s.accepted),
                   static_cast<unsigned long long>(s.target),
                   static_cast<unsigned long long>(s.evaluated), 100.0 * s.acceptance(), s.wall_s,
                   s.cpu_s, s.cpu_s > 0 ? static_cast<double>(s.evaluated) / s.cpu_s : 0.0);

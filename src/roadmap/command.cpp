@@ -1,5 +1,6 @@
 #include "ctr/roadmap/command.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "ctr/roadmap/synthetic.h"
@@ -13,6 +14,15 @@ namespace ctr::roadmap {
 std::vector<double> defaultGammas() { return {0.25, 0.3, 0.35, 0.5, 1.0}; }
 
 EdgeRule defaultEdgeRule() { return EdgeRule::kMutual; }
+
+GoalSpec defaultGoal(std::uint64_t total, std::size_t num_targets,
+                     const AcceptThresholds& thresholds) {
+  GoalSpec g;
+  g.thresholds = thresholds;
+  if (num_targets == 0) return g;
+  g.budget = std::min<std::uint64_t>(total / 100, kGoalVerticesPerTarget * num_targets);
+  return g;
+}
 
 SamplingProblem problemForScene(const std::string& scene, SceneBuildDefaults* defaults) {
   if (scene == "synthetic") {
@@ -41,7 +51,9 @@ BuildRequest makeBuildRequest(const BuildCliOptions& o, const SceneBuildDefaults
                                      : !scene_gammas.empty() ? scene_gammas
                                                              : defaultGammas();
   const std::uint64_t total = o.vertices ? *o.vertices : 209715ull * gammas.size();
-  q.stages = makeSchedule(gammas, total, thr);
+  // The goal stage's budget comes out of the total: the gamma stages sample the rest.
+  q.goal = defaultGoal(total, scene.num_targets, thr);
+  q.stages = makeSchedule(gammas, total - q.goal.budget, thr);
   if (o.seed) {
     q.random.seeded = true;
     q.random.seed = *o.seed;

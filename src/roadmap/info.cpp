@@ -100,7 +100,14 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
   os << "  gamma_phi  vertices    evaluated  acceptance   time[s]   cpu[s]\n";
   for (std::size_t s = 0; s < r.stages().size(); ++s) {
     const auto& st = r.stages()[s];
-    std::snprintf(buf, sizeof buf, "  %9.2f %9llu %12llu %10.3f%% %9.2f %8.2f\n", st.gamma,
+    // gamma 0: the goal-biased stage (goal.h).
+    if (st.gamma == 0) {
+      os << "       goal";
+    } else {
+      std::snprintf(buf, sizeof buf, "  %9.2f", st.gamma);
+      os << buf;
+    }
+    std::snprintf(buf, sizeof buf, " %9llu %12llu %10.3f%% %9.2f %8.2f\n",
                   static_cast<unsigned long long>(per_stage[s]),
                   static_cast<unsigned long long>(st.evaluated), 100 * st.acceptance(), st.wall_s,
                   st.cpu_s);

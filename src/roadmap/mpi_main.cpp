@@ -224,14 +224,22 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
     return 130;
   }
   VertexSet v = ledger.assemble(problem.dims);
+  // The goal stage on the coordinator's thread: it reads only the assembled vertices and draws
+  // from its own streams, so it adds the same vertices as a threaded build.
+  const bool goal_done = appendGoalStage(problem, q, v, stats);
   BuildInfo info;
   info.ranks = static_cast<std::uint32_t>(world);
   info.threads =
       static_cast<std::uint32_t>(o.threads > 0 ? o.threads : std::thread::hardware_concurrency());
   for (const auto& s : stats) info.sampling_s += s.wall_s;
   // Local planning across ranks when large, else on this rank's threads.
-  int distributed = (world > 1 && v.size() >= distributed_min) ? 1 : 0;
+  int distributed = (goal_done && world > 1 && v.size() >= distributed_min) ? 1 : 0;
   MPI_Bcast(&distributed, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!goal_done) {  // stopped in the goal stage: the workers end with the local branch
+    std::fprintf(stderr, "interrupted: saved in %s; re-run the same command to resume\n",
+                 journal.path().c_str());
+    return 130;
+  }
   if (!distributed) {
     const BuildReport rep = finishRoadmap(problem, q, v, stats, info);
     if (!rep.complete) {
@@ -286,7 +294,9 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   info.edges_s = since(te);
   info.planner = ps;
   info.total_s = info.sampling_s + info.centreline_s + info.edges_s;
-  writeRoadmap(q.out_path, roadmapContents(problem, q.random, q.edges, stats, v, g, info));
+  RoadmapContents rc = roadmapContents(problem, q.random, q.edges, stats, v, g, info);
+  rc.goal_hash = goalHash(problem, q.goal);
+  writeRoadmap(q.out_path, rc);
   ::unlink(journalPath(q.out_path).c_str());
   std::printf("vertices %zu, edges %llu (local planning on %d ranks, %.1f s); wrote %s\n", n,
               static_cast<unsigned long long>(g.numEdges()), world, info.edges_s, o.out.c_str());

@@ -110,7 +110,8 @@ std::string hex(std::uint64_t h) {
 }  // namespace
 
 std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages,
-                         const RandomParams& random, const EdgeParams& e, double step) {
+                         const RandomParams& random, const EdgeParams& e, double step,
+                         std::uint64_t goal_hash) {
   std::ostringstream os;
   os.precision(17);
   os << "dims " << dims.num_sections << ' ' << dims.num_tubes << " seeded " << random.seeded << ' '
@@ -123,6 +124,7 @@ std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages
      << ' ' << e.delta_alpha << ' ' << e.eps_cl << ' ' << e.w_phi << ' ' << e.w_alpha << ' '
      << e.w_cl << ' ' << e.k_e << " step " << step;
   if (e.rule != EdgeRule::kMutual) os << " rule " << static_cast<int>(e.rule);
+  if (goal_hash != 0) os << " goal " << goal_hash;
   const std::string s = os.str();
   return XXH3_64bits(s.data(), s.size());
 }
@@ -230,7 +232,8 @@ void writeRoadmap(const std::string& path, const RoadmapContents& c) {
   h.robot_hash = c.robot_hash;
   h.scene_hash = c.scene_hash;
   h.anatomy_hash = c.anatomy_hash;
-  h.params_hash = paramsHash(v.dims, c.stages, c.random, c.edge_params, c.centreline_step);
+  h.params_hash =
+      paramsHash(v.dims, c.stages, c.random, c.edge_params, c.centreline_step, c.goal_hash);
   h.table_checksum = XXH3_64bits(table.data(), table.size() * sizeof(SectionEntry));
   h.header_checksum = XXH3_64bits(&h, sizeof h);
 

@@ -84,6 +84,7 @@ SceneBuildDefaults sceneBuildDefaults(const scene::Scene& s) {
   d.thresholds = sceneThresholds(s);
   d.gammas = s.roadmap_gammas;
   if (!s.roadmap_edges.empty()) d.edges = parseEdgeRule(s.roadmap_edges);
+  d.num_targets = s.targets_W.size();
   return d;
 }
 
@@ -106,6 +107,14 @@ SamplingProblem sceneProblem(const scene::Scene& s) {
   p.scene_hash = s.hash;
   p.robot_name = robot.name();
   p.scene_name = s.name;
+  const Eigen::Isometry3d X_BW = s.X_WB.inverse();
+  for (const auto& t_W : s.targets_W) {
+    const Eigen::Vector3d t_B = X_BW * t_W;
+    p.targets_B.push_back({t_B.x(), t_B.y(), t_B.z()});
+  }
+  p.start_phi.assign(s.start_phi.data(), s.start_phi.data() + s.start_phi.size());
+  p.start_alpha_tip.assign(s.start_alpha_tip.data(),
+                           s.start_alpha_tip.data() + s.start_alpha_tip.size());
   const scene::Scene copy = s;
   p.make_evaluator = [copy]() { return std::make_unique<SceneEvaluator>(copy); };
   return p;

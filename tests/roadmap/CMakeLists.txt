@@ -1,5 +1,5 @@
 ctr_add_test(roadmap_test
-  SOURCES sampler_test.cpp planner_test.cpp file_test.cpp build_test.cpp
+  SOURCES sampler_test.cpp planner_test.cpp file_test.cpp build_test.cpp goal_test.cpp
   DEPS ctr_roadmap
   LABELS "sanitize;threads")
 if(TARGET ctr_scene AND TARGET ctr_kinematics AND TARGET ctr_anatomy)

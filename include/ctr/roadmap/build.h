@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ctr/roadmap/builder.h"
+#include "ctr/roadmap/goal.h"
 #include "ctr/roadmap/roadmap.h"
 
 namespace ctr::roadmap {
@@ -17,6 +18,9 @@ struct BuildRequest {
   std::vector<StageSpec> stages;
   RandomParams random;  ///< entropy drawn by the caller when not seeded
   EdgeParams edges;
+  /// The goal-biased stage after `stages` (goal.h; budget 0: none). Its budget comes out of the
+  /// total (makeBuildRequest), so a build has at most the vertices asked for.
+  GoalSpec goal;
   int threads = 0;  ///< 0: all cores
   double sync_interval_s = 1.0;
   ProgressFn progress;                          ///< sampling progress (may be empty)
@@ -43,6 +47,12 @@ std::string journalPath(const std::string& out_path);
 bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request);
 
 BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request);
+
+/// Runs the request's goal stage (goal.h) on the sampled vertices and appends its vertices and
+/// its statistics; nothing when the build has none. False (nothing appended) when request.stop
+/// was raised.
+bool appendGoalStage(const SamplingProblem& problem, const BuildRequest& request,
+                     VertexSet& vertices, std::vector<StageStats>& stats);
 
 /// Centre lines, edges, file, journal removal, given the sampled vertices. A raised
 /// request.stop returns complete = false with nothing written (the journal stays).

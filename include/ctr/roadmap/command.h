@@ -41,6 +41,16 @@ std::vector<double> defaultGammas();
 /// The builder's edge rule for a scene that names none.
 EdgeRule defaultEdgeRule();
 
+/// Most vertices the goal stage adds per target: GoalSpec::per_target (30) within the radius
+/// and up to 120 on the walks toward it (a walk keeps a vertex about every mm of tip motion; the
+/// authors' targets lie 43-81 mm from the base, the first walk starts at the retracted start).
+constexpr std::uint64_t kGoalVerticesPerTarget = 150;
+
+/// The builder's goal stage for a scene with `num_targets` targets (docs/roadmap.md,
+/// "Goal-biased stage"): budget min(1 % of the total, 150 per target); none without targets.
+GoalSpec defaultGoal(std::uint64_t total, std::size_t num_targets,
+                     const AcceptThresholds& thresholds);
+
 /// The sampling problem of --scene (throws std::runtime_error for a bad scene) and what the
 /// scene says about its build (defaults may be null).
 SamplingProblem problemForScene(const std::string& scene, SceneBuildDefaults* defaults);

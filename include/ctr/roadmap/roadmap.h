@@ -42,6 +42,7 @@ struct RoadmapContents {
   EdgeParams edge_params;
   double centreline_step = 1e-3;
   std::vector<StageStats> stages;
+  std::uint64_t goal_hash = 0;  ///< goalHash of the build (0: no goal stage)
   const VertexSet* vertices = nullptr;
   const CsrGraph* graph = nullptr;
   BuildInfo info;
@@ -55,10 +56,11 @@ RoadmapContents roadmapContents(const SamplingProblem& problem, const RandomPara
                                 const VertexSet& vertices, const CsrGraph& graph,
                                 const BuildInfo& info = {});
 
-/// Hash of the build parameters (schedule, random stream, edge parameters, dims, step).
+/// Hash of the build parameters (schedule, random stream, edge parameters, dims, step, and the
+/// goal stage's goalHash when it is not 0).
 std::uint64_t paramsHash(const Dims& dims, const std::vector<StageStats>& stages,
                          const RandomParams& random, const EdgeParams& edges,
-                         double centreline_step);
+                         double centreline_step, std::uint64_t goal_hash = 0);
 
 /// Writes atomically: path + ".tmp.<pid>", fsync, rename over path, fsync the directory.
 /// Throws std::runtime_error on I/O failure (the previous file, if any, is untouched).

@@ -4,6 +4,7 @@
 // the dimensions, the joint limits, the identity hashes and a factory of per-thread
 // evaluators (scene_evaluator.h: the real one; synthetic.h: a cheap analytic one for tests).
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -42,6 +43,11 @@ struct SamplingProblem {
   std::uint64_t anatomy_hash = 0;  ///< Anatomy::hash()
   std::uint64_t scene_hash = 0;    ///< Scene::hash (robot, anatomy, base pose, thresholds)
   std::string robot_name, scene_name;
+  /// Task targets in the base frame [m] (the goal stage's, goal.h); empty: none.
+  std::vector<std::array<double, 3>> targets_B;
+  /// The task's start configuration (phi [m] per section, alpha^T [rad] per tube), where the
+  /// goal stage's walks begin; empty: none.
+  std::vector<double> start_phi, start_alpha_tip;
   std::function<std::unique_ptr<SampleEvaluator>()> make_evaluator;
 };
 

@@ -4,6 +4,7 @@
 // SI units inside (m, rad); the command line speaks mm and degrees.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -96,12 +97,23 @@ struct EdgeParams {
   EdgeRule rule = EdgeRule::kMutual;  ///< which selections become edges
 };
 
+/// The goal-biased stage (goal.h; docs/roadmap.md, "Goal-biased stage"), run after the gamma_phi
+/// stages for a problem with targets. Its vertices come out of the build's total.
+struct GoalSpec {
+  std::uint64_t budget = 0;           ///< most vertices the stage adds (0: no goal stage)
+  std::uint32_t per_target = 30;      ///< vertices wanted with the tip within `radius` of a target
+  double radius = 1e-3;               ///< goal radius [m]
+  std::uint32_t evaluations = 20000;  ///< evaluator calls per target, at most
+  AcceptThresholds thresholds;        ///< (7) of the stage (the build's)
+};
+
 /// What a scene says about building its roadmap (the scene file's `roadmap:` and thresholds);
 /// an empty field leaves the choice to the builder (command.h: defaultGammas, defaultEdgeRule).
 struct SceneBuildDefaults {
   AcceptThresholds thresholds;    ///< the scene's (7) thresholds
   std::vector<double> gammas;     ///< `roadmap: gamma_phi:`
   std::optional<EdgeRule> edges;  ///< `roadmap: edges:`
+  std::size_t num_targets = 0;    ///< the scene's targets (a goal stage when > 0)
 };
 
 /// One accepted configuration. Rotations compared by the local planner are the actuator base

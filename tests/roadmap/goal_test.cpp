@@ -1,0 +1,209 @@
+// The goal-biased stage (goal.h) on the synthetic arc-in-a-sphere problem: a reachable target
+// that uniform sampling at the same budget misses gets per_target vertices within the radius,
+// every added vertex passes (7), the stage is deterministic for a seed (and a build across
+// thread counts), an unreachable target adds no unsafe vertex, and a build carries the stage
+// with the target's vertices joined to the start.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "ctr/roadmap/build.h"
+#include "ctr/roadmap/goal.h"
+#include "ctr/roadmap/local_planner.h"
+#include "ctr/roadmap/synthetic.h"
+#include "test_util.h"
+
+namespace ctr::roadmap {
+namespace {
+
+constexpr std::uint64_t kUniform = 400;  // vertices of the gamma stages
+
+/// Tip of one accepted configuration of the synthetic robot: a target it can reach.
+std::array<double, 3> reachableTarget(const SamplingProblem& p) {
+  auto ev = p.make_evaluator();
+  VertexRecord v;
+  v.phi = {0.03, 0.025, 0.02};
+  v.alpha_tip = {0.7, 0.4, 1.3, 0.0};
+  EXPECT_TRUE(ev->evaluate(v.phi.data(), v.alpha_tip.data(), AcceptThresholds{}, v));
+  return {v.tip[0], v.tip[1], v.tip[2]};
+}
+
+RandomParams seeded(std::uint64_t seed) {
+  RandomParams r;
+  r.seeded = true;
+  r.seed = seed;
+  r.block_size = 128;
+  return r;
+}
+
+VertexSet uniformVertices(const SamplingProblem& p, RandomParams r, std::uint64_t n) {
+  SamplingOptions o;
+  o.threads = 2;
+  return sampleVertices(p, makeSchedule({0.5, 1.0}, n, {}), r, o).vertices;
+}
+
+std::size_t within(const VertexSet& v, const std::array<double, 3>& t, double radius) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double dx = v.tip[3 * i] - t[0], dy = v.tip[3 * i + 1] - t[1],
+                 dz = v.tip[3 * i + 2] - t[2];
+    if (dx * dx + dy * dy + dz * dz < radius * radius) ++n;
+  }
+  return n;
+}
+
+GoalSpec goalSpec(std::uint64_t budget) {
+  GoalSpec g;
+  g.budget = budget;
+  return g;
+}
+
+TEST(GoalStage, CoversAReachableTargetThatUniformSamplingMisses) {
+  const std::uint64_t seed = test::testSeed();
+  SamplingProblem p = syntheticProblem();
+  const auto target = reachableTarget(p);
+  p.targets_B = {target};
+  const GoalSpec goal = goalSpec(80);
+  const RandomParams r = seeded(seed);
+  // Uniform sampling with the goal stage's budget added: still (far) short of per_target.
+  const VertexSet uniform = uniformVertices(p, r, kUniform + goal.budget);
+  EXPECT_LT(within(uniform, target, goal.radius), goal.per_target) << "seed " << seed;
+
+  const VertexSet prior = uniformVertices(p, r, kUniform);
+  const GoalStageResult g = sampleGoalStage(p, goal, r, 2, prior);
+  ASSERT_EQ(g.targets.size(), 1u);
+  std::printf("seed %llu: nearest earlier tip %.2f mm, %u walk + %u near vertices, %llu evals\n",
+              static_cast<unsigned long long>(seed), g.targets[0].start_distance * 1e3,
+              g.targets[0].walk_added, g.targets[0].near_added,
+              static_cast<unsigned long long>(g.targets[0].evaluated));
+  EXPECT_GE(g.targets[0].near_before + g.targets[0].near_added, goal.per_target) << "seed " << seed;
+  EXPECT_LE(g.vertices.size(), goal.budget);
+  EXPECT_EQ(g.stats.accepted, g.vertices.size());
+  EXPECT_EQ(g.stats.gamma, 0.0);
+  // Every added vertex passes (7) again, with the data it carries.
+  auto ev = p.make_evaluator();
+  for (const VertexRecord& v : g.vertices) {
+    VertexRecord again = v;
+    ASSERT_TRUE(ev->evaluate(v.phi.data(), v.alpha_tip.data(), goal.thresholds, again));
+    EXPECT_EQ(again.tip, v.tip);
+    EXPECT_GE(v.d_col, goal.thresholds.d_col);
+    EXPECT_GE(v.d_sta, goal.thresholds.d_sta);
+    EXPECT_EQ(v.stage, 2);
+  }
+}
+
+TEST(GoalStage, DeterministicForASeed) {
+  const std::uint64_t seed = test::testSeed();
+  SamplingProblem p = syntheticProblem();
+  const auto t0 = reachableTarget(p);
+  p.targets_B = {t0, {t0[0] + 0.01, t0[1] - 0.005, t0[2]}, {-t0[0], t0[1], t0[2] - 0.01}};
+  const RandomParams r = seeded(seed);
+  const VertexSet prior = uniformVertices(p, r, kUniform);
+  const GoalStageResult a = sampleGoalStage(p, goalSpec(240), r, 2, prior);
+  const GoalStageResult b = sampleGoalStage(p, goalSpec(240), r, 2, prior);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size()) << "seed " << seed;
+  ASSERT_GT(a.vertices.size(), 0u);
+  for (std::size_t i = 0; i < a.vertices.size(); ++i) {
+    EXPECT_EQ(a.vertices[i].phi, b.vertices[i].phi) << i;
+    EXPECT_EQ(a.vertices[i].alpha_tip, b.vertices[i].alpha_tip) << i;
+  }
+  const GoalStageResult c = sampleGoalStage(p, goalSpec(240), seeded(seed + 1), 2, prior);
+  bool differs = c.vertices.size() != a.vertices.size();
+  for (std::size_t i = 0; !differs && i < a.vertices.size(); ++i) {
+    differs = a.vertices[i].phi != c.vertices[i].phi;
+  }
+  EXPECT_TRUE(differs) << "seeds " << seed << " and " << seed + 1 << " gave the same stage";
+}
+
+TEST(GoalStage, UnreachableTargetAddsNoUnsafeVertex) {
+  const std::uint64_t seed = test::testSeed();
+  SamplingProblem p = syntheticProblem();
+  // Outside the cavity (sphere of radius 60 mm about z = 50 mm): no safe tip comes near.
+  const std::array<double, 3> outside{0.0, 0.0, 0.125};
+  p.targets_B = {outside};
+  const GoalSpec goal = goalSpec(80);
+  const RandomParams r = seeded(seed);
+  const VertexSet prior = uniformVertices(p, r, kUniform);
+  const GoalStageResult g = sampleGoalStage(p, goal, r, 2, prior);
+  ASSERT_EQ(g.targets.size(), 1u);
+  EXPECT_EQ(g.targets[0].near_added, 0u) << "seed " << seed;
+  EXPECT_EQ(within(prior, outside, goal.radius), 0u);
+  EXPECT_LE(g.vertices.size(), goal.budget);
+  EXPECT_LE(g.targets[0].evaluated, goal.evaluations);
+  auto ev = p.make_evaluator();
+  for (const VertexRecord& v : g.vertices) {
+    VertexRecord again = v;
+    EXPECT_TRUE(ev->evaluate(v.phi.data(), v.alpha_tip.data(), goal.thresholds, again));
+  }
+}
+
+TEST(GoalStage, NoTargetsOrNoBudgetAddsNothing) {
+  SamplingProblem p = syntheticProblem();
+  const RandomParams r = seeded(3);
+  const VertexSet prior = uniformVertices(p, r, 100);
+  EXPECT_TRUE(sampleGoalStage(p, goalSpec(80), r, 2, prior).vertices.empty());
+  p.targets_B = {reachableTarget(p)};
+  EXPECT_TRUE(sampleGoalStage(p, goalSpec(0), r, 2, prior).vertices.empty());
+  EXPECT_FALSE(hasGoalStage(p, goalSpec(0)));
+  EXPECT_EQ(goalHash(p, goalSpec(0)), 0u);
+  EXPECT_NE(goalHash(p, goalSpec(80)), 0u);
+}
+
+TEST(GoalStage, BuildCarriesTheStageAndJoinsTheTargetToTheStart) {
+  const std::uint64_t seed = test::testSeed();
+  SamplingProblem p = syntheticProblem();
+  const auto target = reachableTarget(p);
+  p.targets_B = {target};
+  p.start_phi = {0.0, 0.0, 0.0};  // retracted, straight: inside the cavity
+  p.start_alpha_tip = {0.0, 0.0, 0.0, 0.0};
+  const std::string dir = test::tempDir("goal");
+  BuildRequest q;
+  q.out_path = dir + "/g.rmap";
+  q.stages = makeSchedule({0.5, 1.0}, 1500, {});
+  q.random = seeded(seed);
+  q.edges.eps_max = 8e-3;
+  q.threads = 2;
+  q.goal = goalSpec(150);
+  const BuildReport rep = buildRoadmap(p, q);
+  ASSERT_TRUE(rep.complete);
+  ASSERT_EQ(rep.stats.size(), 3u);
+  EXPECT_EQ(rep.stats[2].gamma, 0.0);
+  const auto rm = Roadmap::open(q.out_path);
+  ASSERT_EQ(rm->stages().size(), 3u);
+  EXPECT_EQ(rm->stages()[2].accepted, rep.stats[2].accepted);
+  EXPECT_TRUE(alreadyBuilt(p, q));
+  // The same build without the goal stage is another build (its parameter hash differs).
+  BuildRequest plain = q;
+  plain.goal = GoalSpec{};
+  EXPECT_FALSE(alreadyBuilt(p, plain));
+  // On one thread: the same vertices.
+  BuildRequest one = q;
+  one.out_path = dir + "/g1.rmap";
+  one.threads = 1;
+  ASSERT_TRUE(buildRoadmap(p, one).complete);
+  const VertexSet a = rm->vertexSet(), b = Roadmap::open(one.out_path)->vertexSet();
+  EXPECT_EQ(a.phi, b.phi);
+  EXPECT_EQ(a.alpha_tip, b.alpha_tip);
+  // The stage's first vertex is the start; the vertices within the radius: at least
+  // per_target, most of them in the start's component (the walk is a chain from it).
+  const std::size_t start = 1500;
+  ASSERT_EQ(rm->stage(start), 2);
+  EXPECT_EQ(rm->phi(start).norm(), 0.0);
+  std::uint32_t count = 0;
+  const auto label =
+      componentLabels(rm->numVertices(), rm->csrOffsets(), rm->csrNeighbours(), &count);
+  std::size_t near = 0, near_joined = 0;
+  for (std::size_t i = 0; i < rm->numVertices(); ++i) {
+    const Eigen::Vector3d d = rm->tip(i) - Eigen::Vector3d(target[0], target[1], target[2]);
+    if (d.norm() >= q.goal.radius) continue;
+    ++near;
+    if (label[i] == label[start]) ++near_joined;
+  }
+  std::printf("seed %llu: %zu vertices within 1 mm, %zu in the start's component\n",
+              static_cast<unsigned long long>(seed), near, near_joined);
+  EXPECT_GE(near, q.goal.per_target) << "seed " << seed;
+  EXPECT_GE(near_joined, q.goal.per_target * 2 / 3) << "seed " << seed;
+}
+
+}  // namespace
+}  // namespace ctr::roadmap
