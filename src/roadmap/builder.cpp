@@ -18,6 +18,7 @@
 #include <xxhash.h>
 
 #include "ctr/core/write_all.h"
+#include "ctr/roadmap/goal.h"
 
 namespace ctr::roadmap {
 namespace {
@@ -646,8 +647,8 @@ std::string formatSummary(const std::vector<StageStats>& stats) {
         "samples/core-s\n";
   char buf[256];
   for (const auto& s : stats) {
-    // gamma 0: the goal-biased stage (goal.h), whose evaluations are walk and cluster steps.
-    if (s.gamma == 0) {
+    // The goal-biased stage's evaluations are its walk and cluster steps.
+    if (isGoalStage(s)) {
       os << "     goal";
     } else {
       std::snprintf(buf, sizeof buf, "%9.2f", s.gamma);

@@ -7,6 +7,8 @@
 
 #include <xxhash.h>
 
+#include "ctr/roadmap/goal.h"
+
 namespace ctr::roadmap {
 
 std::string describeRoadmap(const Roadmap& r, bool json) {
@@ -100,8 +102,7 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
   os << "  gamma_phi  vertices    evaluated  acceptance   time[s]   cpu[s]\n";
   for (std::size_t s = 0; s < r.stages().size(); ++s) {
     const auto& st = r.stages()[s];
-    // gamma 0: the goal-biased stage (goal.h).
-    if (st.gamma == 0) {
+    if (isGoalStage(st)) {
       os << "       goal";
     } else {
       std::snprintf(buf, sizeof buf, "  %9.2f", st.gamma);

@@ -53,6 +53,9 @@ bool hasStart(const SamplingProblem& problem);
 /// The stage's entry in a schedule's statistics (gamma 0, target = budget, its thresholds).
 StageStats goalStageSpec(const GoalSpec& goal);
 
+/// Whether a schedule entry is the goal stage's (gamma_phi 0, which no gamma stage can have).
+inline bool isGoalStage(const StageStats& stage) { return stage.gamma == 0; }
+
 /// Whether a build of `problem` with `goal` has a goal stage.
 bool hasGoalStage(const SamplingProblem& problem, const GoalSpec& goal);
 
