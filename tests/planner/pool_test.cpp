@@ -20,19 +20,7 @@ struct Built {
   roadmap::SamplingProblem problem = roadmap::syntheticProblem();
   std::shared_ptr<const roadmap::Roadmap> r;
   explicit Built(std::uint64_t seed) {
-    roadmap::BuildRequest q;
-    q.out_path = test::tempDir("pool") + "/s.rmap";
-    q.stages = roadmap::makeSchedule({0.3, 0.6, 0.9}, 3000, {});
-    q.random.seeded = true;
-    q.random.seed = seed;
-    q.random.block_size = 256;
-    // Loose windows: 3000 vertices of a 7-d joint space are sparse; this keeps one large
-    // component (the paper's windows need ~1M vertices for that).
-    q.edges.eps_max = 12e-3;
-    q.edges.delta_phi = 40e-3;
-    q.edges.delta_alpha = roadmap::kPi;
-    q.edges.eps_cl = 20e-3;
-    q.threads = 2;
+    const roadmap::BuildRequest q = test::syntheticBuildRequest("pool", seed);
     const auto rep = roadmap::buildRoadmap(problem, q);
     EXPECT_TRUE(rep.complete);
     r = roadmap::Roadmap::open(q.out_path);

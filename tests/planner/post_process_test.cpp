@@ -20,17 +20,7 @@ namespace {
 TEST(PlannerPostProcess, SafeShorterDeterministic) {
   const auto seed = test::testSeed();
   roadmap::SamplingProblem problem = roadmap::syntheticProblem();
-  roadmap::BuildRequest q;
-  q.out_path = test::tempDir("post") + "/s.rmap";
-  q.stages = roadmap::makeSchedule({0.3, 0.6, 0.9}, 3000, {});
-  q.random.seeded = true;
-  q.random.seed = seed;
-  q.random.block_size = 256;
-  q.edges.eps_max = 12e-3;  // loose windows: one large component at 3000 vertices (pool_test)
-  q.edges.delta_phi = 40e-3;
-  q.edges.delta_alpha = roadmap::kPi;
-  q.edges.eps_cl = 20e-3;
-  q.threads = 2;
+  const roadmap::BuildRequest q = test::syntheticBuildRequest("post", seed);
   ASSERT_TRUE(roadmap::buildRoadmap(problem, q).complete);
   const auto r = roadmap::Roadmap::open(q.out_path);
   PlannerOptions o;

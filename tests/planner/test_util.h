@@ -19,6 +19,7 @@
 
 #include "../support/temp_dir.h"
 #include "../support/test_seed.h"
+#include "ctr/roadmap/build.h"
 #include "ctr/roadmap/roadmap.h"
 
 namespace ctr::planner::test {
@@ -29,6 +30,24 @@ inline std::uint64_t testSeed(std::uint64_t fallback = 2024) {
 }
 
 inline std::string tempDir(const std::string& tag) { return test_support::tempDir("planner", tag); }
+
+/// A seeded build of the synthetic problem (roadmap/synthetic.h) into tempDir(tag): 3000
+/// vertices at gamma_phi 0.3, 0.6, 0.9 on 2 threads. Loose windows: 3000 vertices of a 7-d joint
+/// space are sparse; these keep one large component (the paper's windows need ~1M vertices).
+inline roadmap::BuildRequest syntheticBuildRequest(const std::string& tag, std::uint64_t seed) {
+  roadmap::BuildRequest q;
+  q.out_path = tempDir(tag) + "/s.rmap";
+  q.stages = roadmap::makeSchedule({0.3, 0.6, 0.9}, 3000, {});
+  q.random.seeded = true;
+  q.random.seed = seed;
+  q.random.block_size = 256;
+  q.edges.eps_max = 12e-3;
+  q.edges.delta_phi = 40e-3;
+  q.edges.delta_alpha = roadmap::kPi;
+  q.edges.eps_cl = 20e-3;
+  q.threads = 2;
+  return q;
+}
 
 /// An undirected graph with tips, for writing a roadmap file.
 struct HandGraph {
