@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 
 #include <sys/stat.h>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "ctr/anatomy/anatomy.h"
 #include "mesh_mat.h"
@@ -33,14 +35,31 @@ std::string formatMm(double metres) {
   return os.str();
 }
 
-// PLY headers announce element counts ("element face 12"); assimp trusts them (a negative or
-// huge count makes it allocate and loop for minutes: found by the mesh fuzz harness). Every
-// count must be a plain non-negative integer that the rest of the file can hold (an element
-// takes at least one byte).
-void checkPlyHeader(const std::string& path) {
+bool isPlyScalarType(const std::string& t) {
+  static const char* kTypes[] = {"char",   "uchar",  "short",  "ushort",  "int",     "uint",
+                                 "float",  "double", "int8",   "uint8",   "int16",   "uint16",
+                                 "int32",  "uint32", "float32", "float64"};
+  for (const char* k : kTypes) {
+    if (t == k) return true;
+  }
+  return false;
+}
+
+// assimp's PLY parser trusts its header, and loops without end or for minutes on malformed
+// ones (the mesh fuzzer's finds, tests/fuzz/regressions/mesh/ply_*). So a file that assimp would
+// read as PLY (a .ply name, or a first line "ply" in any case: assimp compares without case) has
+// its header checked first: the magic line exactly "ply", a known format, only PLY keywords,
+// known property types, and element counts that are plain non-negative integers the rest of the
+// file can hold (an element takes at least one byte).
+void checkPlyHeader(const std::string& path, bool ply_name) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // assimp decides
+  if (!std::getline(in, line)) return;  // empty: refused before
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::string magic = line.substr(0, 3);
+  for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!ply_name && magic != "ply") return;  // not PLY: assimp decides
+  if (line != "ply") fail(path, "a PLY file begins with the line 'ply'");
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::uint64_t>(in.tellg());
   in.seekg(0);
@@ -57,6 +76,35 @@ void checkPlyHeader(const std::string& path) {
         keyword != "element" && keyword != "property") {
       fail(path, "PLY header line " + std::to_string(n + 1) + ": unknown keyword '" +
                      keyword.substr(0, 40) + "'");
+    }
+    if (keyword == "format") {
+      std::string form, version;
+      ks >> form >> version;
+      if (form != "ascii" && form != "binary_little_endian" && form != "binary_big_endian") {
+        fail(path, "PLY header: unknown format '" + form.substr(0, 40) + "'");
+      }
+      continue;
+    }
+    if (keyword == "property") {
+      // assimp's parser also loops without end on an unknown property type ("property floit
+      // z": tests/fuzz/regressions/mesh/ply_unknown_property_type).
+      std::string type;
+      ks >> type;
+      std::vector<std::string> types;
+      if (type == "list") {
+        std::string count_type, item_type;
+        ks >> count_type >> item_type;
+        types = {count_type, item_type};
+      } else {
+        types = {type};
+      }
+      for (const std::string& t : types) {
+        if (!isPlyScalarType(t)) {
+          fail(path, "PLY header line " + std::to_string(n + 1) + ": unknown property type '" +
+                         t.substr(0, 40) + "'");
+        }
+      }
+      continue;
     }
     if (keyword != "element") continue;
     std::istringstream ls(line);
@@ -156,7 +204,7 @@ TriangleMesh loadMesh(const std::string& path, LengthUnit units, MeshReport* rep
   if (::stat(path.c_str(), &st) != 0) fail(path, "cannot open (no such file)");
   if (st.st_size == 0) fail(path, "empty file");
   if (endsWith(path, ".stl")) checkBinaryStl(path);
-  checkPlyHeader(path);  // whatever the extension: assimp picks the importer by content too
+  checkPlyHeader(path, endsWith(path, ".ply"));  // assimp picks the importer by content too
 
   Assimp::Importer importer;
   // No post-processing at all: the steps that fix defects would hide what we report, and

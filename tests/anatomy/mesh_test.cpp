@@ -130,6 +130,21 @@ TEST(MeshLoad, BrokenFilesNameFileAndReason) {
   expectRefusal(tempDir() + "/mm.stl", LengthUnit::kMetre, "units: mm");
   writeStl(test::cube(0.04), tempDir() + "/metres.stl", LengthUnit::kMetre);
   expectRefusal(tempDir() + "/metres.stl", LengthUnit::kMillimetre, "units: m");
+  // PLY headers assimp would loop on (the mesh fuzzer's finds): an unknown property type, a
+  // magic line in another case, an unknown format; the cube's header with one word changed.
+  std::string ply = cubePly();
+  ply.replace(ply.find("float z"), 7, "floit z");
+  expectRefusal(writeText("floit.ply", ply), LengthUnit::kMillimetre,
+                "line 6: unknown property type 'floit'");
+  ply = cubePly();
+  ply.replace(ply.find("uchar int"), 9, "uchar itn");
+  expectRefusal(writeText("itn.ply", ply), LengthUnit::kMillimetre, "unknown property type 'itn'");
+  ply = cubePly();
+  ply.replace(0, 3, "pLy");
+  expectRefusal(writeText("magic.ply", ply), LengthUnit::kMillimetre, "begins with the line 'ply'");
+  ply = cubePly();
+  ply.replace(ply.find("ascii"), 5, "asci");
+  expectRefusal(writeText("asci.ply", ply), LengthUnit::kMillimetre, "unknown format 'asci'");
   // Not a mesh at all.
   expectRefusal(writeText("garbage.obj", "this is not a mesh\n"), LengthUnit::kMillimetre, "");
   EXPECT_THROW(parseLengthUnit("cm"), std::invalid_argument);
