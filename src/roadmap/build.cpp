@@ -55,7 +55,7 @@ bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request) {
 
 BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& request,
                           const VertexSet& vertices, const std::vector<StageStats>& stats,
-                          BuildInfo info) {
+                          BuildInfo info, const std::vector<VertexLink>& links) {
   const auto log = [&](const std::string& m) {
     if (request.log) request.log(m);
   };
@@ -113,6 +113,16 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   planning = false;
   if (reporter.joinable()) reporter.join();
   if (stopped()) return rep;
+  if (!links.empty()) {
+    LinkStats ls;
+    g = addLinks(g, vertices, c, request.edges, links, &ls);
+    ps.edges = g.numEdges();
+    log("goal-stage links: " + std::to_string(ls.added) + " added, " + std::to_string(ls.present) +
+        " already edges, " + std::to_string(ls.refused) + " refused by (8) (" +
+        std::to_string(ls.refused_short) + " under eps_min, " + std::to_string(ls.refused_long) +
+        " over eps_max, " + std::to_string(ls.refused_joints) + " joints, " +
+        std::to_string(ls.refused_h_cl) + " h_cl)");
+  }
   info.edges_s = since(t0);
   info.planner = ps;
   info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
@@ -132,7 +142,8 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
 }
 
 bool appendGoalStage(const SamplingProblem& problem, const BuildRequest& request,
-                     VertexSet& vertices, std::vector<StageStats>& stats) {
+                     VertexSet& vertices, std::vector<StageStats>& stats,
+                     std::vector<VertexLink>& links) {
   if (!hasGoalStage(problem, request.goal)) return true;
   const auto stage = static_cast<std::uint32_t>(stats.size());
   GoalStageResult g =
@@ -140,6 +151,7 @@ bool appendGoalStage(const SamplingProblem& problem, const BuildRequest& request
   if (!g.complete) return false;
   for (const auto& v : g.vertices) vertices.append(v);
   stats.push_back(g.stats);
+  links = std::move(g.links);
   return true;
 }
 
@@ -176,14 +188,15 @@ BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
   if (request.log && goal) {
     request.log("goal-biased stage: " + std::to_string(problem.targets_B.size()) + " targets ...");
   }
-  if (!appendGoalStage(problem, request, out.vertices, out.stats)) {
+  std::vector<VertexLink> links;
+  if (!appendGoalStage(problem, request, out.vertices, out.stats, links)) {
     BuildReport rep;
     rep.stats = out.stats;
     rep.blocks_resumed = out.blocks_resumed;
     return rep;
   }
   if (goal) info.sampling_s += out.stats.back().wall_s;
-  BuildReport rep = finishRoadmap(problem, request, out.vertices, out.stats, info);
+  BuildReport rep = finishRoadmap(problem, request, out.vertices, out.stats, info, links);
   rep.blocks_resumed = out.blocks_resumed;
   return rep;
 }

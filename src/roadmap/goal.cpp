@@ -24,6 +24,12 @@ constexpr double kScaleDistance = 5e-3;  // [m]
 constexpr double kChainTip = 1e-3;                  // [m]
 constexpr double kChainPhi = 2.5e-3;                // [m]
 constexpr double kChainAlpha = 20.0 * kPi / 180.0;  // [rad]
+// A step that moves the tip or a joint further than this from the current configuration counts
+// as a failure (the step shrinks): with the spacing above, a link is then at most 2.5 mm of tip,
+// 4.5 mm of phi and 35 deg of alpha^B, inside (8)'s box (tests: GoalStage.LinksFormAForestAndMeetTheEdgeRule).
+constexpr double kStepTip = 1.5e-3;                // [m]
+constexpr double kStepPhi = 2e-3;                  // [m]
+constexpr double kStepAlpha = 15.0 * kPi / 180.0;  // [rad]
 // A walk's end is kept as a vertex only this far (tip) from the last kept one: clear of (8)'s
 // eps_min = 0.2 mm.
 constexpr double kSettleTip = 0.3e-3;  // [m]
@@ -63,14 +69,22 @@ double tipDistance(const VertexRecord& v, const std::array<double, 3>& t) {
 
 struct TargetRun {
   std::vector<VertexRecord> vertices;
+  std::vector<VertexLink> links;
   GoalTargetOutcome outcome;
+};
+
+/// A vertex and its index in the roadmap (earlier stages first, then the goal stage's).
+struct Indexed {
+  VertexRecord v;
+  std::uint32_t index = 0;
 };
 
 class TargetWalker {
  public:
+  /// `first_index`: the roadmap index this target's first kept vertex gets.
   TargetWalker(const SamplingProblem& problem, const GoalSpec& goal, SampleEvaluator& evaluator,
                std::mt19937& engine, const std::array<double, 3>& target, std::uint32_t stage,
-               std::uint64_t cap, const std::atomic<bool>* stop)
+               std::uint64_t cap, std::uint32_t first_index, const std::atomic<bool>* stop)
       : p_(problem),
         g_(goal),
         ev_(evaluator),
@@ -78,17 +92,17 @@ class TargetWalker {
         t_(target),
         stage_(stage),
         cap_(cap),
+        first_(first_index),
         stop_(stop) {}
 
   /// Walks from `leading` (in order: the previous target's end, the start), then from the
   /// nearest earlier vertices, until one ends within the radius; then samples around. Returns
   /// where the walks got nearest (a leading seed for the next target).
-  VertexRecord run(const VertexSet& prior, const std::vector<VertexRecord>& leading,
-                   TargetRun& out) {
+  Indexed run(const VertexSet& prior, const std::vector<Indexed>& leading, TargetRun& out) {
     GoalTargetOutcome& o = out.outcome;
     // Nearest earlier vertices (ties by index: deterministic) and those within the radius.
     std::vector<std::pair<double, std::size_t>> d(prior.size());
-    std::vector<VertexRecord> pool;  // configurations within the radius
+    std::vector<Indexed> pool;  // configurations within the radius
     for (std::size_t i = 0; i < prior.size(); ++i) {
       const double dx = prior.tip[3 * i] - t_[0], dy = prior.tip[3 * i + 1] - t_[1],
                    dz = prior.tip[3 * i + 2] - t_[2];
@@ -98,27 +112,29 @@ class TargetWalker {
     std::partial_sort(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
     for (const auto& [dist, i] : d) {
       if (dist < g_.radius) {
-        pool.push_back(prior.record(i));
+        pool.push_back(priorVertex(prior, i));
         ++o.near_before;
       }
     }
     o.start_distance = k ? d[0].first : 1e9;
-    for (const auto& l : leading) o.start_distance = std::min(o.start_distance, tipDistance(l, t_));
+    for (const auto& l : leading) {
+      o.start_distance = std::min(o.start_distance, tipDistance(l.v, t_));
+    }
     o.best_distance = o.start_distance;
-    VertexRecord end = k                 ? prior.record(d[0].second)
-                       : leading.empty() ? VertexRecord{}
-                                         : leading[0];
-    double end_distance = tipDistance(end, t_);
+    Indexed end = k                 ? priorVertex(prior, d[0].second)
+                  : leading.empty() ? Indexed{}
+                                    : leading[0];
+    double end_distance = tipDistance(end.v, t_);
     if (k + leading.size() == 0) return end;
     const bool covered = o.near_before >= g_.per_target;
     // Walks, leading seeds first, then the nearest earlier vertices, until one ends within the
     // radius. A covered target still gets the walk from the leading seed (it joins the chain).
-    std::vector<VertexRecord> seeds = leading;
-    for (std::size_t s = 0; s < k && !covered; ++s) seeds.push_back(prior.record(d[s].second));
+    std::vector<Indexed> seeds = leading;
+    for (std::size_t s = 0; s < k && !covered; ++s) seeds.push_back(priorVertex(prior, d[s].second));
     bool reached = false;
     for (std::size_t s = 0; s < seeds.size() && !reached && budgetLeft(out); ++s) {
-      const VertexRecord e = walk(seeds[s], out, pool, reached);
-      const double de = tipDistance(e, t_);
+      const Indexed e = walk(seeds[s], out, pool, reached);
+      const double de = tipDistance(e.v, t_);
       if (reached || de < end_distance) {
         end = e;
         end_distance = de;
@@ -126,15 +142,18 @@ class TargetWalker {
       if (covered) break;
     }
     if (covered) return end;
-    // Samples around the configurations within the radius.
+    // Samples around the configurations within the radius, each linked to its base.
     std::uint32_t misses = 0;
     while (!pool.empty() && o.near_before + o.near_added < g_.per_target && budgetLeft(out) &&
            misses < 50 * g_.per_target) {
-      const VertexRecord& base = pool[eng_() % pool.size()];
-      VertexRecord c = perturb(base, kClusterPhi, kClusterAlpha);
-      if (accept(c, out) && tipDistance(c, t_) < g_.radius) {
-        keep(c, out, true);
-        pool.push_back(c);
+      const Indexed base = pool[eng_() % pool.size()];
+      VertexRecord c = perturb(base.v, kClusterPhi, kClusterAlpha);
+      // Kept only when its link to the base can be an edge: the tips clear of eps_min, and no
+      // joint further than a walk step (near instability a small change of alpha^T can turn
+      // alpha^B by more than (8)'s 40 deg).
+      if (accept(c, out) && tipDistance(c, t_) < g_.radius && tipApart(c, base.v, kSettleTip) &&
+          !stepTooLong(c, base.v)) {
+        pool.push_back(keep(c, out, true, base.index));
         misses = 0;
       } else {
         ++misses;
@@ -167,42 +186,65 @@ class TargetWalker {
     return ev_.evaluate(c.phi.data(), c.alpha_tip.data(), g_.thresholds, c);
   }
 
-  void keep(const VertexRecord& c, TargetRun& out, bool near) {
+  static Indexed priorVertex(const VertexSet& prior, std::size_t i) {
+    return {prior.record(i), static_cast<std::uint32_t>(i)};
+  }
+
+  /// Keeps c as a vertex linked to vertex `from`; returns it with its roadmap index.
+  Indexed keep(const VertexRecord& c, TargetRun& out, bool near, std::uint32_t from) {
+    const auto index = first_ + static_cast<std::uint32_t>(out.vertices.size());
     out.vertices.push_back(c);
+    out.links.push_back({from, index});
     if (near) {
       ++out.outcome.near_added;
     } else {
       ++out.outcome.walk_added;
     }
     out.outcome.best_distance = std::min(out.outcome.best_distance, tipDistance(c, t_));
+    return {c, index};
   }
 
-  bool farFromLastKept(const VertexRecord& c, const VertexRecord& last) const {
+  static bool tipApart(const VertexRecord& a, const VertexRecord& b, double d) {
     double tip2 = 0;
-    for (int k = 0; k < 3; ++k) tip2 += (c.tip[k] - last.tip[k]) * (c.tip[k] - last.tip[k]);
-    if (tip2 >= kChainTip * kChainTip) return true;
+    for (int k = 0; k < 3; ++k) tip2 += (a.tip[k] - b.tip[k]) * (a.tip[k] - b.tip[k]);
+    return tip2 >= d * d;
+  }
+
+  /// Whether c has moved at least (tip, phi, alpha) from `from` in the tip or in any joint.
+  bool movedFrom(const VertexRecord& c, const VertexRecord& from, double tip, double phi,
+                 double alpha) const {
+    double tip2 = 0;
+    for (int k = 0; k < 3; ++k) tip2 += (c.tip[k] - from.tip[k]) * (c.tip[k] - from.tip[k]);
+    if (tip2 >= tip * tip) return true;
     for (int k = 0; k < p_.dims.num_sections; ++k) {
-      if (std::abs(c.phi[k] - last.phi[k]) >= kChainPhi) return true;
+      if (std::abs(c.phi[k] - from.phi[k]) >= phi) return true;
     }
     for (int i = 0; i < p_.dims.num_tubes; ++i) {
-      if (std::abs(wrapAngle(c.alpha_base[i] - last.alpha_base[i])) >= kChainAlpha) return true;
+      if (std::abs(wrapAngle(c.alpha_base[i] - from.alpha_base[i])) >= alpha) return true;
     }
     return false;
+  }
+  bool farFromLastKept(const VertexRecord& c, const VertexRecord& last) const {
+    return movedFrom(c, last, kChainTip, kChainPhi, kChainAlpha);
+  }
+  bool stepTooLong(const VertexRecord& c, const VertexRecord& cur) const {
+    return movedFrom(c, cur, kStepTip, kStepPhi, kStepAlpha);
   }
 
   /// Greedy walk from `seed` (an accepted vertex): a step is kept when (7) accepts it and the
   /// tip gets closer. Ends within the radius (the configuration joins the pool), when the step
-  /// has shrunk to its least and still fails, or when the target's budget is spent.
-  VertexRecord walk(const VertexRecord& seed, TargetRun& out, std::vector<VertexRecord>& pool,
-                    bool& reached) {
-    VertexRecord cur = seed, last = seed;
+  /// has shrunk to its least and still fails, or when the target's budget is spent. Every kept
+  /// vertex is linked to the one kept before it (the seed for the first).
+  Indexed walk(const Indexed& seed, TargetRun& out, std::vector<Indexed>& pool, bool& reached) {
+    VertexRecord cur = seed.v;
+    Indexed last = seed;
     double dist = tipDistance(cur, t_);
     double factor = 1.0;
     int failures = 0;
     while (budgetLeft(out)) {
       const double s = std::clamp(dist / kScaleDistance, 1.0 / 20, 1.0) * factor;
       VertexRecord c = perturb(cur, kSigmaPhi * s, kSigmaAlpha * s);
-      const bool ok = accept(c, out);
+      const bool ok = accept(c, out) && !stepTooLong(c, cur);
       const double dc = ok ? tipDistance(c, t_) : dist;
       if (!ok || !(dc < dist)) {
         if (++failures >= kFailuresToShrink) {
@@ -216,16 +258,15 @@ class TargetWalker {
       factor = std::min(1.0, factor * 1.5);
       cur = c;
       dist = dc;
-      if (dist < g_.radius) {
-        keep(cur, out, true);
-        pool.push_back(cur);
+      // Within the radius and clear of eps_min from the last vertex (else the link could not
+      // be an edge: walk on, the next steps get nearer the target and further from it).
+      if (dist < g_.radius && tipApart(cur, last.v, kSettleTip)) {
+        const Indexed kept = keep(cur, out, true, last.index);
+        pool.push_back(kept);
         reached = true;
-        return cur;
+        return kept;
       }
-      if (farFromLastKept(cur, last)) {
-        keep(cur, out, false);
-        last = cur;
-      }
+      if (farFromLastKept(cur, last.v)) last = keep(cur, out, false, last.index);
     }
     return settle(cur, last, out);
   }
@@ -233,12 +274,9 @@ class TargetWalker {
   /// Where a walk that did not reach the radius ends, as a vertex (the next walk's seed must be
   /// one, so that the chain stays joined): cur kept when its tip is clear of eps_min from the
   /// last kept vertex (else the two could not share an edge) and the budget allows, else last.
-  VertexRecord settle(const VertexRecord& cur, const VertexRecord& last, TargetRun& out) {
-    double tip2 = 0;
-    for (int k = 0; k < 3; ++k) tip2 += (cur.tip[k] - last.tip[k]) * (cur.tip[k] - last.tip[k]);
-    if (tip2 < kSettleTip * kSettleTip || out.vertices.size() >= cap_) return last;
-    keep(cur, out, false);
-    return cur;
+  Indexed settle(const VertexRecord& cur, const Indexed& last, TargetRun& out) {
+    if (!tipApart(cur, last.v, kSettleTip) || out.vertices.size() >= cap_) return last;
+    return keep(cur, out, false, last.index);
   }
 
   const SamplingProblem& p_;
@@ -248,6 +286,7 @@ class TargetWalker {
   std::array<double, 3> t_;
   std::uint32_t stage_;
   std::uint64_t cap_;
+  std::uint32_t first_;
   const std::atomic<bool>* stop_;
 };
 
@@ -274,7 +313,8 @@ std::uint64_t goalHash(const SamplingProblem& problem, const GoalSpec& goal) {
   if (!hasGoalStage(problem, goal)) return 0;
   std::ostringstream os;
   os.precision(17);
-  os << "goal " << goal.budget << ' ' << goal.per_target << ' ' << goal.radius << ' '
+  // "links": the walks' links are edges (a roadmap built before them is rebuilt).
+  os << "goal links " << goal.budget << ' ' << goal.per_target << ' ' << goal.radius << ' '
      << goal.evaluations;
   for (const auto& t : problem.targets_B) os << ' ' << t[0] << ' ' << t[1] << ' ' << t[2];
   os << " start";
@@ -301,9 +341,10 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
   // The start configuration, when (7) accepts it, is the stage's first vertex and the first
   // target's leading seed: the chain of walks start -> target 1 -> target 2 ... joins the start
   // to every target a walk reaches, and consecutive targets to each other.
-  std::vector<VertexRecord> leading;
+  std::vector<Indexed> leading;
   const bool with_start = hasStart(problem);
   const std::uint64_t cap = (goal.budget - (with_start ? 1 : 0)) / nt;
+  const auto first = static_cast<std::uint32_t>(prior.size());
   if (with_start) {
     VertexRecord v;
     for (int k = 0; k < problem.dims.num_sections; ++k) v.phi[k] = problem.start_phi[k];
@@ -312,15 +353,17 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
     ++res.stats.evaluated;
     if (evaluator->evaluate(v.phi.data(), v.alpha_tip.data(), goal.thresholds, v)) {
       res.vertices.push_back(v);
-      leading.push_back(v);
+      leading.push_back({v, first});
     }
   }
-  const std::vector<VertexRecord> start = leading;
+  const std::vector<Indexed> start = leading;
   for (std::size_t t = 0; t < nt; ++t) {
     std::mt19937 engine = blockEngine(random, stage, t);
-    TargetWalker w(problem, goal, *evaluator, engine, problem.targets_B[t], stage, cap, stop);
+    const auto next = first + static_cast<std::uint32_t>(res.vertices.size());
+    TargetWalker w(problem, goal, *evaluator, engine, problem.targets_B[t], stage, cap, next,
+                   stop);
     TargetRun run;
-    const VertexRecord end = w.run(prior, leading, run);
+    const Indexed end = w.run(prior, leading, run);
     if (stop && stop->load()) {
       res.complete = false;
       return res;
@@ -328,6 +371,7 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
     res.stats.evaluated += run.outcome.evaluated;
     res.targets.push_back(run.outcome);
     res.vertices.insert(res.vertices.end(), run.vertices.begin(), run.vertices.end());
+    res.links.insert(res.links.end(), run.links.begin(), run.links.end());
     // The next target's walks: from where this one got nearest, then from the start.
     leading.clear();
     if (!start.empty() || !run.vertices.empty() || prior.size() > 0) leading.push_back(end);

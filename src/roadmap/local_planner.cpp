@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <tuple>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
@@ -727,6 +728,78 @@ CsrGraph unionGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
 
 CsrGraph selectionGraph(const Selection& sel, std::size_t n, EdgeRule rule, PlannerStats* stats) {
   return rule == EdgeRule::kUnion ? unionGraph(sel, n, stats) : mutualGraph(sel, n, stats);
+}
+
+CsrGraph addLinks(const CsrGraph& g, const VertexSet& v, const Centrelines& c,
+                  const EdgeParams& params, const std::vector<VertexLink>& links,
+                  LinkStats* stats) {
+  LinkStats st;
+  const std::size_t n = g.offsets.empty() ? 0 : g.offsets.size() - 1;
+  auto present = [&](std::uint32_t a, std::uint32_t b) {
+    const auto* first = g.neighbours.data() + g.offsets[a];
+    const auto* last = g.neighbours.data() + g.offsets[a + 1];
+    return std::binary_search(first, last, b);
+  };
+  // New entries, both directions, sorted by (row, neighbour) and unique.
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, float>> extra;
+  for (const VertexLink& l : links) {
+    if (l.a >= n || l.b >= n) throw std::invalid_argument("a link names a vertex out of range");
+    if (l.a == l.b || present(l.a, l.b)) {
+      ++st.present;
+      continue;
+    }
+    const EdgeCheck e = checkEdge(v, c, l.a, l.b, params);
+    if (!e.ok) {
+      ++st.refused;
+      if (e.f_ee < params.eps_min) {
+        ++st.refused_short;
+      } else if (e.f_ee > params.eps_max) {
+        ++st.refused_long;
+      } else if (!(e.h_cl < params.eps_cl)) {
+        ++st.refused_h_cl;
+      } else {
+        ++st.refused_joints;
+      }
+      continue;
+    }
+    const auto w = static_cast<float>(e.weight);
+    extra.emplace_back(l.a, l.b, w);
+    extra.emplace_back(l.b, l.a, w);
+  }
+  std::sort(extra.begin(), extra.end());
+  const auto dup = std::unique(extra.begin(), extra.end(), [](const auto& x, const auto& y) {
+    return std::get<0>(x) == std::get<0>(y) && std::get<1>(x) == std::get<1>(y);
+  });
+  st.present += static_cast<std::uint64_t>(extra.end() - dup) / 2;
+  extra.erase(dup, extra.end());
+  st.added = extra.size() / 2;
+  if (stats) *stats = st;
+  if (extra.empty()) return g;
+  CsrGraph out;
+  out.offsets.assign(n + 1, 0);
+  out.neighbours.reserve(g.neighbours.size() + extra.size());
+  out.weights.reserve(g.weights.size() + extra.size());
+  std::size_t x = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    std::uint64_t q = g.offsets[j];
+    const std::uint64_t qe = g.offsets[j + 1];
+    // Merge row j's edges with its new ones (both sorted by neighbour).
+    while (q < qe || (x < extra.size() && std::get<0>(extra[x]) == j)) {
+      const bool take_new = x < extra.size() && std::get<0>(extra[x]) == j &&
+                            (q == qe || std::get<1>(extra[x]) < g.neighbours[q]);
+      if (take_new) {
+        out.neighbours.push_back(std::get<1>(extra[x]));
+        out.weights.push_back(std::get<2>(extra[x]));
+        ++x;
+      } else {
+        out.neighbours.push_back(g.neighbours[q]);
+        out.weights.push_back(g.weights[q]);
+        ++q;
+      }
+    }
+    out.offsets[j + 1] = out.neighbours.size();
+  }
+  return out;
 }
 
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,

@@ -226,7 +226,8 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   VertexSet v = ledger.assemble(problem.dims);
   // The goal stage on the coordinator's thread: it reads only the assembled vertices and draws
   // from its own streams, so it adds the same vertices as a threaded build.
-  const bool goal_done = appendGoalStage(problem, q, v, stats);
+  std::vector<VertexLink> links;
+  const bool goal_done = appendGoalStage(problem, q, v, stats, links);
   BuildInfo info;
   info.ranks = static_cast<std::uint32_t>(world);
   info.threads =
@@ -241,7 +242,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
     return 130;
   }
   if (!distributed) {
-    const BuildReport rep = finishRoadmap(problem, q, v, stats, info);
+    const BuildReport rep = finishRoadmap(problem, q, v, stats, info, links);
     if (!rep.complete) {
       std::fprintf(stderr, "interrupted: saved in %s; re-run the same command to resume\n",
                    journal.path().c_str());
@@ -290,7 +291,9 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
     ps.passed += counts[1];
     ps.selected += counts[2];
   }
-  const CsrGraph g = selectionGraph(all, n, q.edges.rule, &ps);
+  CsrGraph g = selectionGraph(all, n, q.edges.rule, &ps);
+  g = addLinks(g, v, c, q.edges, links);  // the goal stage's walk links, as in finishRoadmap
+  ps.edges = g.numEdges();
   info.edges_s = since(te);
   info.planner = ps;
   info.total_s = info.sampling_s + info.centreline_s + info.edges_s;

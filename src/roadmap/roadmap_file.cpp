@@ -14,6 +14,7 @@
 #include <xxhash.h>
 
 #include "ctr/core/write_all.h"
+#include "ctr/roadmap/goal.h"
 
 namespace ctr::roadmap {
 namespace {
@@ -474,12 +475,16 @@ void Roadmap::load(const ExpectedIdentity& expected, const OpenOptions& options)
   offsets_ = static_cast<const std::uint64_t*>(array(kCsrOffsets, "csr_offsets", n + 1, 8));
   // CSR offsets are always checked: the accessors index with them.
   if (offsets_[0] != 0) fail(p, "CSR offsets do not start at 0 (corrupted)");
-  // A mutual graph has at most 8 k_E edges per vertex; a union graph at most one per other vertex.
+  // A mutual graph has at most 8 k_E edges per vertex; a union graph, or one with a goal stage
+  // (its walk links are edges whatever the selections: addLinks), at most one per other vertex.
+  bool goal_stage = false;
+  for (const auto& s : stages_) goal_stage = goal_stage || isGoalStage(s);
+  const bool bounded = rule == EdgeRule::kMutual && !goal_stage;
   const std::uint64_t max_degree =
-      rule == EdgeRule::kMutual ? 8u * std::uint64_t{meta.k_e} : std::max<std::uint64_t>(n, 1) - 1;
+      bounded ? 8u * std::uint64_t{meta.k_e} : std::max<std::uint64_t>(n, 1) - 1;
   for (std::size_t i = 0; i < n; ++i) {
     if (offsets_[i + 1] < offsets_[i] || offsets_[i + 1] - offsets_[i] > max_degree) {
-      fail(p, rule == EdgeRule::kMutual
+      fail(p, bounded
                   ? "CSR offsets are not monotone or exceed 8 k_E per vertex (corrupted)"
                   : "CSR offsets are not monotone or exceed one edge per other vertex (corrupted)");
     }

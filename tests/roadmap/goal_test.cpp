@@ -5,6 +5,8 @@
 // with the target's vertices joined to the start.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "ctr/roadmap/build.h"
@@ -115,6 +117,53 @@ TEST(GoalStage, DeterministicForASeed) {
   EXPECT_TRUE(differs) << "seeds " << seed << " and " << seed + 1 << " gave the same stage";
 }
 
+TEST(GoalStage, LinksFormAForestAndMeetTheEdgeRule) {
+  const std::uint64_t seed = test::testSeed();
+  SamplingProblem p = syntheticProblem();
+  const auto t0 = reachableTarget(p);
+  p.targets_B = {t0, {t0[0] + 0.01, t0[1] - 0.005, t0[2]}, {-t0[0], t0[1], t0[2] - 0.01}};
+  p.start_phi = {0.0, 0.0, 0.0};
+  p.start_alpha_tip = {0.0, 0.0, 0.0, 0.0};
+  const RandomParams r = seeded(seed);
+  const VertexSet prior = uniformVertices(p, r, kUniform);
+  const GoalStageResult g = sampleGoalStage(p, goalSpec(240), r, 2, prior);
+  const auto first = static_cast<std::uint32_t>(prior.size());
+  ASSERT_GT(g.vertices.size(), 1u) << "seed " << seed;
+  // Every stage vertex but the start (the first) is linked once, from an earlier vertex: the
+  // links are a forest whose roots are the start and earlier-stage vertices (walk seeds).
+  std::vector<int> into(g.vertices.size(), 0);
+  for (const VertexLink& l : g.links) {
+    ASSERT_GE(l.b, first + 1) << "seed " << seed;
+    ASSERT_LT(l.b, first + g.vertices.size());
+    ASSERT_LT(l.a, l.b);
+    ++into[l.b - first];
+  }
+  EXPECT_EQ(into[0], 0);
+  for (std::size_t i = 1; i < into.size(); ++i) EXPECT_EQ(into[i], 1) << "vertex " << first + i;
+  // Every link is inside (8)'s box (tip <= eps_max 4 mm, |dphi| < 5 mm, |dalpha^B| < 40 deg)
+  // with a margin: at most 2.5 mm, 4.5 mm, 35 deg (goal.cpp's spacing plus one step).
+  const auto record = [&](std::uint32_t i) {
+    return i < first ? prior.record(i) : g.vertices[i - first];
+  };
+  double worst_tip = 0;
+  for (const VertexLink& l : g.links) {
+    const VertexRecord a = record(l.a), b = record(l.b);
+    const double d = std::hypot(a.tip[0] - b.tip[0], a.tip[1] - b.tip[1], a.tip[2] - b.tip[2]);
+    worst_tip = std::max(worst_tip, d);
+    EXPECT_LE(d, 2.5e-3 + 1e-12) << l.a << "-" << l.b;
+    for (int k = 0; k < p.dims.num_sections; ++k) {
+      EXPECT_LE(std::abs(a.phi[k] - b.phi[k]), 4.5e-3 + 1e-12) << l.a << "-" << l.b;
+    }
+    for (int i = 0; i < p.dims.num_tubes; ++i) {
+      const double da = std::remainder(a.alpha_base[i] - b.alpha_base[i], 2 * kPi);
+      EXPECT_LE(std::abs(da), 35 * kPi / 180 + 1e-9) << l.a << "-" << l.b;
+    }
+  }
+  std::printf("seed %llu: %zu vertices, %zu links, longest %.2f mm of tip\n",
+              static_cast<unsigned long long>(seed), g.vertices.size(), g.links.size(),
+              worst_tip * 1e3);
+}
+
 TEST(GoalStage, UnreachableTargetAddsNoUnsafeVertex) {
   const std::uint64_t seed = test::testSeed();
   SamplingProblem p = syntheticProblem();
@@ -185,7 +234,7 @@ TEST(GoalStage, BuildCarriesTheStageAndJoinsTheTargetToTheStart) {
   EXPECT_EQ(a.phi, b.phi);
   EXPECT_EQ(a.alpha_tip, b.alpha_tip);
   // The stage's first vertex is the start; the vertices within the radius: at least
-  // per_target, most of them in the start's component (the walk is a chain from it).
+  // per_target, all in the start's component.
   const std::size_t start = 1500;
   ASSERT_EQ(rm->stage(start), 2);
   EXPECT_EQ(rm->phi(start).norm(), 0.0);
@@ -202,7 +251,24 @@ TEST(GoalStage, BuildCarriesTheStageAndJoinsTheTargetToTheStart) {
   std::printf("seed %llu: %zu vertices within 1 mm, %zu in the start's component\n",
               static_cast<unsigned long long>(seed), near, near_joined);
   EXPECT_GE(near, q.goal.per_target) << "seed " << seed;
-  EXPECT_GE(near_joined, q.goal.per_target * 2 / 3) << "seed " << seed;
+  // The walk from the start is a chain of links, and links are edges: every one of them.
+  EXPECT_GE(near_joined, q.goal.per_target) << "seed " << seed;
+  // Every walk link that meets (8) is an edge of the file, whatever the octant selection kept.
+  VertexSet prior;
+  prior.dims = p.dims;
+  for (std::size_t i = 0; i < start; ++i) prior.append(a.record(i));
+  const GoalStageResult g = sampleGoalStage(p, q.goal, q.random, 2, prior);
+  ASSERT_EQ(prior.size() + g.vertices.size(), rm->numVertices());
+  const Centrelines c = computeCentrelines(p, a, 2);
+  std::size_t edges = 0;
+  for (const VertexLink& l : g.links) {
+    const auto* row = rm->csrNeighbours();
+    const bool edge = std::binary_search(row + rm->csrOffsets()[l.a],
+                                         row + rm->csrOffsets()[l.a + 1], l.b);
+    EXPECT_EQ(edge, checkEdge(a, c, l.a, l.b, q.edges).ok) << l.a << "-" << l.b;
+    edges += edge;
+  }
+  EXPECT_GT(edges, g.links.size() / 2) << "seed " << seed;
 }
 
 }  // namespace

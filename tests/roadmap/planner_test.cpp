@@ -221,6 +221,70 @@ TEST(Planner, UnionGraphIsEverySelectionAndContainsTheMutualGraph) {
   EXPECT_EQ(planEdges(f.v, f.c, p, 2).neighbours, m.neighbours);
 }
 
+TEST(Planner, AddLinksAddsTheLinksMeetingCriteriaAndKeepsTheGraph) {
+  const std::uint64_t seed = test::testSeed() + 5;
+  Fixture f(seed, 1500);
+  const std::size_t n = f.v.size();
+  const CsrGraph m = planEdges(f.v, f.c, f.params, 2);
+  // Random links, some edges already, some twice, some failing (8); the reference is the set
+  // union of the graph's edges and the links that checkEdge accepts.
+  std::mt19937 rng(static_cast<std::uint32_t>(seed));
+  std::vector<VertexLink> links;
+  for (int i = 0; i < 400; ++i) {
+    const auto a = static_cast<std::uint32_t>(rng() % n);
+    // Mostly near pairs (a neighbour's neighbour), so that many meet (8).
+    std::uint32_t b = static_cast<std::uint32_t>(rng() % n);
+    if (i % 2 == 0 && m.offsets[a + 1] > m.offsets[a]) {
+      const std::uint32_t k = m.neighbours[m.offsets[a]];
+      b = m.offsets[k + 1] > m.offsets[k] ? m.neighbours[m.offsets[k + 1] - 1] : k;
+    }
+    links.push_back({a, b});
+    if (i % 50 == 0) links.push_back({b, a});
+  }
+  std::map<std::pair<std::uint32_t, std::uint32_t>, float> want;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (auto e = m.offsets[j]; e < m.offsets[j + 1]; ++e) {
+      want[{static_cast<std::uint32_t>(j), m.neighbours[e]}] = m.weights[e];
+    }
+  }
+  const std::size_t before = want.size();
+  std::size_t refused = 0;
+  for (const VertexLink& l : links) {
+    if (l.a == l.b || want.count({l.a, l.b})) continue;
+    const EdgeCheck e = checkEdge(f.v, f.c, l.a, l.b, f.params);
+    if (!e.ok) {
+      ++refused;
+      continue;
+    }
+    want[{l.a, l.b}] = static_cast<float>(e.weight);
+    want[{l.b, l.a}] = static_cast<float>(e.weight);
+  }
+  LinkStats st;
+  const CsrGraph g = addLinks(m, f.v, f.c, f.params, links, &st);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, float> got;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (auto e = g.offsets[j]; e < g.offsets[j + 1]; ++e) {
+      if (e > g.offsets[j]) {
+        ASSERT_LT(g.neighbours[e - 1], g.neighbours[e]) << "row " << j;
+      }
+      got[{static_cast<std::uint32_t>(j), g.neighbours[e]}] = g.weights[e];
+    }
+  }
+  EXPECT_EQ(got, want) << "seed " << seed;
+  EXPECT_EQ(st.added, (want.size() - before) / 2);
+  EXPECT_EQ(st.refused, refused);
+  EXPECT_EQ(st.added + st.present + st.refused, links.size());
+  EXPECT_GT(st.added, 0u) << "no link added: the test shows nothing";
+  EXPECT_GT(st.refused, 0u) << "no link refused: the test shows nothing";
+  std::printf("seed %llu: %zu links, %llu added, %llu present, %llu refused\n",
+              static_cast<unsigned long long>(seed), links.size(),
+              static_cast<unsigned long long>(st.added),
+              static_cast<unsigned long long>(st.present),
+              static_cast<unsigned long long>(st.refused));
+  EXPECT_THROW(addLinks(m, f.v, f.c, f.params, {{0, static_cast<std::uint32_t>(n)}}),
+               std::invalid_argument);
+}
+
 TEST(Planner, CandidateCapKeepsTheNearestWithinRadius) {
   Fixture f(test::testSeed() + 2, 2000);
   TipIndex index(f.v);

@@ -48,16 +48,18 @@ bool alreadyBuilt(const SamplingProblem& problem, const BuildRequest& request);
 
 BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request);
 
-/// Runs the request's goal stage (goal.h) on the sampled vertices and appends its vertices and
-/// its statistics; nothing when the build has none. False (nothing appended) when request.stop
-/// was raised.
+/// Runs the request's goal stage (goal.h) on the sampled vertices and appends its vertices,
+/// its statistics and its walk links; nothing when the build has none. False (nothing
+/// appended) when request.stop was raised.
 bool appendGoalStage(const SamplingProblem& problem, const BuildRequest& request,
-                     VertexSet& vertices, std::vector<StageStats>& stats);
+                     VertexSet& vertices, std::vector<StageStats>& stats,
+                     std::vector<VertexLink>& links);
 
-/// Centre lines, edges, file, journal removal, given the sampled vertices. A raised
-/// request.stop returns complete = false with nothing written (the journal stays).
+/// Centre lines, edges (the selections by rule, then `links` that meet (8): addLinks), file,
+/// journal removal, given the sampled vertices. A raised request.stop returns complete = false
+/// with nothing written (the journal stays).
 BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& request,
                           const VertexSet& vertices, const std::vector<StageStats>& stats,
-                          BuildInfo info);
+                          BuildInfo info, const std::vector<VertexLink>& links = {});
 
 }  // namespace ctr::roadmap

@@ -4,7 +4,8 @@
 // the previous target's walks ended (the start configuration for the first), from the start,
 // then from the nearest earlier vertices - until one brings the tip within the goal radius;
 // then samples around the configurations within the radius. A walk keeps a vertex about every
-// millimetre, so consecutive ones lie within the edge rule (8). Every configuration it keeps
+// millimetre, so consecutive ones lie within the edge rule (8), and records the link between
+// them (VertexLink), which the builder keeps as an edge. Every configuration it keeps
 // passes the same acceptance test (7) as every other vertex (the problem's evaluator with the
 // stage's thresholds). A target no walk reaches gets only the walks' vertices nearer to it;
 // `scene check --roadmap` says why it stays uncovered.
@@ -35,6 +36,7 @@ struct GoalTargetOutcome {
 
 struct GoalStageResult {
   std::vector<VertexRecord> vertices;  ///< in target order, stage field set
+  std::vector<VertexLink> links;       ///< the walks' and clusters' links (types.h)
   StageStats stats;                    ///< gamma 0 marks the goal stage
   std::vector<GoalTargetOutcome> targets;
   bool complete = true;  ///< false: stopped by the stop token (nothing to keep)

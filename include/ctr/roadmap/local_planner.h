@@ -3,7 +3,8 @@
 // (tip, phi, alpha^B) (k-d tree, nanoflann), criteria (8), weight (9), the k_E cheapest per octant
 // of (p_k - p_j), and an undirected CSR graph of the selections by EdgeParams::rule: an edge
 // {j, k} when each endpoint selected the other (mutual: at most 8 k_E edges per vertex) or when
-// either did (union: every selection an edge, no degree bound). docs/roadmap.md measures both.
+// either did (union: every selection an edge, no degree bound), plus the goal stage's walk
+// links (addLinks). docs/roadmap.md measures both rules.
 
 #include <atomic>
 #include <cstdint>
@@ -162,6 +163,19 @@ CsrGraph unionGraph(const Selection& selection, std::size_t num_vertices,
 /// The graph of the selections by rule (mutualGraph or unionGraph).
 CsrGraph selectionGraph(const Selection& selection, std::size_t num_vertices, EdgeRule rule,
                         PlannerStats* stats = nullptr);
+/// What addLinks did with the links it was given.
+struct LinkStats {
+  std::uint64_t added = 0;    ///< new edges
+  std::uint64_t present = 0;  ///< already edges of the graph (or given twice)
+  std::uint64_t refused = 0;  ///< failing (8): not edges
+  std::uint64_t refused_short = 0, refused_long = 0, refused_joints = 0, refused_h_cl = 0;
+};
+/// `graph` with every link that meets (8) (checkEdge) added as an edge of its (9) weight: the
+/// goal stage's walk links (types.h VertexLink), kept whatever the octant selection kept.
+/// Rows stay sorted.
+CsrGraph addLinks(const CsrGraph& graph, const VertexSet& vertices, const Centrelines& c,
+                  const EdgeParams& params, const std::vector<VertexLink>& links,
+                  LinkStats* stats = nullptr);
 /// Everything: index, selection, CSR. Stopped by the token: an empty graph.
 CsrGraph planEdges(const VertexSet& v, const Centrelines& c, const EdgeParams& params, int threads,
                    PlannerStats* stats = nullptr,

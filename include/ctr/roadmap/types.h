@@ -116,6 +116,16 @@ struct SceneBuildDefaults {
   std::size_t num_targets = 0;    ///< the scene's targets (a goal stage when > 0)
 };
 
+/// A goal-stage walk's or cluster's link between two vertices of the roadmap (indices over
+/// the earlier stages' vertices followed by the goal stage's, goal.h): each walk vertex to the
+/// one kept before it (the walk's seed for the first), each cluster sample to the
+/// configuration it was drawn around. The builder keeps every link that meets (8) as an edge
+/// whatever the octant selection keeps (local_planner.h addLinks), so the chain start ->
+/// target 1 -> target 2 ... stays joined.
+struct VertexLink {
+  std::uint32_t a = 0, b = 0;
+};
+
 /// One accepted configuration. Rotations compared by the local planner are the actuator base
 /// angles alpha^B (what the motors do along an edge), wrapped to (-pi, pi].
 struct VertexRecord {
