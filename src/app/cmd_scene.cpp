@@ -17,6 +17,8 @@
 #include "ctr/roadmap/feasibility.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/scene/scene.h"
+#include "ctr/session/session.h"
+#include "ctr/study/legs.h"
 #include "scene_roadmap.h"
 
 namespace ctr::app {
@@ -34,7 +36,48 @@ struct SceneCheckOptions {
   std::vector<double> gammas;               ///< empty: FeasibilityOptions' (the roadmap schedule)
   std::uint64_t diagnose_samples = 200000;  ///< 0: no diagnosis of uncovered targets
   bool json = false;
+  bool legs = false;  ///< the task's legs (study/legs.h)
+  double leg_seconds = 60;
+  int op = 0, jobs = 2;
+  std::uint64_t operator_seed = 1;
 };
+
+// The legs of the task (--legs): straight segments and one leg session per mode.
+std::vector<study::LegResult> taskLegs(const SceneCheckOptions& o) {
+  session::SessionConfig cfg;
+  cfg.scene_path = o.scene;
+  cfg.roadmap_path = o.roadmap;
+  cfg.mode = session::Mode::kGuided;
+  study::LegOptions lo;
+  lo.seconds = o.leg_seconds;
+  lo.seed = o.operator_seed;
+  lo.op = o.op;
+  lo.jobs = o.jobs;
+  try {
+    const session::SessionSetup base = session::buildSetup(cfg);
+    return study::analyseLegs(base, lo);
+  } catch (const session::SessionConfigError& e) {
+    throw UsageError{e.what()};
+  }
+}
+
+std::string legsJson(const std::vector<study::LegResult>& legs) {
+  std::string j = "[";
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const auto& l = legs[i];
+    j += std::string(i ? "," : "") + "\n    {\"index\": " + std::to_string(l.index) +
+         ", \"from\": " + std::to_string(l.from) +
+         ", \"straight_mm\": " + jsonNumber(l.straight_m * 1e3) +
+         ", \"outside_fraction\": " + jsonNumber(l.outside_fraction) +
+         ", \"start_offset_mm\": " + jsonNumber(l.start_offset_m * 1e3) +
+         ", \"free_reached\": " + (l.free_reached ? "true" : "false") +
+         ", \"free_s\": " + jsonNumber(l.free_s) +
+         ", \"guided_reached\": " + (l.guided_reached ? "true" : "false") +
+         ", \"guided_s\": " + jsonNumber(l.guided_s) +
+         ", \"path_mm\": " + (l.path_m >= 0 ? jsonNumber(l.path_m * 1e3) : "null") + "}";
+  }
+  return j + "\n  ]";
+}
 
 // A distance of the diagnosis [mm] ("none" when no configuration met the set's constraints).
 std::string diagMm(const roadmap::NearestConfiguration& c) {
@@ -75,6 +118,10 @@ void runSceneCheck(const SceneCheckOptions& o) {
   }
   for (double g : o.gammas) {
     if (!(g > 0 && g <= 10)) throw UsageError{"--gamma: every gamma_phi must lie in (0, 10]"};
+  }
+  if (o.legs && o.roadmap.empty()) throw UsageError{"--legs: needs --roadmap FILE"};
+  if (o.legs && !(o.leg_seconds > 0 && o.leg_seconds <= 3600)) {
+    throw UsageError{"--leg-seconds: must lie in (0, 3600]"};
   }
   if (o.suggest_targets > 0 && o.roadmap.empty()) {
     throw UsageError{"--suggest-targets: needs --roadmap FILE"};
@@ -128,6 +175,7 @@ void runSceneCheck(const SceneCheckOptions& o) {
     return;
   }
   const roadmap::FeasibilityReport r = roadmap::checkFeasibility(s, rm.get(), fo);
+  const std::vector<study::LegResult> legs = o.legs ? taskLegs(o) : std::vector<study::LegResult>{};
   const double uniform = r.acceptance.empty() ? -1 : r.acceptance.front().rate();
   if (o.json) {
     std::printf("{\n  \"scene\": %s,\n  \"source\": %s,\n", jsonString(s.name).c_str(),
@@ -163,7 +211,9 @@ void runSceneCheck(const SceneCheckOptions& o) {
     for (std::size_t i = 0; i < r.problems.size(); ++i) {
       std::printf("%s%s", i ? ", " : "", jsonString(r.problems[i]).c_str());
     }
-    std::printf("],\n  \"feasible\": %s\n}\n", r.feasible ? "true" : "false");
+    std::printf("],\n");
+    if (o.legs) std::printf("  \"legs\": %s,\n", legsJson(legs).c_str());
+    std::printf("  \"feasible\": %s\n}\n", r.feasible ? "true" : "false");
   } else {
     std::printf("scene     %s (%s)\n", s.name.c_str(), s.source.c_str());
     std::printf("roadmap   %s\n", rm ? o.roadmap.c_str() : "(none: give --roadmap FILE)");
@@ -197,6 +247,22 @@ void runSceneCheck(const SceneCheckOptions& o) {
                   a.gamma == 1.0 ? "uniform  " : "gamma_phi", a.gamma, 100.0 * a.rate(),
                   static_cast<unsigned long long>(a.accepted),
                   static_cast<unsigned long long>(a.samples));
+    }
+    if (o.legs) {
+      std::printf(
+          "leg  from  straight  outside  free (%.0f s limit)   guided            path\n",
+          o.leg_seconds);
+      for (const auto& l : legs) {
+        std::printf("%3d  %4s  %5.1f mm  %5.1f %%  %-7s %6.1f s   %-7s %6.1f s  ", l.index,
+                    l.from ? std::to_string(l.from).c_str() : "start", l.straight_m * 1e3,
+                    100 * l.outside_fraction, l.free_reached ? "reached" : "missed", l.free_s,
+                    l.guided_reached ? "reached" : "missed", l.guided_s);
+        if (l.path_m >= 0) {
+          std::printf("%6.1f mm\n", l.path_m * 1e3);
+        } else {
+          std::printf("  none\n");
+        }
+      }
     }
     for (const auto& p : r.problems) std::printf("problem   %s\n", p.c_str());
     std::printf("verdict   %s\n", r.feasible ? "feasible" : "NOT feasible");
@@ -243,8 +309,23 @@ const CommandRegistrar kRegisterScene("scene", [](CLI::App& root) {
       ->check(CLI::Range(0.5, 50.0));
   sub->add_flag("--json", opts->json,
                 "print JSON: scene, targets (index, target_mm, nearest_mm, candidates, "
-                "diagnosis), "
-                "uniform_acceptance, feasible");
+                "diagnosis), uniform_acceptance, legs (with --legs), feasible");
+  sub->add_flag("--legs", opts->legs,
+                "the task's legs (start -> target 1, target i -> i+1): straight_mm, "
+                "outside_fraction, and one deterministic leg session per mode from the previous "
+                "target's configuration: free_reached, free_s, guided_s, path_mm (needs "
+                "--roadmap; JSON key legs)");
+  sub->add_option("--leg-seconds", opts->leg_seconds, "--legs: time limit of a leg session [s]")
+      ->capture_default_str();
+  sub->add_option("--operator", opts->op, "--legs: the simulated operator's index")
+      ->check(CLI::Range(0, 199))
+      ->capture_default_str();
+  sub->add_option("--operator-seed", opts->operator_seed,
+                  "--legs: seed of the operators' parameters (the study's --seed)")
+      ->capture_default_str();
+  sub->add_option("--jobs", opts->jobs, "--legs: leg sessions at once")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   sub->callback([opts] { runSceneCheck(*opts); });
 });
 

@@ -118,6 +118,7 @@ void SessionEngine::requestPlan() {
            " length_mm=" + std::to_string(r.path_length * 1e3);
   clearGuidance();
   if (r.status == planner::PlanStatus::found && r.samples.size() >= 2) {
+    if (first_path_length_ < 0) first_path_length_ = r.path_length;
     hapticsGuidance(r, ++path_id_, time(), true, *path_);
     // The IK's warm starts: the joint values of each sample's nearest path vertex; the route
     // ends at the target itself (the path ends within d^T,thres of it).

@@ -11,6 +11,7 @@ void fillRunResult(const SessionEngine& e, RunResult& r) {
   r.faults = e.faults();
   r.ticks = e.tick();
   r.duration_s = e.time();
+  r.first_path_m = e.firstPathLength();
   r.completed = r.targets > 0 && r.targets_reached == r.targets;
 }
 

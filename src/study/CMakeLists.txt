@@ -1,7 +1,7 @@
 # ctr_study: the paper's user study with simulated operators (Sec. V-C, Fig. 4): deterministic
 # sessions in both modes per operator, the paired Wilcoxon signed-rank test, results and plots
 # (gnuplot, called with a generated script), tip trajectories through the renderer.
-set(CTR_STUDY_SOURCES wilcoxon.cpp study.cpp)
+set(CTR_STUDY_SOURCES wilcoxon.cpp study.cpp legs.cpp)
 set(CTR_STUDY_DEPS ctr_session)
 if(TARGET ctr_render)
   list(APPEND CTR_STUDY_SOURCES trajectories.cpp)

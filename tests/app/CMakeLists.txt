@@ -22,6 +22,11 @@ if(TARGET ctrguide)
                    ${CMAKE_CURRENT_BINARY_DIR}/demo_cache_out
                    ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap cache)
   set_tests_properties(app_demo_cache PROPERTIES TIMEOUT 300 COST 19)
+  # `scene check --legs` on the fixture roadmap (release only: 26 leg sessions).
+  add_test(NAME app_scene_legs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_legs_test.sh $<TARGET_FILE:ctrguide>
+                   ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap)
+  set_tests_properties(app_scene_legs PROPERTIES TIMEOUT 300 COST 25)
   add_test(NAME app_cli_table
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR})

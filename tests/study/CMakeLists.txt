@@ -5,3 +5,6 @@ ctr_add_test(study_wilcoxon_test
 ctr_add_test(study_run_test
   SOURCES study_test.cpp
   DEPS ctr_study ctr_session)
+ctr_add_test(study_legs_test
+  SOURCES legs_test.cpp
+  DEPS ctr_study ctr_session ctr_anatomy_test_meshes)

@@ -122,6 +122,8 @@ class SessionEngine {
   const haptics::GuidancePath& path() const { return *path_; }
   /// The target the published path leads to (-1: none).
   int pathTarget() const { return path_target_; }
+  /// Tip length of the first guidance path a plan published in this session [m]; -1: none.
+  double firstPathLength() const { return first_path_length_; }
   /// The published path's plan samples [m] and the joint values [phi, alpha^T] of each one's
   /// nearest path vertex (empty: none): the real-time session's IK pool warm-starts from them.
   const std::vector<Eigen::Vector3d>& pathSamplesW() const { return path_W_; }
@@ -162,6 +164,7 @@ class SessionEngine {
   std::vector<Eigen::Vector3d> path_W_;  ///< its samples
   std::size_t warm_seg_ = 0;
   int path_target_ = -1;
+  double first_path_length_ = -1;
   std::uint64_t path_id_ = 0;
   Mode mode_;
   long tick_ = 0;
