@@ -4,6 +4,12 @@ ctr_add_test(task_e2e_test
   SOURCES task_e2e_test.cpp
   DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik ctr_haptics
   COST 45)
+# The authors' task (../shared; skips without it): a 200k roadmap built at test time, cached
+# in the build tree. Release suite only.
+ctr_add_test(authors_task_test
+  SOURCES authors_task_test.cpp
+  DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik
+  COST 60)
 ctr_add_test(session_robot_test
   SOURCES robot_test.cpp
   DEPS ctr_session ctr_ik

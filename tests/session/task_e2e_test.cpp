@@ -20,6 +20,7 @@
 #include "ctr/scene/scene.h"
 #include "ctr/session/follow.h"
 #include "ctr/session/guidance.h"
+#include "plan_follow.h"
 
 namespace ctr::session {
 namespace {
@@ -79,14 +80,8 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
   double total_s = 0;
   for (std::size_t k = 0; k < s.targets_W.size(); ++k) {
     SCOPED_TRACE("target " + std::to_string(k + 1));
-    // The robot's configuration as the planner's start.
-    const ik::Evaluation e = ik::evaluate(*ik_problem, s.targets_W[k], q, cost_data);
-    planner::Configuration c;
-    c.phi = q.head(ns);
-    c.alpha_tip = q.tail(nt);
-    c.alpha_base = cost_data.kin.alpha_base;
-    c.p_WTip = e.p_WTip;
-    const planner::PlanResult plan = planner.plan(c, s.targets_W[k]);
+    const test::PlanFollow pf = test::planAndFollow(planner, ik_problem, s.targets_W[k], q, fo);
+    const planner::PlanResult& plan = pf.plan;
     ASSERT_EQ(plan.status, planner::PlanStatus::found) << planner::toString(plan.status);
     // Every path vertex passes (7) when re-evaluated.
     for (std::uint32_t v : plan.path_vertices) {
@@ -106,19 +101,7 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
     ASSERT_EQ(hg->n, static_cast<int>(
                          std::min<std::size_t>(plan.samples.size(), haptics::kMaxPathSamples)));
     EXPECT_EQ(hg->p_W[0][0], plan.samples[0].p_W.x());
-    GuidanceRoute route;
-    route.p_W.push_back(e.p_WTip);
-    route.q_warm.push_back(q);
-    for (const auto& p : plan.samples) {
-      Eigen::VectorXd qv(ns + nt);
-      for (int i = 0; i < ns; ++i) qv[i] = p.phi[i];
-      for (int i = 0; i < nt; ++i) qv[ns + i] = p.alpha_tip[i];
-      route.p_W.push_back(p.p_W);
-      route.q_warm.push_back(qv);
-    }
-    route.p_W.push_back(s.targets_W[k]);
-    route.q_warm.push_back(route.q_warm.back());
-    const FollowResult f = followRoute(ik_problem, route, q, fo);
+    const FollowResult& f = pf.follow;
     std::printf(
         "target %2zu: path %5.1f mm, %3zu vertices, reached %d, error %.4f mm, "
         "min d_col %.3f mm, min d_sta %.2f deg, %.2f s simulated\n",

@@ -1,0 +1,60 @@
+#pragma once
+// The task tests' step (task_e2e_test, authors_task_test): from the robot's configuration q,
+// plan to a target on the roadmap and, when a path is found, follow it with the IK and the
+// rate-limited robot (session/follow.h), the route being the robot's tip, the path's samples
+// (their joint values as warm starts) and the target itself.
+#include <memory>
+
+#include "ctr/ik/scene_collision.h"
+#include "ctr/planner/planner.h"
+#include "ctr/session/follow.h"
+
+namespace ctr::session::test {
+
+struct PlanFollow {
+  planner::PlanResult plan;
+  FollowResult follow;  ///< empty unless the plan was found
+};
+
+inline planner::Configuration robotConfiguration(const ik::IkProblem& problem,
+                                                 const Eigen::Vector3d& target,
+                                                 const Eigen::VectorXd& q, ik::CostData& cost_data,
+                                                 Eigen::Vector3d* tip) {
+  const int ns = problem.robot->numSections(), nt = problem.robot->numTubes();
+  const ik::Evaluation e = ik::evaluate(problem, target, q, cost_data);
+  planner::Configuration c;
+  c.phi = q.head(ns);
+  c.alpha_tip = q.tail(nt);
+  c.alpha_base = cost_data.kin.alpha_base;
+  c.p_WTip = e.p_WTip;
+  if (tip) *tip = e.p_WTip;
+  return c;
+}
+
+inline PlanFollow planAndFollow(const planner::Planner& planner,
+                                const std::shared_ptr<const ik::IkProblem>& problem,
+                                const Eigen::Vector3d& target, const Eigen::VectorXd& q,
+                                const FollowOptions& options) {
+  const int ns = problem->robot->numSections(), nt = problem->robot->numTubes();
+  ik::CostData cost_data(*problem);
+  Eigen::Vector3d tip;
+  PlanFollow out;
+  out.plan = planner.plan(robotConfiguration(*problem, target, q, cost_data, &tip), target);
+  if (out.plan.status != planner::PlanStatus::found) return out;
+  GuidanceRoute route;
+  route.p_W.push_back(tip);
+  route.q_warm.push_back(q);
+  for (const auto& p : out.plan.samples) {
+    Eigen::VectorXd qv(ns + nt);
+    for (int i = 0; i < ns; ++i) qv[i] = p.phi[static_cast<std::size_t>(i)];
+    for (int i = 0; i < nt; ++i) qv[ns + i] = p.alpha_tip[static_cast<std::size_t>(i)];
+    route.p_W.push_back(p.p_W);
+    route.q_warm.push_back(qv);
+  }
+  route.p_W.push_back(target);
+  route.q_warm.push_back(route.q_warm.back());
+  out.follow = followRoute(problem, route, q, options);
+  return out;
+}
+
+}  // namespace ctr::session::test
