@@ -36,9 +36,9 @@ std::string formatMm(double metres) {
 }
 
 bool isPlyScalarType(const std::string& t) {
-  static const char* kTypes[] = {"char",   "uchar",  "short",  "ushort",  "int",     "uint",
-                                 "float",  "double", "int8",   "uint8",   "int16",   "uint16",
-                                 "int32",  "uint32", "float32", "float64"};
+  static const char* kTypes[] = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                 "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                 "int32", "uint32", "float32", "float64"};
   for (const char* k : kTypes) {
     if (t == k) return true;
   }

@@ -249,9 +249,8 @@ void runSceneCheck(const SceneCheckOptions& o) {
                   static_cast<unsigned long long>(a.samples));
     }
     if (o.legs) {
-      std::printf(
-          "leg  from  straight  outside  free (%.0f s limit)   guided            path\n",
-          o.leg_seconds);
+      std::printf("leg  from  straight  outside  free (%.0f s limit)   guided            path\n",
+                  o.leg_seconds);
       for (const auto& l : legs) {
         std::printf("%3d  %4s  %5.1f mm  %5.1f %%  %-7s %6.1f s   %-7s %6.1f s  ", l.index,
                     l.from ? std::to_string(l.from).c_str() : "start", l.straight_m * 1e3,

@@ -26,7 +26,8 @@ constexpr double kChainPhi = 2.5e-3;                // [m]
 constexpr double kChainAlpha = 20.0 * kPi / 180.0;  // [rad]
 // A step that moves the tip or a joint further than this from the current configuration counts
 // as a failure (the step shrinks): with the spacing above, a link is then at most 2.5 mm of tip,
-// 4.5 mm of phi and 35 deg of alpha^B, inside (8)'s box (tests: GoalStage.LinksFormAForestAndMeetTheEdgeRule).
+// 4.5 mm of phi and 35 deg of alpha^B, inside (8)'s box (tests:
+// GoalStage.LinksFormAForestAndMeetTheEdgeRule).
 constexpr double kStepTip = 1.5e-3;                // [m]
 constexpr double kStepPhi = 2e-3;                  // [m]
 constexpr double kStepAlpha = 15.0 * kPi / 180.0;  // [rad]
@@ -121,16 +122,15 @@ class TargetWalker {
       o.start_distance = std::min(o.start_distance, tipDistance(l.v, t_));
     }
     o.best_distance = o.start_distance;
-    Indexed end = k                 ? priorVertex(prior, d[0].second)
-                  : leading.empty() ? Indexed{}
-                                    : leading[0];
+    Indexed end = k ? priorVertex(prior, d[0].second) : leading.empty() ? Indexed{} : leading[0];
     double end_distance = tipDistance(end.v, t_);
     if (k + leading.size() == 0) return end;
     const bool covered = o.near_before >= g_.per_target;
     // Walks, leading seeds first, then the nearest earlier vertices, until one ends within the
     // radius. A covered target still gets the walk from the leading seed (it joins the chain).
     std::vector<Indexed> seeds = leading;
-    for (std::size_t s = 0; s < k && !covered; ++s) seeds.push_back(priorVertex(prior, d[s].second));
+    for (std::size_t s = 0; s < k && !covered; ++s)
+      seeds.push_back(priorVertex(prior, d[s].second));
     bool reached = false;
     for (std::size_t s = 0; s < seeds.size() && !reached && budgetLeft(out); ++s) {
       const Indexed e = walk(seeds[s], out, pool, reached);
@@ -360,8 +360,7 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
   for (std::size_t t = 0; t < nt; ++t) {
     std::mt19937 engine = blockEngine(random, stage, t);
     const auto next = first + static_cast<std::uint32_t>(res.vertices.size());
-    TargetWalker w(problem, goal, *evaluator, engine, problem.targets_B[t], stage, cap, next,
-                   stop);
+    TargetWalker w(problem, goal, *evaluator, engine, problem.targets_B[t], stage, cap, next, stop);
     TargetRun run;
     const Indexed end = w.run(prior, leading, run);
     if (stop && stop->load()) {

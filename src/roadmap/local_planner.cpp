@@ -9,11 +9,11 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <tuple>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <type_traits>
 
 #include <nanoflann.hpp>

@@ -14,8 +14,8 @@ namespace {
 
 /// The configuration [phi, alpha^T] of the roadmap vertex whose tip is nearest p_W, and that
 /// tip's distance from p_W (brute force: a few ms per target on a 1M roadmap).
-Eigen::VectorXd nearestVertexConfiguration(const session::SessionSetup& s, const Eigen::Vector3d& p_W,
-                                           double& distance) {
+Eigen::VectorXd nearestVertexConfiguration(const session::SessionSetup& s,
+                                           const Eigen::Vector3d& p_W, double& distance) {
   const roadmap::Roadmap& rm = *s.roadmap;
   const Eigen::Vector3d p_B = s.scene.X_WB.inverse() * p_W;
   std::size_t best = 0;
@@ -90,7 +90,8 @@ std::vector<LegResult> analyseLegs(const session::SessionSetup& base, const LegO
     const session::SessionEngine probe(base.models, starts[i], base.options, nullptr);
     const Eigen::Vector3d from_W = probe.robotTipW();
     l.straight_m = (targets[i] - from_W).norm();
-    l.outside_fraction = blockedFraction(*base.scene.anatomy, from_W, targets[i], clearance, o.step);
+    l.outside_fraction =
+        blockedFraction(*base.scene.anatomy, from_W, targets[i], clearance, o.step);
   }
   // The sessions: free and guided per leg, `jobs` at once (each its own setup and engine).
   const int total = 2 * static_cast<int>(targets.size());
@@ -102,9 +103,8 @@ std::vector<LegResult> analyseLegs(const session::SessionSetup& base, const LegO
       if (k >= total || error.failed()) return;
       const std::size_t i = static_cast<std::size_t>(k / 2);
       const bool guided = k % 2 == 1;
-      const session::RunResult r =
-          runLeg(base, o, guided ? session::Mode::kGuided : session::Mode::kFree, starts[i],
-                 targets[i]);
+      const session::RunResult r = runLeg(
+          base, o, guided ? session::Mode::kGuided : session::Mode::kFree, starts[i], targets[i]);
       LegResult& l = legs[i];
       if (guided) {
         l.guided_reached = r.targets_reached == 1;

@@ -263,8 +263,8 @@ TEST(GoalStage, BuildCarriesTheStageAndJoinsTheTargetToTheStart) {
   std::size_t edges = 0;
   for (const VertexLink& l : g.links) {
     const auto* row = rm->csrNeighbours();
-    const bool edge = std::binary_search(row + rm->csrOffsets()[l.a],
-                                         row + rm->csrOffsets()[l.a + 1], l.b);
+    const bool edge =
+        std::binary_search(row + rm->csrOffsets()[l.a], row + rm->csrOffsets()[l.a + 1], l.b);
     EXPECT_EQ(edge, checkEdge(a, c, l.a, l.b, q.edges).ok) << l.a << "-" << l.b;
     edges += edge;
   }

@@ -27,16 +27,16 @@ TEST(Legs, BlockedFractionOfASegmentThroughASphereIsTheClosedForm) {
   specs.push_back({"sphere", anatomy::test::icosphere(0.03, 5), anatomy::MeshRole::kCavityWall});
   const anatomy::Anatomy a(std::move(specs), anatomy::AnatomyOptions{});
   for (double c : {0.0, 1.5e-3, 4e-3}) {
-    const double f = blockedFraction(a, Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.04, 0, 0),
-                                     c, 0.1e-3);
+    const double f =
+        blockedFraction(a, Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.04, 0, 0), c, 0.1e-3);
     // d_NN (nearest Gamma vertex) over-estimates the distance by at most the lattice's
     // half-diagonal; 0.02 of the segment is 1 mm.
     EXPECT_NEAR(f, (0.04 - (0.03 - c)) / 0.05, 0.02) << "clearance " << c;
   }
   // Wholly inside and far from the wall: nothing blocked.
-  EXPECT_EQ(blockedFraction(a, Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.01, 0, 0), 1e-3,
-                            0.1e-3),
-            0.0);
+  EXPECT_EQ(
+      blockedFraction(a, Eigen::Vector3d(-0.01, 0, 0), Eigen::Vector3d(0.01, 0, 0), 1e-3, 0.1e-3),
+      0.0);
 }
 
 TEST(Legs, FixtureTaskLegsAgreeWithIndependentComputations) {

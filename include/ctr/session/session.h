@@ -89,7 +89,7 @@ using Progress = std::function<bool(double done_s, double total_s)>;
 
 struct RunResult {
   int targets = 0, targets_reached = 0, targets_given_up = 0, faults = 0;
-  double duration_s = 0;  ///< session time until the task ended (or the limit)
+  double duration_s = 0;     ///< session time until the task ended (or the limit)
   double first_path_m = -1;  ///< tip length of the first guidance path published; -1: none
   long ticks = 0;
   bool completed = false;  ///< every target reached

@@ -16,24 +16,24 @@
 namespace ctr::study {
 
 struct LegOptions {
-  double seconds = 60;      ///< time limit of each leg session [s]
-  std::uint64_t seed = 1;   ///< the operator's: drawOperator(seed, op) (the study's seed)
-  int op = 0;               ///< operator index
-  double step = 0.25e-3;    ///< sampling step of the straight segment [m]
-  int jobs = 2;             ///< leg sessions at once (threads)
+  double seconds = 60;     ///< time limit of each leg session [s]
+  std::uint64_t seed = 1;  ///< the operator's: drawOperator(seed, op) (the study's seed)
+  int op = 0;              ///< operator index
+  double step = 0.25e-3;   ///< sampling step of the straight segment [m]
+  int jobs = 2;            ///< leg sessions at once (threads)
 };
 
 struct LegResult {
-  int index = 0;                  ///< 1-based: this leg ends at target `index`
-  int from = 0;                   ///< 0: the start, else the target it begins at (1-based)
-  double straight_m = 0;          ///< tip of the leg's start configuration -> target [m]
-  double outside_fraction = 0;    ///< of the straight segment, where the tip cannot be
-  double start_offset_m = 0;      ///< from the previous target to the start configuration's tip
+  int index = 0;                ///< 1-based: this leg ends at target `index`
+  int from = 0;                 ///< 0: the start, else the target it begins at (1-based)
+  double straight_m = 0;        ///< tip of the leg's start configuration -> target [m]
+  double outside_fraction = 0;  ///< of the straight segment, where the tip cannot be
+  double start_offset_m = 0;    ///< from the previous target to the start configuration's tip
   bool free_reached = false;
-  double free_s = 0;              ///< leg session time until reached, given up or the limit [s]
+  double free_s = 0;  ///< leg session time until reached, given up or the limit [s]
   bool guided_reached = false;
-  double guided_s = 0;            ///< [s]
-  double path_m = -1;             ///< tip length of the guided operator's first path; -1: none
+  double guided_s = 0;  ///< [s]
+  double path_m = -1;   ///< tip length of the guided operator's first path; -1: none
 };
 
 /// The legs of the task of `base` (a session setup with a roadmap: guided legs plan on it; the
