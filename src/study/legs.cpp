@@ -8,6 +8,7 @@
 #include "ctr/core/worker_error.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/session/engine.h"
+#include "ctr/study/study.h"
 
 namespace ctr::study {
 namespace {
@@ -39,15 +40,8 @@ Eigen::VectorXd nearestVertexConfiguration(const session::SessionSetup& s,
 session::RunResult runLeg(const session::SessionSetup& base, const LegOptions& o,
                           session::Mode mode, const Eigen::VectorXd& q_start,
                           const Eigen::Vector3d& target_W) {
-  session::SessionConfig c = base.config;
-  c.mode = mode;
-  c.op = mode == session::Mode::kGuided ? session::OperatorKind::kGuided
-                                        : session::OperatorKind::kFree;
-  c.seed = o.seed;
-  c.operator_index = o.op;
-  c.seconds = o.seconds;
-  c.deterministic = true;
-  session::SessionSetup s = session::buildSetup(c, base);
+  session::SessionSetup s =
+      session::buildSetup(operatorSession(base.config, mode, o.seed, o.op, o.seconds), base);
   s.models.targets_W = {target_W};
   s.q_start = q_start;
   return session::runDeterministic(s, "");  // no log: its header would name the whole task

@@ -96,6 +96,19 @@ std::vector<MetricResult> analyse(const std::vector<StudyRun>& runs, int operato
   return out;
 }
 
+session::SessionConfig operatorSession(const session::SessionConfig& base, session::Mode mode,
+                                       std::uint64_t seed, int op, double seconds) {
+  session::SessionConfig c = base;
+  c.mode = mode;
+  c.op = mode == session::Mode::kGuided ? session::OperatorKind::kGuided
+                                        : session::OperatorKind::kFree;
+  c.seed = seed;
+  c.operator_index = op;
+  c.seconds = seconds;
+  c.deterministic = true;
+  return c;
+}
+
 StudyResult runStudy(const session::SessionSetup& base, const StudyOptions& o,
                      const StudyProgress& progress) {
   if (!base.roadmap) {
@@ -121,14 +134,8 @@ StudyResult runStudy(const session::SessionSetup& base, const StudyOptions& o,
       r.op = k / 2;
       r.order = k % 2;
       r.mode = modeOf(r.op, r.order);
-      session::SessionConfig c = base.config;
-      c.mode = r.mode;
-      c.op = r.mode == session::Mode::kGuided ? session::OperatorKind::kGuided
-                                              : session::OperatorKind::kFree;
-      c.seed = o.seed;
-      c.operator_index = r.op;
-      c.seconds = o.seconds;
-      c.deterministic = true;
+      const session::SessionConfig c =
+          operatorSession(base.config, r.mode, o.seed, r.op, o.seconds);
       session::SessionSetup s = session::buildSetup(c, base);
       char name[64];
       std::snprintf(name, sizeof name, "/op%02d-%s.ctrlog", r.op, session::toString(r.mode));

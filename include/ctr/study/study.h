@@ -53,6 +53,11 @@ struct StudyResult {
   double wall_s = 0;
 };
 
+/// The configuration of one simulated operator's deterministic session on `base`: the mode,
+/// its operator kind (free or guided), operator `op` of `seed`, the time limit.
+session::SessionConfig operatorSession(const session::SessionConfig& base, session::Mode mode,
+                                       std::uint64_t seed, int op, double seconds);
+
 /// Progress: runs done of total, wall seconds so far; return false to stop after the running
 /// sessions.
 using StudyProgress = std::function<bool(int done, int total, double wall_s)>;
