@@ -313,9 +313,8 @@ std::uint64_t goalHash(const SamplingProblem& problem, const GoalSpec& goal) {
   if (!hasGoalStage(problem, goal)) return 0;
   std::ostringstream os;
   os.precision(17);
-  // "links tree": the walks' links are edges and walks grow the start's tree (a roadmap built
-  // before them is rebuilt).
-  os << "goal links tree " << goal.budget << ' ' << goal.per_target << ' ' << goal.radius << ' '
+  // "links": the walks' links are edges (a roadmap built before them is rebuilt).
+  os << "goal links " << goal.budget << ' ' << goal.per_target << ' ' << goal.radius << ' '
      << goal.evaluations;
   for (const auto& t : problem.targets_B) os << ' ' << t[0] << ' ' << t[1] << ' ' << t[2];
   os << " start";
@@ -358,12 +357,6 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
     }
   }
   const std::vector<Indexed> start = leading;
-  // Which stage vertices the links join to the start (the start's tree: a link's child is in it
-  // when its parent is; links come parent first).
-  std::vector<char> in_tree(res.vertices.size(), 1);
-  auto inTree = [&](std::uint32_t i) {
-    return i >= first && i - first < in_tree.size() && in_tree[i - first] != 0;
-  };
   for (std::size_t t = 0; t < nt; ++t) {
     std::mt19937 engine = blockEngine(random, stage, t);
     const auto next = first + static_cast<std::uint32_t>(res.vertices.size());
@@ -378,29 +371,10 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
     res.targets.push_back(run.outcome);
     res.vertices.insert(res.vertices.end(), run.vertices.begin(), run.vertices.end());
     res.links.insert(res.links.end(), run.links.begin(), run.links.end());
-    in_tree.resize(res.vertices.size(), 0);
-    for (const VertexLink& l : run.links) in_tree[l.b - first] = inTree(l.a) ? 1 : 0;
-    // The next target's walks: from where this one got nearest when that is in the start's
-    // tree, else first from the tree's vertex nearest the next target (so that a chain broken
-    // by a stuck walk is rejoined, as a tree grows toward its goal), then from the start.
+    // The next target's walks: from where this one got nearest, then from the start.
     leading.clear();
-    if (t + 1 == nt) break;
-    const bool have_end = !start.empty() || !run.vertices.empty() || prior.size() > 0;
-    std::int64_t nearest = -1;
-    double nearest_d = 1e300;
-    for (std::size_t i = 0; i < res.vertices.size(); ++i) {
-      if (!in_tree[i] || (have_end && first + i == end.index)) continue;
-      const double d = tipDistance(res.vertices[i], problem.targets_B[t + 1]);
-      if (d < nearest_d) nearest_d = d, nearest = static_cast<std::int64_t>(i);
-    }
-    const bool end_in_tree = have_end && inTree(end.index);
-    if (end_in_tree) leading.push_back(end);
-    if (nearest >= 0 && (start.empty() || nearest != 0)) {
-      const auto i = static_cast<std::size_t>(nearest);
-      leading.push_back({res.vertices[i], first + static_cast<std::uint32_t>(i)});
-    }
-    if (have_end && !end_in_tree) leading.push_back(end);
-    if (!start.empty() && !(end_in_tree && end.index == first)) leading.push_back(start[0]);
+    if (!start.empty() || !run.vertices.empty() || prior.size() > 0) leading.push_back(end);
+    if (!start.empty()) leading.push_back(start[0]);
   }
   res.stats.accepted = res.vertices.size();
   res.stats.cpu_s = threadCpuSeconds() - c0;

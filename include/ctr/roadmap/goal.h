@@ -1,8 +1,7 @@
 #pragma once
 // The goal-biased stage (docs/roadmap.md, "Goal-biased stage"): after the gamma_phi stages, for
 // each target of the scene in order, greedy walks in joint space toward the target - from where
-// the previous target's walks ended (the start configuration for the first) when the links join
-// that to the start, from the vertex of the start's tree nearest the target, from the start,
+// the previous target's walks ended (the start configuration for the first), from the start,
 // then from the nearest earlier vertices - until one brings the tip within the goal radius;
 // then samples around the configurations within the radius. A walk keeps a vertex about every
 // millimetre, so consecutive ones lie within the edge rule (8), and records the link between
