@@ -55,14 +55,10 @@ TEST(AuthorsTask, PlanThenFollowReachesAtLeastFourTargetsSafely) {
   po.post_process = true;  // as in sessions
   const planner::Planner planner(rm, roadmap::sceneProblem(s), s.X_WB, po);
   auto ik_problem = ik::makeSceneProblem(s);
-  auto evaluator = problem.make_evaluator();
-  const roadmap::AcceptThresholds thr = roadmap::sceneThresholds(s);
-  const int ns = s.robot->numSections(), nt = s.robot->numTubes();
   // Each target from the scene's start: followed in sequence, the IK stops 1.35 mm short of
   // target 1 against the wall (min d_col 0.001 mm) on this roadmap, and from there the planner
   // finds no target connected (measured; docs/roadmap.md, the authors' task).
-  Eigen::VectorXd q(ns + nt);
-  q << s.start_phi, s.start_alpha_tip;
+  const Eigen::VectorXd q = test::startConfiguration(s);
   FollowOptions fo;
   fo.speed = 10e-3;
   int reached = 0, skipped = 0;
@@ -74,11 +70,7 @@ TEST(AuthorsTask, PlanThenFollowReachesAtLeastFourTargetsSafely) {
       ++skipped;
       continue;
     }
-    for (std::uint32_t v : pf.plan.path_vertices) {
-      roadmap::VertexRecord again;
-      Eigen::VectorXd phi = rm->phi(v), alpha = rm->alphaTip(v);
-      ASSERT_TRUE(evaluator->evaluate(phi.data(), alpha.data(), thr, again)) << "vertex " << v;
-    }
+    ASSERT_TRUE(test::pathVerticesPass7(s, *rm, pf.plan));
     const FollowResult& f = pf.follow;
     std::printf(
         "target %2zu: path %5.1f mm, reached %d, error %.4f mm, min d_col %.3f mm, "

@@ -3,13 +3,41 @@
 // plan to a target on the roadmap and, when a path is found, follow it with the IK and the
 // rate-limited robot (session/follow.h), the route being the robot's tip, the path's samples
 // (their joint values as warm starts) and the target itself.
+#include <gtest/gtest.h>
+
 #include <memory>
 
 #include "ctr/ik/scene_collision.h"
 #include "ctr/planner/planner.h"
+#include "ctr/roadmap/scene_evaluator.h"
+#include "ctr/scene/scene.h"
 #include "ctr/session/follow.h"
 
 namespace ctr::session::test {
+
+/// The scene's start configuration [phi, alpha^T].
+inline Eigen::VectorXd startConfiguration(const scene::Scene& s) {
+  Eigen::VectorXd q(s.robot->numSections() + s.robot->numTubes());
+  q << s.start_phi, s.start_alpha_tip;
+  return q;
+}
+
+/// Whether every vertex of the plan passes (7) again when re-evaluated with the scene's
+/// thresholds (the first that does not, named).
+inline ::testing::AssertionResult pathVerticesPass7(const scene::Scene& s,
+                                                    const roadmap::Roadmap& rm,
+                                                    const planner::PlanResult& plan) {
+  const auto evaluator = roadmap::sceneProblem(s).make_evaluator();
+  const roadmap::AcceptThresholds thr = roadmap::sceneThresholds(s);
+  for (std::uint32_t v : plan.path_vertices) {
+    roadmap::VertexRecord again;
+    Eigen::VectorXd phi = rm.phi(v), alpha = rm.alphaTip(v);
+    if (!evaluator->evaluate(phi.data(), alpha.data(), thr, again)) {
+      return ::testing::AssertionFailure() << "path vertex " << v << " fails (7)";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
 
 struct PlanFollow {
   planner::PlanResult plan;

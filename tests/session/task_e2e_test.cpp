@@ -68,12 +68,9 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
   const roadmap::SamplingProblem problem = roadmap::sceneProblem(s);
   planner::Planner planner(rm, problem, s.X_WB);
   auto ik_problem = ik::makeSceneProblem(s);
-  auto evaluator = problem.make_evaluator();
-  const roadmap::AcceptThresholds thr = roadmap::sceneThresholds(s);
   const int ns = s.robot->numSections(), nt = s.robot->numTubes();
 
-  Eigen::VectorXd q(ns + nt);
-  q << s.start_phi, s.start_alpha_tip;
+  Eigen::VectorXd q = test::startConfiguration(s);
   ik::CostData cost_data(*ik_problem);
   FollowOptions fo;
   fo.speed = 10e-3;  // twice --follow's default: the same algorithm, half the test's time
@@ -84,11 +81,7 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
     const planner::PlanResult& plan = pf.plan;
     ASSERT_EQ(plan.status, planner::PlanStatus::found) << planner::toString(plan.status);
     // Every path vertex passes (7) when re-evaluated.
-    for (std::uint32_t v : plan.path_vertices) {
-      roadmap::VertexRecord again;
-      Eigen::VectorXd phi = rm->phi(v), alpha = rm->alphaTip(v);
-      ASSERT_TRUE(evaluator->evaluate(phi.data(), alpha.data(), thr, again)) << "vertex " << v;
-    }
+    ASSERT_TRUE(test::pathVerticesPass7(s, *rm, plan));
     // The same plan as the IK pool's guidance and the loop's snapshot.
     const auto ikg = ikGuidance(plan, planner);
     ASSERT_TRUE(ikg);
