@@ -78,6 +78,8 @@ struct Shape {
   std::vector<Ctrl> main;      // frontal horn tip -> body -> atrium -> occipital horn tip
   std::vector<Ctrl> temporal;  // atrium -> temporal horn tip
   double septum_half = 1.5;    // half thickness of the septum [mm]
+  // Fenestration (Septum::kFenestrated): an ellipsoid on the midline [mm].
+  Eigen::Vector3d window_c = Eigen::Vector3d::Zero(), window_r = Eigen::Vector3d::Ones();
 };
 
 // Right lateral ventricle (x > 0), millimetres, RAS. Normal: after SPL-like proportions
@@ -93,7 +95,22 @@ Shape shapeFor(VentriclePreset preset, double enlargement) {
                 {30, -14, -14, 3.5, 3.5},
                 {28, -2, -19, 3.0, 2.5},
                 {26, 7, -21, 2.0, 2.0}};
-  if (preset == VentriclePreset::kHydrocephalus) {
+  if (preset == VentriclePreset::kSevereHydrocephalus) {
+    // Ballooned: the bodies and horns grow in height about three times as much as in width
+    // (long-standing severe hydrocephalus rounds the ventricles; the authors' ventricles are
+    // 91 x 125 x 90 mm, config/scenes/README.md), the centre lines stay closer to the midline.
+    auto grow = [enlargement](std::vector<Ctrl>& v, double ka, double kb, double kx, double dz) {
+      for (Ctrl& c : v) {
+        c.a = (c.a * ka + 1.5) * enlargement;
+        c.b = (c.b * kb + 1.5) * enlargement;
+        c.x = c.x * kx;
+        c.z += dz;
+      }
+    };
+    grow(s.main, 1.2, 3.4, 1.1, 1.0);
+    grow(s.temporal, 1.6, 1.6, 1.15, 0.0);
+    s.septum_half = 1.5;
+  } else if (preset == VentriclePreset::kHydrocephalus) {
     // Enlarged: every cross-section grows (height more than width in the body), the
     // centre lines move apart and up; the septum plane flattens the medial walls.
     auto grow = [enlargement](std::vector<Ctrl>& v, double ka, double kb, double kx, double dz) {
@@ -108,6 +125,15 @@ Shape shapeFor(VentriclePreset preset, double enlargement) {
     grow(s.temporal, 1.6, 1.6, 1.15, 0.0);
     s.septum_half = 1.5;
   }
+  // The window: centred on the midline at the level of the body's front control point (the
+  // foramen of Monro lies below it), reaching that point's centre line on either side, 8 mm
+  // front to back and 7 mm high per unit of enlargement (hydrocephalus; the normal preset's
+  // unit).
+  const double e = preset == VentriclePreset::kNormal ? 1.0 : enlargement;
+  const Ctrl& front = s.main[2];
+  const Ctrl& body = s.main[3];
+  s.window_c = Eigen::Vector3d(0.0, 0.5 * (front.y + body.y), 0.5 * (front.z + body.z));
+  s.window_r = Eigen::Vector3d(0.5 * (front.x + body.x), 8.0 * e, 7.0 * e);
   return s;
 }
 
@@ -116,12 +142,31 @@ Shape shapeFor(VentriclePreset preset, double enlargement) {
 VentriclePreset parseVentriclePreset(const std::string& text) {
   if (text == "normal") return VentriclePreset::kNormal;
   if (text == "hydrocephalus") return VentriclePreset::kHydrocephalus;
+  if (text == "severe-hydrocephalus") return VentriclePreset::kSevereHydrocephalus;
   throw std::invalid_argument("unknown ventricle preset '" + text +
-                              "' (expected normal or hydrocephalus)");
+                              "' (expected normal, hydrocephalus or severe-hydrocephalus)");
 }
 
 const char* presetName(VentriclePreset preset) {
-  return preset == VentriclePreset::kNormal ? "normal" : "hydrocephalus";
+  switch (preset) {
+    case VentriclePreset::kNormal:
+      return "normal";
+    case VentriclePreset::kHydrocephalus:
+      return "hydrocephalus";
+    case VentriclePreset::kSevereHydrocephalus:
+      return "severe-hydrocephalus";
+  }
+  return "?";
+}
+
+Septum parseSeptum(const std::string& text) {
+  if (text == "intact") return Septum::kIntact;
+  if (text == "fenestrated") return Septum::kFenestrated;
+  throw std::invalid_argument("unknown septum '" + text + "' (expected intact or fenestrated)");
+}
+
+const char* septumName(Septum septum) {
+  return septum == Septum::kIntact ? "intact" : "fenestrated";
 }
 
 GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
@@ -130,6 +175,10 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
   }
   if (!(options.enlargement >= 0.5 && options.enlargement <= 3.0)) {
     throw std::invalid_argument("generateVentricles: enlargement must lie in 0.5..3");
+  }
+  const bool window = options.septum == Septum::kFenestrated;
+  if (window && !options.both_sides) {
+    throw std::invalid_argument("generateVentricles: a fenestrated septum needs both sides");
   }
   const Shape shape = shapeFor(options.preset, options.enlargement);
   const double vs = options.voxel_size * 1e3;  // mm
@@ -176,13 +225,19 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
       }
     }
   }
-  // Septum: intersect with x >= septum_half.
+  // Septum: intersect with x >= septum_half; a window (an ellipsoid on the midline, mirrored
+  // onto itself) is added back as cavity after the cut.
+  const double window_scale = shape.window_r.minCoeff();
   for (int z = 0; z < dim.z(); ++z) {
     for (int y = 0; y < dim.y(); ++y) {
       for (int x = 0; x < dim.x(); ++x) {
-        const double px = (x + i0.x()) * vs;
+        const Eigen::Vector3d p = (Eigen::Vector3d(x, y, z) + i0.cast<double>()) * vs;
         float& cell = at(x, y, z);
-        cell = std::max(cell, static_cast<float>(shape.septum_half - px));
+        cell = std::max(cell, static_cast<float>(shape.septum_half - p.x()));
+        if (window) {
+          const double q = (p - shape.window_c).cwiseQuotient(shape.window_r).norm();
+          cell = std::min(cell, static_cast<float>((q - 1) * window_scale));
+        }
         cell = std::clamp(cell, static_cast<float>(-band), static_cast<float>(band));
       }
     }
@@ -193,15 +248,17 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
   grid->setTransform(openvdb::math::Transform::createLinearTransform(vs));
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
   {
+    // The left side is the right one mirrored; where both sides' boxes overlap (around the
+    // septum) the cavity is their union: the smaller value wins.
     auto acc = grid->getAccessor();
     for (int side = 0; side < (options.both_sides ? 2 : 1); ++side) {
       for (int z = 0; z < dim.z(); ++z) {
         for (int y = 0; y < dim.y(); ++y) {
           for (int x = 0; x < dim.x(); ++x) {
-            const float f = at(x, y, z);
-            if (f >= band) continue;
             const int gx = side == 0 ? x + i0.x() : -(x + i0.x());
             const openvdb::Coord ijk(gx, y + i0.y(), z + i0.z());
+            const float f = std::min(at(x, y, z), acc.getValue(ijk));
+            if (f >= band) continue;
             if (f > -band)
               acc.setValueOn(ijk, f);
             else
@@ -248,7 +305,7 @@ GeneratedVentricles generateVentricles(const GeneratorOptions& options) {
     }
     return best;
   };
-  const double entry_y = options.preset == VentriclePreset::kHydrocephalus ? 37.0 : 33.0;
+  const double entry_y = options.preset == VentriclePreset::kNormal ? 33.0 : 37.0;
   const std::size_t e = nearestSample(entry_y, 0, n_main);
   const std::size_t ahead = nearestSample(entry_y - 30.0, 0, n_main);
   out.landmarks.entry_W = 1e-3 * samples[e].c;

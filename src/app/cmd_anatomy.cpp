@@ -25,6 +25,7 @@ struct GenerateOptions {
   std::string out;
   double voxel_mm = 1.0;
   double enlargement = 1.0;
+  std::string septum = "intact";
   bool right_only = false;
 };
 
@@ -90,11 +91,19 @@ void runGenerate(const GenerateOptions& o) {
   if (!(o.enlargement >= 0.5 && o.enlargement <= 3)) {
     throw UsageError{"--enlargement: expected 0.5..3"};
   }
-  if (o.enlargement != 1.0 && g.preset != anatomy::VentriclePreset::kHydrocephalus) {
-    throw UsageError{"--enlargement: applies to --preset hydrocephalus only"};
+  if (o.enlargement != 1.0 && g.preset == anatomy::VentriclePreset::kNormal) {
+    throw UsageError{"--enlargement: applies to the hydrocephalus presets only"};
   }
   g.enlargement = o.enlargement;
   g.both_sides = !o.right_only;
+  try {
+    g.septum = anatomy::parseSeptum(o.septum);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError{std::string("--septum: ") + e.what()};
+  }
+  if (g.septum == anatomy::Septum::kFenestrated && o.right_only) {
+    throw UsageError{"--septum fenestrated: needs both sides (not with --right-only)"};
+  }
   const anatomy::GeneratedVentricles v = anatomy::generateVentricles(g);
   anatomy::writeStl(v.mesh, o.out, anatomy::LengthUnit::kMillimetre);
   printReport(o.out, anatomy::analyseMesh(v.mesh), false);
@@ -126,12 +135,17 @@ const CommandRegistrar kRegisterAnatomy("anatomy", [](CLI::App& root) {
       "generate",
       "Procedural lateral ventricles (deterministic), written as binary STL in millimetres, "
       "with the entry and target landmarks as a scene snippet.");
-  g->add_option("--preset", gen->preset, "normal or hydrocephalus")->capture_default_str();
+  g->add_option("--preset", gen->preset, "normal, hydrocephalus or severe-hydrocephalus")
+      ->capture_default_str();
   g->add_option("--out", gen->out, "output STL file")->required();
   g->add_option("--voxel-mm", gen->voxel_mm, "meshing resolution [mm]")->capture_default_str();
   g->add_option("--enlargement", gen->enlargement,
                 "hydrocephalus: cross-sections this many times the preset's (the default scene: "
                 "2.5)")
+      ->capture_default_str();
+  g->add_option("--septum", gen->septum,
+                "intact (two separate ventricles) or fenestrated (a window joins them; the "
+                "default scene)")
       ->capture_default_str();
   g->add_flag("--right-only", gen->right_only, "only the right lateral ventricle");
   g->callback([gen] { runGenerate(*gen); });

@@ -114,11 +114,11 @@ struct GeneratedEntry {
 };
 
 GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel, double enlargement,
-                         const anatomy::AnatomyOptions& o) {
+                         anatomy::Septum septum, const anatomy::AnatomyOptions& o) {
   static std::mutex mutex;
-  static std::map<std::tuple<int, double, double, double, double>, GeneratedEntry> cache;
-  const auto key =
-      std::make_tuple(static_cast<int>(preset), voxel, enlargement, o.lattice_step, o.grid_step);
+  static std::map<std::tuple<int, double, double, int, double, double>, GeneratedEntry> cache;
+  const auto key = std::make_tuple(static_cast<int>(preset), voxel, enlargement,
+                                   static_cast<int>(septum), o.lattice_step, o.grid_step);
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
@@ -126,6 +126,7 @@ GeneratedEntry generated(anatomy::VentriclePreset preset, double voxel, double e
   g.preset = preset;
   g.voxel_size = voxel;
   g.enlargement = enlargement;
+  g.septum = septum;
   anatomy::GeneratedVentricles v = anatomy::generateVentricles(g);
   std::vector<anatomy::MeshSpec> specs;
   specs.push_back({std::string("generated ") + anatomy::presetName(preset), std::move(v.mesh),
@@ -321,8 +322,9 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
   for (std::size_t i = 0; i < an.size(); ++i) {
     const YAML::Node m = an[i];
     const std::string key = "anatomy[" + std::to_string(i) + "]";
-    rd.checkKeys(m, key,
-                 {"file", "units", "role", "variable", "generate", "voxel_mm", "enlargement"});
+    rd.checkKeys(
+        m, key,
+        {"file", "units", "role", "variable", "generate", "voxel_mm", "enlargement", "septum"});
     anatomy::MeshRole role = anatomy::MeshRole::kCavityWall;
     const std::string rs = rd.text(m["role"], key + ".role");
     if (rs == "cavity_wall")
@@ -353,9 +355,18 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
       const double enlargement = rd.positive(m, "enlargement", key + ".", 1.0);
       if (enlargement < 0.5 || enlargement > 3.0)
         rd.fail(m["enlargement"], key + ".enlargement", "expected 0.5..3");
-      if (enlargement != 1.0 && preset != anatomy::VentriclePreset::kHydrocephalus)
-        rd.fail(m["enlargement"], key + ".enlargement", "applies to generate: hydrocephalus only");
-      const GeneratedEntry e = generated(preset, voxel, enlargement, ao);
+      if (enlargement != 1.0 && preset == anatomy::VentriclePreset::kNormal)
+        rd.fail(m["enlargement"], key + ".enlargement",
+                "applies to the hydrocephalus presets only");
+      anatomy::Septum septum = anatomy::Septum::kIntact;
+      if (m["septum"].IsDefined()) {
+        try {
+          septum = anatomy::parseSeptum(rd.text(m["septum"], key + ".septum"));
+        } catch (const std::invalid_argument& e) {
+          rd.fail(m["septum"], key + ".septum", e.what());
+        }
+      }
+      const GeneratedEntry e = generated(preset, voxel, enlargement, septum, ao);
       gen_anatomy = e.anatomy;
       landmarks = e.landmarks;
       have_landmarks = true;

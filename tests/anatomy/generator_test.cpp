@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "ctr/anatomy/generator.h"
@@ -108,6 +109,54 @@ TEST(Generator, EnlargementGrowsTheCrossSections) {
   EXPECT_LT(r.volume / v1, 2.5 * 2.5 * 1.2);
   o.enlargement = 3.5;
   EXPECT_THROW(generateVentricles(o), std::invalid_argument);
+}
+
+// The default scene's anatomy: one cavity of two lobes joined at the midline through the
+// septum's window, a narrowing; intact, the same preset is two separate ventricles. Checked by
+// the mesh's components and by inside() on 1 mm grids of sagittal planes (an independent test
+// of the field the generator meshed).
+TEST(Generator, FenestratedSeptumJoinsTwoLobesThroughANarrowing) {
+  GeneratorOptions o;
+  o.preset = VentriclePreset::kSevereHydrocephalus;
+  o.enlargement = 1.5;
+  o.septum = Septum::kFenestrated;
+  const GeneratedVentricles g = generateVentricles(o);
+  const MeshReport r = analyseMesh(g.mesh);
+  std::printf("severe-hydrocephalus 1.5 fenestrated: %.1f mL, %d components\n", r.volume * 1e6,
+              r.components);
+  EXPECT_EQ(r.open_edges, 0);
+  EXPECT_EQ(r.non_manifold_edges, 0);
+  EXPECT_EQ(r.components, 1);
+  EXPECT_GT(r.volume * 1e6, 250.0);  // APP.md 1: 250-350 mL
+  EXPECT_LT(r.volume * 1e6, 350.0);
+  EXPECT_NEAR(r.bbox_min.x(), -r.bbox_max.x(), 1e-6);
+  o.septum = Septum::kIntact;
+  const MeshReport ri = analyseMesh(generateVentricles(o).mesh);
+  EXPECT_GE(ri.components, 2);
+  EXPECT_LT(ri.volume, r.volume);
+
+  std::vector<MeshSpec> m;
+  m.push_back({"ventricles", g.mesh, MeshRole::kCavityWall});
+  const Anatomy anatomy(std::move(m), AnatomyOptions{});
+  auto area = [&](double x) {  // mm^2 of the sagittal plane x inside the cavity
+    int n = 0;
+    for (double y = -80e-3; y <= 80e-3; y += 1e-3)
+      for (double z = -40e-3; z <= 50e-3; z += 1e-3) n += anatomy.inside({x, y, z}) ? 1 : 0;
+    return static_cast<double>(n);
+  };
+  const double mid = area(0.0), lobe = area(12e-3);
+  std::printf("sagittal sections: x = 0: %.0f mm^2, x = 12 mm: %.0f mm^2\n", mid, lobe);
+  EXPECT_GT(mid, 100.0);                         // open: the window
+  EXPECT_LT(mid, 0.25 * lobe);                   // a narrowing
+  EXPECT_NEAR(area(-12e-3), lobe, 0.02 * lobe);  // mirror images
+  // Needs both sides; parsed by name.
+  o.septum = Septum::kFenestrated;
+  o.both_sides = false;
+  EXPECT_THROW(generateVentricles(o), std::invalid_argument);
+  EXPECT_EQ(parseSeptum("fenestrated"), Septum::kFenestrated);
+  EXPECT_EQ(std::string(septumName(Septum::kIntact)), "intact");
+  EXPECT_THROW(parseSeptum("open"), std::invalid_argument);
+  EXPECT_EQ(parseVentriclePreset("severe-hydrocephalus"), VentriclePreset::kSevereHydrocephalus);
 }
 
 TEST(Generator, RejectsBadInput) {

@@ -18,19 +18,36 @@ namespace ctr::anatomy {
 enum class VentriclePreset {
   kNormal,         ///< healthy adult: about 105 mm front to back, ~9 mL per side
   kHydrocephalus,  ///< enlarged: ~45-50 mL per side, flattened against the septum
+  /// ballooned: heights grow ~3x as much as widths; at enlargement 1.5 with a fenestrated
+  /// septum ~298 mL, 91 x 131 x 72 mm (the embedded default scene)
+  kSevereHydrocephalus,
 };
-/// "normal" or "hydrocephalus"; throws std::invalid_argument otherwise.
+/// "normal", "hydrocephalus" or "severe-hydrocephalus"; throws std::invalid_argument otherwise.
 VentriclePreset parseVentriclePreset(const std::string& text);
 const char* presetName(VentriclePreset preset);
+
+/// The septum pellucidum between the two lateral ventricles.
+enum class Septum {
+  kIntact,       ///< a plane |x| < septum half-thickness: two separate ventricles
+  kFenestrated,  ///< with a window in the front of the body: one cavity, two lobes joined by a
+                 ///< narrowing (as in severe, long-standing hydrocephalus; docs/anatomy.md)
+};
+/// "intact" or "fenestrated"; throws std::invalid_argument otherwise.
+Septum parseSeptum(const std::string& text);
+const char* septumName(Septum septum);
 
 struct GeneratorOptions {
   VentriclePreset preset = VentriclePreset::kHydrocephalus;
   double voxel_size = 1e-3;  ///< meshing resolution [m]
   bool both_sides = true;    ///< left and right ventricles (else the right one only)
-  /// Hydrocephalus only: how far beyond the preset the ventricles are dilated. Every
+  /// Hydrocephalus presets only: how far beyond the preset the ventricles are dilated. Every
   /// cross-section's half-axes grow by this factor (1: the preset; the shipped default scene's
   /// value and why: config/scenes/README.md). Range 0.5..3.
   double enlargement = 1.0;
+  /// Fenestrated: the window is an ellipsoid centred on the midline, in front of the body's
+  /// widest section, reaching each side's centre line; it scales with the enlargement
+  /// (docs/anatomy.md gives its size). Needs both sides.
+  Septum septum = Septum::kIntact;
 };
 
 /// Landmarks of the right lateral ventricle, world frame [m].
