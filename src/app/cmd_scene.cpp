@@ -24,6 +24,23 @@
 namespace ctr::app {
 namespace {
 
+// The task's start a suggestion goes with, as YAML: the most retracted vertex of the largest
+// component.
+void printSuggestedStart(const roadmap::Roadmap& rm) {
+  const std::int64_t v = roadmap::suggestStartVertex(rm);
+  if (v < 0) return;
+  const auto i = static_cast<std::size_t>(v);
+  std::printf("start:  # vertex %lld: the most retracted of the largest component\n",
+              static_cast<long long>(v));
+  std::printf("  phi_mm: [");
+  for (int k = 0; k < rm.dims().num_sections; ++k)
+    std::printf("%s%.6f", k ? ", " : "", rm.phi(i)[k] * 1e3);
+  std::printf("]\n  alpha_tip_deg: [");
+  for (int k = 0; k < rm.dims().num_tubes; ++k)
+    std::printf("%s%.6f", k ? ", " : "", rm.alphaTip(i)[k] * 180.0 / core::kPi);
+  std::printf("]\n");
+}
+
 struct SceneCheckOptions {
   std::string scene, roadmap;
   std::uint64_t samples = 20000;
@@ -32,6 +49,7 @@ struct SceneCheckOptions {
   double target_radius_mm = 1.0;
   std::size_t min_candidates = 1;
   int suggest_targets = 0;
+  int suggest_route = 0;
   double floor_max_mm = 7.0;
   std::vector<double> gammas;               ///< empty: FeasibilityOptions' (the roadmap schedule)
   std::uint64_t diagnose_samples = 200000;  ///< 0: no diagnosis of uncovered targets
@@ -123,6 +141,12 @@ void runSceneCheck(const SceneCheckOptions& o) {
   if (o.legs && !(o.leg_seconds > 0 && o.leg_seconds <= 3600)) {
     throw UsageError{"--leg-seconds: must lie in (0, 3600]"};
   }
+  if (o.suggest_targets > 0 && o.suggest_route > 0) {
+    throw UsageError{"--suggest-targets and --suggest-route: give one"};
+  }
+  if (o.suggest_route > 0 && o.roadmap.empty()) {
+    throw UsageError{"--suggest-route: needs --roadmap FILE"};
+  }
   if (o.suggest_targets > 0 && o.roadmap.empty()) {
     throw UsageError{"--suggest-targets: needs --roadmap FILE"};
   }
@@ -143,6 +167,33 @@ void runSceneCheck(const SceneCheckOptions& o) {
     fo.gammas = !s.roadmap_gammas.empty() ? s.roadmap_gammas : roadmap::defaultGammas();
     fo.gammas.erase(std::remove(fo.gammas.begin(), fo.gammas.end(), 1.0), fo.gammas.end());
   }
+  if (o.suggest_route > 0) {
+    roadmap::RouteSuggestionOptions so;
+    so.count = o.suggest_route;
+    so.radius = fo.target_radius;
+    so.min_candidates = std::max<std::size_t>(o.min_candidates, 1);
+    const auto targets = roadmap::suggestRouteTargets(s, *rm, so);
+    std::printf(
+        "# %zu targets on a route covered by %s (%d wanted; legs %.0f-%.0f mm, route %.0f-%.0f mm, "
+        "%.0f-%.0f mm from the wall, crossing x = %.0f mm; paste into the scene file)\n",
+        targets.size(), o.roadmap.c_str(), o.suggest_route, so.min_leg * 1e3, so.max_leg * 1e3,
+        so.min_route * 1e3, so.max_route * 1e3, so.wall_min * 1e3, so.wall_max * 1e3,
+        so.midline_x * 1e3);
+    std::printf("targets_mm:\n");
+    double route = 0;
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      const Eigen::Vector3d& t = targets[k];
+      const double leg = k ? (t - targets[k - 1]).norm() : 0.0;
+      route += leg;
+      std::printf("  - [%.2f, %.2f, %.2f]  # leg %.1f mm, wall %.1f mm\n", t.x() * 1e3, t.y() * 1e3,
+                  t.z() * 1e3, leg * 1e3, s.anatomy->signedDistance(t) * 1e3);
+    }
+    std::printf("# route %.1f mm\n", route * 1e3);
+    printSuggestedStart(*rm);
+    std::fflush(stdout);
+    exitCode() = static_cast<int>(targets.size()) == o.suggest_route ? 0 : 1;
+    return;
+  }
   if (o.suggest_targets > 0) {
     if (!rm) throw UsageError{"--suggest-targets: needs --roadmap FILE"};
     roadmap::TargetSuggestionOptions so;
@@ -157,19 +208,7 @@ void runSceneCheck(const SceneCheckOptions& o) {
     for (const auto& t : targets) {
       std::printf("  - [%.2f, %.2f, %.2f]\n", t.x() * 1e3, t.y() * 1e3, t.z() * 1e3);
     }
-    const std::int64_t v = roadmap::suggestStartVertex(*rm);
-    if (v >= 0) {
-      const auto i = static_cast<std::size_t>(v);
-      std::printf("start:  # vertex %lld: the most retracted of the largest component\n",
-                  static_cast<long long>(v));
-      std::printf("  phi_mm: [");
-      for (int k = 0; k < rm->dims().num_sections; ++k)
-        std::printf("%s%.6f", k ? ", " : "", rm->phi(i)[k] * 1e3);
-      std::printf("]\n  alpha_tip_deg: [");
-      for (int k = 0; k < rm->dims().num_tubes; ++k)
-        std::printf("%s%.6f", k ? ", " : "", rm->alphaTip(i)[k] * 180.0 / core::kPi);
-      std::printf("]\n");
-    }
+    printSuggestedStart(*rm);
     std::fflush(stdout);
     exitCode() = static_cast<int>(targets.size()) == o.suggest_targets ? 0 : 1;
     return;
@@ -302,6 +341,12 @@ const CommandRegistrar kRegisterScene("scene", [](CLI::App& root) {
   sub->add_option("--suggest-targets", opts->suggest_targets,
                   "print N targets along the cavity floor that the roadmap covers (YAML) instead "
                   "of checking; how the default scene's targets were chosen")
+      ->check(CLI::Range(1, 100));
+  sub->add_option("--suggest-route", opts->suggest_route,
+                  "print N targets on a route like the authors' task that the roadmap covers "
+                  "(YAML): legs 10-18 mm, route 140-180 mm, 1-7 mm from the wall, the first half "
+                  "on the base's side of x = 0 and the last half across it; how the default "
+                  "scene's targets were chosen (with --min-candidates)")
       ->check(CLI::Range(1, 100));
   sub->add_option("--floor-max-mm", opts->floor_max_mm,
                   "--suggest-targets: tips at most this far above the cavity floor (default 7)")

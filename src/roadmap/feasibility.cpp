@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <map>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -641,6 +642,121 @@ std::vector<Eigen::Vector3d> suggestFloorTargets(const scene::Scene& scene, cons
     }
     if (best) out.push_back(best->p_W);
   }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> suggestRouteTargets(const scene::Scene& scene, const Roadmap& roadmap,
+                                                 const RouteSuggestionOptions& o) {
+  std::vector<Eigen::Vector3d> out;
+  const std::size_t n = roadmap.numVertices();
+  if (n == 0 || o.count <= 0) return out;
+  std::vector<std::uint32_t> label;
+  const std::uint32_t largest = largestComponent(roadmap, label);
+  const VertexSet vs = roadmap.vertexSet();
+  const TipIndex index(vs);
+  // Candidates: per cell, the best-covered tip of the largest component within the wall band.
+  struct Cand {
+    Eigen::Vector3d p_W;
+    double score;
+  };
+  std::map<std::array<std::int64_t, 3>, Cand> cells;
+  std::vector<std::uint32_t> hits;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (label[i] != largest) continue;
+    const Eigen::Vector3d p_W = scene.X_WB * Eigen::Vector3d(roadmap.tip(i));
+    const double wall = scene.anatomy->signedDistance(p_W);
+    if (wall < o.wall_min || wall > o.wall_max) continue;
+    const std::array<std::int64_t, 3> key{static_cast<std::int64_t>(std::floor(p_W.x() / o.cell)),
+                                          static_cast<std::int64_t>(std::floor(p_W.y() / o.cell)),
+                                          static_cast<std::int64_t>(std::floor(p_W.z() / o.cell))};
+    const auto it = cells.find(key);
+    if (it != cells.end() && it->second.score >= std::log(50.0)) continue;
+    const Eigen::Vector3d p_B = roadmap.tip(i);
+    index.radius(p_B.data(), o.radius, hits);
+    if (hits.size() < o.min_candidates) continue;
+    const double score = std::log(static_cast<double>(std::min<std::size_t>(hits.size(), 50)));
+    if (it == cells.end())
+      cells.emplace(key, Cand{p_W, score});
+    else if (score > it->second.score)
+      it->second = Cand{p_W, score};
+  }
+  std::vector<Cand> cand;
+  cand.reserve(cells.size());
+  for (const auto& kv : cells) cand.push_back(kv.second);
+  const std::size_t m = cand.size();
+  // Which side of the midline: -1 the base's side, +1 the other, 0 within the margin.
+  const double base_sign = scene.X_WB.translation().x() >= o.midline_x ? 1.0 : -1.0;
+  auto side = [&](const Eigen::Vector3d& p) {
+    const double u = -base_sign * (p.x() - o.midline_x);
+    return u <= -o.side_margin ? -1 : (u >= o.side_margin ? 1 : 0);
+  };
+  const int half = o.count / 2;
+  auto allowed = [&](int k, const Eigen::Vector3d& p) {
+    if (k < half) return side(p) == -1;
+    if (k >= o.count - half) return side(p) == 1;
+    return true;
+  };
+  std::vector<std::vector<std::uint32_t>> next(m);
+  for (std::size_t a = 0; a < m; ++a) {
+    for (std::size_t b = 0; b < m; ++b) {
+      const double d = (cand[a].p_W - cand[b].p_W).norm();
+      if (d >= o.min_leg && d <= o.max_leg) next[a].push_back(static_cast<std::uint32_t>(b));
+    }
+  }
+  struct State {
+    std::vector<std::uint32_t> seq;
+    double length = 0, score = 0;
+  };
+  std::vector<State> beam;
+  for (std::size_t a = 0; a < m; ++a) {
+    if (allowed(0, cand[a].p_W))
+      beam.push_back({{static_cast<std::uint32_t>(a)}, 0.0, cand[a].score});
+  }
+  auto prune = [&](std::vector<State>& states) {
+    // Best first (ties by sequence: deterministic), one state per last target.
+    std::sort(states.begin(), states.end(), [](const State& x, const State& y) {
+      return x.score != y.score ? x.score > y.score : x.seq < y.seq;
+    });
+    std::vector<char> seen(m, 0);
+    std::vector<State> kept;
+    for (State& st : states) {
+      if (static_cast<int>(kept.size()) >= o.beam) break;
+      if (seen[st.seq.back()]) continue;
+      seen[st.seq.back()] = 1;
+      kept.push_back(std::move(st));
+    }
+    states = std::move(kept);
+  };
+  prune(beam);
+  for (int k = 1; k < o.count && !beam.empty(); ++k) {
+    const int left = o.count - 1 - k;  // legs after this one
+    std::vector<State> grown;
+    for (const State& st : beam) {
+      const std::uint32_t last = st.seq.back();
+      for (const std::uint32_t b : next[last]) {
+        const Eigen::Vector3d& p = cand[b].p_W;
+        if (!allowed(k, p)) continue;
+        bool far = true;
+        for (const std::uint32_t e : st.seq) {
+          if ((cand[e].p_W - p).norm() < o.min_leg) {
+            far = false;
+            break;
+          }
+        }
+        if (!far) continue;
+        const double len = st.length + (p - cand[last].p_W).norm();
+        if (len + left * o.min_leg > o.max_route + 1e-12) continue;
+        if (len + left * o.max_leg < o.min_route - 1e-12) continue;
+        State g{st.seq, len, st.score + cand[b].score};
+        g.seq.push_back(b);
+        grown.push_back(std::move(g));
+      }
+    }
+    prune(grown);
+    beam = std::move(grown);
+  }
+  if (beam.empty() || static_cast<int>(beam.front().seq.size()) != o.count) return out;
+  for (const std::uint32_t i : beam.front().seq) out.push_back(cand[i].p_W);
   return out;
 }
 

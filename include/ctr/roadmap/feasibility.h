@@ -138,6 +138,30 @@ struct TargetSuggestionOptions {
 std::vector<Eigen::Vector3d> suggestFloorTargets(const scene::Scene& scene, const Roadmap& roadmap,
                                                  const TargetSuggestionOptions& options);
 
+/// A route of targets like the authors' task (APP.md 1): 13 targets, consecutive ones
+/// min_leg..max_leg apart, every one at least min_leg from every earlier one (no loops), the
+/// route min_route..max_route long, each target wall_min..wall_max from the wall (the lattice
+/// distance), the first count/2 on the base's side of the midline plane x_W = midline_x (by at
+/// least side_margin), the last count/2 on the other side, the middle one (odd counts) anywhere.
+struct RouteSuggestionOptions {
+  int count = 13;
+  double radius = 1e-3;             ///< d^T,thres [m]
+  std::size_t min_candidates = 10;  ///< vertices of the largest component within radius
+  double min_leg = 10e-3, max_leg = 18e-3;
+  double min_route = 140e-3, max_route = 180e-3;
+  double wall_min = 1e-3, wall_max = 7e-3;
+  double midline_x = 0.0, side_margin = 3e-3;
+  double cell = 2e-3;  ///< candidates are thinned to the best-covered tip per cell of this size
+  int beam = 2000;     ///< beam width of the search
+};
+
+/// The route (world [m], in order) maximising the sum over targets of log(min(candidates, 50))
+/// (well-covered targets first; 50 and more count alike) among those meeting every bound, by a
+/// deterministic beam search over candidate tips (vertices of the largest component); empty
+/// when the beam finds none.
+std::vector<Eigen::Vector3d> suggestRouteTargets(const scene::Scene& scene, const Roadmap& roadmap,
+                                                 const RouteSuggestionOptions& options);
+
 /// A task's start: the most retracted vertex (least sum of phi) of the largest connected
 /// component (-1 for an empty roadmap).
 std::int64_t suggestStartVertex(const Roadmap& roadmap);
