@@ -1,45 +1,45 @@
 # CTRGuide scene: the embedded default (ctr::scene::defaultScene() is this text, built in).
-# The paper's robot (Table II) in procedurally generated, severely hydrocephalic lateral
-# ventricles, the sheath entering the right lateral ventricle at the front of the body along a
-# Kocher's-point-like trajectory (down and back), 13 cauterisation targets along the lower part
-# of the body (choroid plexus, SPEC 7), anterior to posterior. How the enlargement, the base pose,
-# the targets and the start were chosen, and what was measured: config/scenes/README.md.
+# A task like the authors' (APP.md 1; their scene: ../shared/assets/anatomy/tro2015-ventriclesHC):
+# the paper's robot (Table II, the authors' convention) in procedurally generated ventricles of
+# long-standing severe hydrocephalus, ~299 mL in two lateral lobes joined by a window in the
+# septum (a narrowing at the midline); the sheath enters the roof of the right frontal horn along
+# a Kocher's-point-like axis (down, medially, a little back); 13 targets 10-18 mm apart on a
+# 161 mm route, the first six on the right side, the last six across the midline on the left.
+# How the anatomy, the base pose, the targets and the schedule were chosen, what was measured,
+# and the same statistics of the authors' scene beside them: config/scenes/README.md.
 # Schema: config/scenes/README.md. Millimetres and degrees, units in the key names.
-name: generated-hydrocephalus
-# The robot this scene was designed for (base pose, targets, start): the Table II robot with
-# physical transmissions, which was the default robot when it was made. It keeps that robot
-# until the default scene is remade for the default robot (config/scenes/README.md).
-robot: paper-table2-transmission  # embedded config/robots/paper-table2-transmission.yaml
+name: generated-two-lobes
+robot: default            # the embedded paper-table2 (transmission: none)
 anatomy:
-  - generate: hydrocephalus
+  - generate: severe-hydrocephalus
     voxel_mm: 1.0
-    enlargement: 2.5      # cross-sections 2.5x the hydrocephalus preset's (README: why)
+    enlargement: 1.5      # 299 mL (the authors' ventricles: 297 mL)
+    septum: fenestrated   # the lobes joined by a window at the front of the bodies
     role: cavity_wall
-base:
-  position_mm: [26.0, 2.0, 0.0]
-  direction: [0.0, -0.7071, -0.7071]
+base:                     # ~7 mm below the roof of the right frontal horn, 31 deg from vertical
+  position_mm: [12.0, 20.0, 33.0]
+  direction: [-0.45, -0.25, -0.86]
   roll_deg: 0
-# ctrguide scene check --scene <this> --roadmap R --suggest-targets 13 --min-candidates 10
-#   --floor-max-mm 12, R = roadmap build --vertices 200000 --seed 11 (README)
+# ctrguide scene check --scene <this> --roadmap R --suggest-route 13 --min-candidates 3,
+#   R = roadmap build --scene <this, one placeholder target [15, 6, 10] instead of the 13>
+#   --vertices 200000 --seed 11 --gamma 0.5,0.7,1.0 (README); legs 10.5-17.8 mm, route 160.6 mm
 targets_mm:
-  - [30.46, 6.50, 6.22]
-  - [21.27, 3.99, 1.09]
-  - [15.01, 3.03, 0.76]
-  - [18.34, 1.60, -1.69]
-  - [14.09, 0.38, -3.49]
-  - [16.00, -0.44, -0.73]
-  - [13.10, -1.77, -1.79]
-  - [16.21, -3.19, -4.32]
-  - [13.29, -4.00, -6.71]
-  - [10.02, -6.00, -7.37]
-  - [13.33, -6.71, -6.92]
-  - [11.17, -8.75, -7.69]
-  - [6.29, -10.32, -2.03]
-start:                    # roadmap vertex 22654 of that build: most retracted of its largest component
-  phi_mm: [12.609743, 56.571883, 40.741066]
-  alpha_tip_deg: [-101.127076, 82.562754, 109.516223, 78.147944]
-roadmap:                  # how this scene's roadmaps were built: the paper's schedule, mutual
-  gamma_phi: [0.12, 0.25, 0.35, 0.70, 0.90]
+  - [3.87, 4.81, 13.73]
+  - [3.69, 12.67, 21.30]
+  - [3.55, 22.10, 16.16]
+  - [5.86, 21.13, 3.55]
+  - [8.28, 11.40, 7.16]
+  - [12.41, 1.13, 8.22]
+  - [-1.55, 12.15, 9.62]
+  - [-6.18, 21.82, 9.46]
+  - [-8.96, 4.82, 11.61]
+  - [-16.53, 16.12, 5.49]
+  - [-19.07, 6.43, 8.73]
+  - [-21.27, -3.13, 21.27]
+  - [-20.38, -11.88, 35.81]
+# start: none given: the retracted robot (all zeros), as the authors' task starts
+roadmap:                  # (5)'s schedule: README says why
+  gamma_phi: [0.5, 0.7, 1.0]
   edges: mutual
 thresholds:
   d_col_mm: 1.0

@@ -129,7 +129,7 @@ TEST_F(RenderGolden, TheStaticLayerCacheChangesNoPixel) {
     fo.camera = k;
     fo.target_index = 2;
     for (int i = 0; i < 3; ++i) {  // 1st: drawn whole, 2nd: layer made, 3rd: layer reused
-      q[1] -= 2e-3;
+      q[1] += 2e-3;                // forward: the default's start is retracted
       q[5] += 0.1;
       const Frame f = configurationFrame(*scene_, q, fo);
       const Image a = renderer_->render(f), b = plain.render(f);
@@ -139,21 +139,27 @@ TEST_F(RenderGolden, TheStaticLayerCacheChangesNoPixel) {
 }
 
 // The tolerance passes softpipe's render of the same frames (another rasteriser: worst tile
-// 0.92) but not a robot 1 mm back, a tube turned by 2 degrees, or another camera.
+// 0.92) but not a robot 1 mm further out, a tube turned by 2 degrees, or another camera.
 TEST_F(RenderGolden, AMovedRobotOrAnotherCameraFails) {
   Eigen::VectorXd q = startQ();
-  q[1] -= 1e-3;  // the FC section 1 mm back
+  q[1] += 1e-3;  // the FC section 1 mm further out (the default's start is retracted)
   for (CameraKind k : {CameraKind::kOverview, CameraKind::kTip, CameraKind::kEndoscope}) {
     const ImageComparison c =
         check(std::string("start_") + toString(k), configuration(q, k), false);
-    EXPECT_FALSE(passes(c)) << toString(k) << ": a robot 1 mm back passed (ssim " << c.ssim
+    EXPECT_FALSE(passes(c)) << toString(k) << ": a robot 1 mm further out passed (ssim " << c.ssim
                             << ", worst tile " << c.ssim_min_tile << ")";
   }
-  Eigen::VectorXd r = startQ();
+  // A tube turned by 2 degrees: the default's start is retracted (a turn shows nothing), so
+  // against the same robot extended (sections 5, 20, 20 mm), rendered alike.
+  Eigen::VectorXd x = startQ();
+  x[0] = 5e-3;
+  x[1] = 20e-3;
+  x[2] = 20e-3;
+  Eigen::VectorXd r = x;
   r[4] += 2 * core::kDegToRad;  // the curved FC tube turned by 2 degrees
   for (CameraKind k : {CameraKind::kOverview, CameraKind::kTip}) {
-    const ImageComparison c =
-        check(std::string("start_") + toString(k), configuration(r, k), false);
+    const ImageComparison c = compareImages(configuration(r, k), configuration(x, k));
+    std::printf("turned %-21s ssim %.5f  worst tile %.5f\n", toString(k), c.ssim, c.ssim_min_tile);
     EXPECT_FALSE(passes(c)) << toString(k) << ": a turned tube passed (worst tile "
                             << c.ssim_min_tile << ")";
   }

@@ -38,7 +38,7 @@ TEST(Scene, DefaultSceneIsValidAndStable) {
   std::printf("defaultScene(): %.2f s (generation and anatomy build, cached after)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   EXPECT_EQ(s.source, "<embedded default>");
-  EXPECT_EQ(s.name, "generated-hydrocephalus");
+  EXPECT_EQ(s.name, "generated-two-lobes");
   ASSERT_TRUE(s.robot && s.anatomy);
   EXPECT_EQ(s.robot->numTubes(), 4);
   EXPECT_EQ(s.targets_W.size(), 13u);
@@ -48,8 +48,19 @@ TEST(Scene, DefaultSceneIsValidAndStable) {
   EXPECT_NE(s.hash, 0u);
   EXPECT_EQ(s.hash, sceneHash(s));
   EXPECT_EQ(defaultScene().hash, s.hash);
-  // The base points posteriorly (-y) along the body.
-  EXPECT_LT(s.X_WB.linear().col(2).y(), -0.7);
+  // Kocher-like: the base (right side) points down (-z), medially (-x) and a little back (-y).
+  EXPECT_LT(s.X_WB.linear().col(2).z(), -0.7);
+  EXPECT_LT(s.X_WB.linear().col(2).x(), -0.2);
+  EXPECT_LT(s.X_WB.linear().col(2).y(), 0.0);
+  EXPECT_GT(s.X_WB.translation().x(), 0.0);
+  // The task crosses the midline: the first six targets on the base's side, the last six across.
+  for (std::size_t k = 0; k < s.targets_W.size(); ++k) {
+    if (k < 6) {
+      EXPECT_GT(s.targets_W[k].x(), 0.0) << "target " << k + 1;
+    } else if (k >= 7) {
+      EXPECT_LT(s.targets_W[k].x(), 0.0) << "target " << k + 1;
+    }
+  }
   // The hash follows what changes roadmap validity.
   Scene moved = s;
   moved.X_WB.translation().x() += 1e-4;
@@ -79,8 +90,8 @@ std::string writeScene(const std::string& name, const std::string& text) {
 
 // The default scene's anatomy (cached after the first generation).
 const char* kHead =
-    "name: t\nrobot: default\nanatomy:\n  - generate: hydrocephalus\n    enlargement: 2.5\n"
-    "    role: cavity_wall\n";
+    "name: t\nrobot: default\nanatomy:\n  - generate: severe-hydrocephalus\n    enlargement: 1.5\n"
+    "    septum: fenestrated\n    role: cavity_wall\n";
 
 void expectError(const std::string& name, const std::string& text, const std::string& key,
                  const std::string& reason) {
@@ -150,8 +161,15 @@ TEST(Scene, ValidationErrorsNameFileKeyAndReason) {
 }
 
 TEST(Scene, RoadmapEntryMarginAndEmbeddedRobots) {
+  // The default follows the authors' robot convention and names its schedule.
+  const Scene n = defaultScene();
+  EXPECT_EQ(n.robot->name(), "paper-table2");
+  EXPECT_EQ(n.robot->transmission(), kinematics::Transmission::kNone);
+  EXPECT_EQ(n.roadmap_gammas, (std::vector<double>{0.5, 0.7, 1.0}));
+  EXPECT_EQ(n.roadmap_edges, "mutual");
   // The retired default keeps the robot, schedule and edge rule it was made with.
-  const Scene d = defaultScene();
+  const Scene d = loadScene(sourceDir() + "/config/scenes/retired-default.yaml");
+  EXPECT_EQ(d.name, "generated-hydrocephalus");
   EXPECT_EQ(d.robot->name(), "paper-table2-transmission");
   EXPECT_EQ(d.robot->transmission(), kinematics::Transmission::kPhysical);
   EXPECT_EQ(d.roadmap_gammas, (std::vector<double>{0.12, 0.25, 0.35, 0.70, 0.90}));
@@ -192,10 +210,9 @@ TEST(Scene, RobotAloneIsTheSceneRobotWithoutItsAnatomy) {
   EXPECT_EQ(defaultSceneRobot()->hash(), defaultScene().robot->hash());
   const std::string path = sourceDir() + "/config/scenes/default.yaml";
   EXPECT_EQ(loadSceneRobot(path)->hash(), defaultScene().robot->hash());
-  const std::string no_mesh =
-      writeScene("robot_only.yaml",
-                 "robot: paper-table2-transmission\nanatomy:\n  - file: no_such_mesh.stl\n"
-                 "    units: mm\n    role: cavity_wall\nbase: generator\n");
+  const std::string no_mesh = writeScene("robot_only.yaml",
+                                         "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n"
+                                         "    units: mm\n    role: cavity_wall\nbase: generator\n");
   EXPECT_EQ(loadSceneRobot(no_mesh)->hash(), defaultScene().robot->hash());
   // Its own errors name the file, the key and the reason, as loadScene's do.
   const std::string bad_robot = writeScene("robot_bad.yaml", "robot: no_robot.yaml\n");

@@ -1,5 +1,5 @@
 // The default task end to end (issue: "the task works"): on the shipped fixture roadmap (the
-// largest component of the default scene's 200k-vertex seed-11 roadmap,
+// largest component of the default scene's 80k-vertex seed-12 roadmap,
 // scripts/make_test_roadmap.sh), every target is covered; from the scene's start configuration,
 // for each of the 13 targets in order, the planner finds a path whose vertices pass (7) again,
 // and the IK and the rate-limited robot follow it to within 0.1 mm of the target, safe at every
@@ -114,6 +114,54 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
     total_s += f.follow_s;
   }
   std::printf("13 targets in %.1f s simulated\n", total_s);
+}
+
+}  // namespace
+}  // namespace ctr::session
+
+namespace ctr::session {
+namespace {
+
+// The route search that chose the default's targets (config/scenes/README.md), on the fixture
+// (one component): every bound it promises, checked by brute force over the vertices.
+TEST(DefaultTask, SuggestedRouteMeetsEveryBound) {
+  const scene::Scene s = scene::defaultScene();
+  auto rm = openFixture(s);
+  ASSERT_TRUE(rm);
+  roadmap::RouteSuggestionOptions o;
+  o.min_candidates = 3;
+  o.beam = 300;  // the test's time; the README's command uses the default
+  const std::vector<Eigen::Vector3d> t = roadmap::suggestRouteTargets(s, *rm, o);
+  ASSERT_EQ(t.size(), 13u);
+  EXPECT_EQ(roadmap::suggestRouteTargets(s, *rm, o), t) << "deterministic";
+  const double base_x = s.X_WB.translation().x();
+  double route = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    SCOPED_TRACE("target " + std::to_string(k + 1));
+    std::size_t within = 0;
+    for (std::size_t i = 0; i < rm->numVertices(); ++i) {
+      within += (s.X_WB * Eigen::Vector3d(rm->tip(i)) - t[k]).norm() <= o.radius ? 1 : 0;
+    }
+    EXPECT_GE(within, o.min_candidates);
+    const double wall = s.anatomy->signedDistance(t[k]);
+    EXPECT_GE(wall, o.wall_min);
+    EXPECT_LE(wall, o.wall_max);
+    const double side = t[k].x() * (base_x > 0 ? 1 : -1);  // > 0: the base's side
+    if (k < 6) {
+      EXPECT_GE(side, o.side_margin);
+    } else if (k >= 7) {
+      EXPECT_LE(side, -o.side_margin);
+    }
+    for (std::size_t j = 0; j < k; ++j) EXPECT_GE((t[k] - t[j]).norm(), o.min_leg - 1e-12);
+    if (k > 0) {
+      const double leg = (t[k] - t[k - 1]).norm();
+      EXPECT_LE(leg, o.max_leg + 1e-12);
+      route += leg;
+    }
+  }
+  std::printf("route of 13 on the fixture: %.1f mm\n", route * 1e3);
+  EXPECT_GE(route, o.min_route - 1e-12);
+  EXPECT_LE(route, o.max_route + 1e-12);
 }
 
 }  // namespace
