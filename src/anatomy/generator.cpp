@@ -125,10 +125,10 @@ Shape shapeFor(VentriclePreset preset, double enlargement) {
     grow(s.temporal, 1.6, 1.6, 1.15, 0.0);
     s.septum_half = 1.5;
   }
-  // The window: centred on the midline at the level of the body's front control point (the
-  // foramen of Monro lies below it), reaching that point's centre line on either side, 8 mm
-  // front to back and 7 mm high per unit of enlargement (hydrocephalus; the normal preset's
-  // unit).
+  // The window (Septum::kFenestrated): an ellipsoid centred on the midline, midway (in y and z)
+  // between the frontal horn's last and the body's first control point, reaching their mean
+  // centre line on either side; 8 mm front to back and 7 mm high per unit of enlargement
+  // (half-axes; the normal preset: enlargement 1).
   const double e = preset == VentriclePreset::kNormal ? 1.0 : enlargement;
   const Ctrl& front = s.main[2];
   const Ctrl& body = s.main[3];
