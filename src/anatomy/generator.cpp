@@ -82,6 +82,17 @@ struct Shape {
   Eigen::Vector3d window_c = Eigen::Vector3d::Zero(), window_r = Eigen::Vector3d::Ones();
 };
 
+// The hydrocephalus presets' dilation of a centre line: half-widths x ka, half-heights x kb
+// (each plus 1.5 mm), then both x enlargement; centre lines kx as far from the midline, dz up.
+void grow(std::vector<Ctrl>& v, double enlargement, double ka, double kb, double kx, double dz) {
+  for (Ctrl& c : v) {
+    c.a = (c.a * ka + 1.5) * enlargement;
+    c.b = (c.b * kb + 1.5) * enlargement;
+    c.x = c.x * kx;
+    c.z += dz;
+  }
+}
+
 // Right lateral ventricle (x > 0), millimetres, RAS. Normal: after SPL-like proportions
 // (105 mm front to back, frontal horn ~25 mm, body ~35 mm, atrium, occipital horn ~25 mm,
 // temporal horn curving down and forward ~45 mm).
@@ -99,30 +110,14 @@ Shape shapeFor(VentriclePreset preset, double enlargement) {
     // Ballooned: the bodies and horns grow in height about three times as much as in width
     // (long-standing severe hydrocephalus rounds the ventricles; the authors' ventricles are
     // 91 x 125 x 90 mm, config/scenes/README.md), the centre lines stay closer to the midline.
-    auto grow = [enlargement](std::vector<Ctrl>& v, double ka, double kb, double kx, double dz) {
-      for (Ctrl& c : v) {
-        c.a = (c.a * ka + 1.5) * enlargement;
-        c.b = (c.b * kb + 1.5) * enlargement;
-        c.x = c.x * kx;
-        c.z += dz;
-      }
-    };
-    grow(s.main, 1.2, 3.4, 1.1, 1.0);
-    grow(s.temporal, 1.6, 1.6, 1.15, 0.0);
+    grow(s.main, enlargement, 1.2, 3.4, 1.1, 1.0);
+    grow(s.temporal, enlargement, 1.6, 1.6, 1.15, 0.0);
     s.septum_half = 1.5;
   } else if (preset == VentriclePreset::kHydrocephalus) {
     // Enlarged: every cross-section grows (height more than width in the body), the
     // centre lines move apart and up; the septum plane flattens the medial walls.
-    auto grow = [enlargement](std::vector<Ctrl>& v, double ka, double kb, double kx, double dz) {
-      for (Ctrl& c : v) {
-        c.a = (c.a * ka + 1.5) * enlargement;
-        c.b = (c.b * kb + 1.5) * enlargement;
-        c.x = c.x * kx;
-        c.z += dz;
-      }
-    };
-    grow(s.main, 1.75, 2.05, 1.3, 1.0);
-    grow(s.temporal, 1.6, 1.6, 1.15, 0.0);
+    grow(s.main, enlargement, 1.75, 2.05, 1.3, 1.0);
+    grow(s.temporal, enlargement, 1.6, 1.6, 1.15, 0.0);
     s.septum_half = 1.5;
   }
   // The window (Septum::kFenestrated): an ellipsoid centred on the midline, midway (in y and z)
