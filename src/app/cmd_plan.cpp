@@ -39,7 +39,8 @@ struct PlanOptions {
   double speed_mm_s = 5.0;
   std::string csv;
   bool json = false;
-  bool post_process = false;
+  bool post_process = false;  // explicit --post-process (the default; kept for scripts)
+  bool raw = false;           // --raw: A*'s path as found, without the post-processing
 };
 
 /// The start: phi and tip angles (and, from them, alpha^B and the tip in world).
@@ -119,7 +120,9 @@ void runPlan(const PlanOptions& o) {
     throw UsageError{"--heuristic: expected tip, joint or landmarks, got '" + o.heuristic + "'"};
   }
   po.threads = o.threads;
-  po.post_process = o.post_process;
+  if (o.raw && o.post_process) throw UsageError{"--raw and --post-process: give one"};
+  // As a session publishes it: post-processed unless --raw asks for A*'s path.
+  po.post_process = !o.raw;
   std::unique_ptr<planner::Planner> pl;
   try {
     pl = std::make_unique<planner::Planner>(rm, roadmap::sceneProblem(s), s.X_WB, po);
@@ -222,7 +225,7 @@ void runPlan(const PlanOptions& o) {
     std::printf("],\n  \"path_length_mm\": %s,\n  \"cost\": %s,\n  \"query_ms\": %s",
                 jsonNumber(r.path_length * 1e3).c_str(), jsonNumber(r.cost).c_str(),
                 jsonNumber(r.query_time_s * 1e3).c_str());
-    if (o.post_process) {
+    if (!o.raw) {
       std::printf(
           ",\n  \"improved\": %s,\n  \"raw_path_length_mm\": %s,\n  \"improve_ms\": %s,\n  "
           "\"shortcut_evaluations\": %d,\n  \"shortcuts_taken\": %d",
@@ -303,13 +306,15 @@ const CommandRegistrar kRegisterPlan("plan", [](CLI::App& root) {
                 "follow the path headless (IK + rate-limited robot, simulated clock)");
   sub->add_option("--speed-mm-s", opts->speed_mm_s, "set-point speed with --follow (default 5)");
   sub->add_flag("--post-process", opts->post_process,
-                "shortcut the A* path in joint space, every configuration checked by (7), then "
-                "smooth it (issue 20; docs/planner.md)");
+                "the default, as sessions publish it: shortcut the A* path in joint space, every "
+                "configuration checked by (7), then smooth it (issue 20; docs/planner.md)");
+  sub->add_flag("--raw", opts->raw, "A*'s path as found, without the post-processing");
   sub->add_option("--csv", opts->csv, "write the path's samples with their joint values");
   sub->add_flag("--json", opts->json,
                 "print JSON: status, source_vertex, target_vertex, path_vertices, path_tip_mm, "
-                "path_length_mm, cost, query_ms, tip_route_mm, route_ratio, self_approach_mm (null "
-                "when undefined) (+ follow_status, final_error_mm, ...)");
+                "path_length_mm, cost, query_ms, improved, raw_path_length_mm (not with --raw), "
+                "tip_route_mm, route_ratio, self_approach_mm (null when undefined) (+ "
+                "follow_status, final_error_mm, ...)");
   sub->callback([opts] { runPlan(*opts); });
 });
 

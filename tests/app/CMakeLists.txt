@@ -27,6 +27,10 @@ if(TARGET ctrguide)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene_legs_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap)
   set_tests_properties(app_scene_legs PROPERTIES TIMEOUT 300 COST 25)
+  add_test(NAME app_plan_default
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_default_test.sh $<TARGET_FILE:ctrguide>
+                   ${PROJECT_SOURCE_DIR}/tests/data/default-core.rmap)
+  set_tests_properties(app_plan_default PROPERTIES TIMEOUT 120)
   add_test(NAME app_cli_table
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_test.sh $<TARGET_FILE:ctrguide>
                    ${PROJECT_SOURCE_DIR})
