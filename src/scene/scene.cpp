@@ -371,6 +371,9 @@ Scene loadSceneText(const std::string& text, const std::string& name_for_errors,
       landmarks = e.landmarks;
       have_landmarks = true;
     } else {
+      for (const char* g : {"voxel_mm", "enlargement", "septum"}) {
+        if (m[g].IsDefined()) rd.fail(m[g], key + "." + g, "applies to generate: entries only");
+      }
       anatomy::MeshFile f;
       f.path = rd.resolve(rd.text(m["file"], key + ".file"));
       try {

@@ -134,6 +134,14 @@ TEST(Scene, ValidationErrorsNameFileKeyAndReason) {
               "robot: default\nanatomy:\n  - file: no_such_mesh.stl\n    units: mm\n    role: "
               "cavity_wall\nbase: generator\n",
               "anatomy", "no_such_mesh.stl");
+  expectError("septum_file.yaml",
+              "robot: default\nanatomy:\n  - file: x.stl\n    units: mm\n    septum: fenestrated\n"
+              "    role: cavity_wall\nbase: generator\n",
+              "anatomy[0].septum", "applies to generate: entries only");
+  expectError("septum_bad.yaml",
+              "robot: default\nanatomy:\n  - generate: hydrocephalus\n    septum: open\n"
+              "    role: cavity_wall\nbase: generator\n",
+              "anatomy[0].septum", "expected intact or fenestrated");
   expectError("role.yaml",
               "robot: default\nanatomy:\n  - generate: normal\n    role: wall\nbase: generator\n",
               "anatomy[0].role", "cavity_wall or forbidden_structure");
