@@ -142,9 +142,26 @@ class DeviceE2E : public ::testing::Test {
     EXPECT_FALSE(dev_->armed());
     // The device's forces are off: give it (generously, in wall time) a few watchdogs.
     ASSERT_TRUE(waitFor([&] { return sim_->stats().force_D.norm() == 0.0; }, 5.0));
-    const std::uint64_t received = sim_->stats().forces_received;
-    sleepS(0.05);
     if (fault.kind != FaultKind::kStall) {
+      // A FORCE frame the host wrote before it saw the fault may still be in the link and be
+      // read late (under TSan the device's thread can stall for tens of ms): first wait until
+      // the count has been still for 50 ms, which a host sending at 1 kHz never lets happen,
+      // then expect it to stay still.
+      std::uint64_t last = sim_->stats().forces_received;
+      auto still_since = std::chrono::steady_clock::now();
+      ASSERT_TRUE(waitFor(
+          [&] {
+            const std::uint64_t now = sim_->stats().forces_received;
+            if (now != last) {
+              last = now;
+              still_since = std::chrono::steady_clock::now();
+            }
+            return std::chrono::steady_clock::now() - still_since > std::chrono::milliseconds(50);
+          },
+          5.0))
+          << "host kept sending FORCE";
+      const std::uint64_t received = sim_->stats().forces_received;
+      sleepS(0.05);
       EXPECT_EQ(sim_->stats().forces_received, received) << "host kept sending FORCE";
     }
     // Forces stay off by themselves even when the fault ends...
