@@ -4,7 +4,10 @@
 // the same graph and the same (source, V^T) searched by Boost Graph Library's
 // boost::astar_search with the same heuristic, for the ratio; A* expansions per query (the
 // local-graph question of docs/planner.md). Roadmap: CTR_PLANNER_BENCH_ROADMAP=FILE.rmap, else
-// a synthetic roadmap built here (20,000 vertices, a few seconds). Run:
+// a synthetic roadmap built here (20,000 vertices, a few seconds). CTR_PLANNER_BENCH_ORDER=
+// roadmap searches in the roadmap's ids (default: breadth-first search order),
+// CTR_PLANNER_BENCH_LANDMARKS=N and CTR_PLANNER_BENCH_ACTIVE=N set num_landmarks and
+// active_landmarks (docs/planner.md "Search order and landmarks"). Run:
 //   CTR_PLANNER_BENCH_ROADMAP=/tmp/p100k.rmap build/<dir>/bench/bench_planner
 #include <benchmark/benchmark.h>
 
@@ -162,6 +165,13 @@ const std::vector<Query>& queries() {
   return qs;
 }
 
+// CTR_PLANNER_BENCH_ORDER=roadmap: search in the roadmap's ids (the default: bfs).
+planner::VertexOrder vertexOrder() {
+  const char* e = std::getenv("CTR_PLANNER_BENCH_ORDER");
+  return e && std::string(e) == "roadmap" ? planner::VertexOrder::roadmap
+                                          : planner::VertexOrder::bfs;
+}
+
 double threadCpu() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -195,6 +205,9 @@ void BM_PlannerQuery(benchmark::State& state) {
                                            planner::Heuristic::joint_lower_bound,
                                            planner::Heuristic::landmarks};
   o.heuristic = heuristics[state.range(3)];
+  o.vertex_order = vertexOrder();
+  if (const char* nl = std::getenv("CTR_PLANNER_BENCH_LANDMARKS")) o.num_landmarks = std::atoi(nl);
+  if (const char* na = std::getenv("CTR_PLANNER_BENCH_ACTIVE")) o.active_landmarks = std::atoi(na);
   const auto t_construct = Clock::now();
   const planner::Planner p(s.r, s.problem, s.X_WB, o);
   state.counters["construct_s"] = std::chrono::duration<double>(Clock::now() - t_construct).count();
@@ -331,21 +344,6 @@ struct TipHeuristic : boost::astar_heuristic<Bgl, double> {
 
 void BM_BglAstar(benchmark::State& state) {
   Setup& s = setup();
-  const roadmap::Roadmap& r = *s.r;
-  const std::size_t n = r.numVertices();
-  std::vector<std::pair<BVertex, BVertex>> edges;
-  std::vector<EdgeW> w;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto nb = r.neighbours(i);
-    for (std::size_t q = 0; q < nb.size; ++q) {
-      edges.emplace_back(static_cast<BVertex>(i), static_cast<BVertex>(nb.ids[q]));
-      w.push_back({static_cast<double>(nb.weights[q])});
-    }
-  }
-  const Bgl g(boost::edges_are_sorted, edges.begin(), edges.end(), w.begin(), n);
-  std::vector<BVertex> pred(n);
-  std::vector<double> dist(n), cost(n);
-  std::vector<boost::default_color_type> color(n);
   // Our queries give the (source, V^T) pairs and our costs (threads 1, per target).
   // arg: 0 tip distance, 1 joint lower bound, 2 landmarks (the same formulas for both).
   const bool joint = state.range(0) == 1, alt = state.range(0) == 2;
@@ -354,8 +352,24 @@ void BM_BglAstar(benchmark::State& state) {
   o.heuristic = alt     ? planner::Heuristic::landmarks
                 : joint ? planner::Heuristic::joint_lower_bound
                         : planner::Heuristic::tip_distance;
+  o.vertex_order = vertexOrder();
+  if (const char* nl = std::getenv("CTR_PLANNER_BENCH_LANDMARKS")) o.num_landmarks = std::atoi(nl);
   const planner::Planner p(s.r, s.problem, s.X_WB, o);
+  // BGL searches the same graph in the same vertex order as ours (the planner's search ids).
   const planner::GraphView gv = p.graph();
+  const std::size_t n = gv.num_vertices;
+  std::vector<std::pair<BVertex, BVertex>> edges;
+  std::vector<EdgeW> w;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint64_t q = gv.offsets[i]; q < gv.offsets[i + 1]; ++q) {
+      edges.emplace_back(static_cast<BVertex>(i), static_cast<BVertex>(gv.neighbours[q]));
+      w.push_back({static_cast<double>(gv.weights[q])});
+    }
+  }
+  const Bgl g(boost::edges_are_sorted, edges.begin(), edges.end(), w.begin(), n);
+  std::vector<BVertex> pred(n);
+  std::vector<double> dist(n), cost(n);
+  std::vector<boost::default_color_type> color(n);
   struct Job {
     std::uint32_t source;
     std::vector<std::uint32_t> targets;
@@ -365,7 +379,9 @@ void BM_BglAstar(benchmark::State& state) {
   for (const Query& q : queries()) {
     const auto res = p.plan(p.vertexConfiguration(q.start), q.target_W);
     if (res.status == planner::PlanStatus::found) {
-      jobs.push_back({res.source_vertex, res.targets, res.cost, res.times.search_s});
+      std::vector<std::uint32_t> targets;
+      for (const auto t : res.targets) targets.push_back(p.searchId(t));
+      jobs.push_back({p.searchId(res.source_vertex), targets, res.cost, res.times.search_s});
     }
   }
   std::vector<double> t_bgl, t_ours;

@@ -83,18 +83,22 @@ void printSet(const char* name, const std::vector<Row>& rows, bool last) {
   const auto post = col([](const Row& r) { return r.post_ratio; });
   const auto raw_ms = col([](const Row& r) { return r.raw_ms; });
   const auto total_ms = col([](const Row& r) { return r.total_ms; });
+  // The post-processing stage alone (what a session would run after publishing the raw path).
+  const auto improve_ms = col([](const Row& r) { return r.total_ms - r.raw_ms; });
   std::printf(
       "  \"%s\": {\"paths\": %zu, \"improved\": %d, \"route_ratio_raw_p50\": %s, "
       "\"route_ratio_raw_p95\": %s, \"route_ratio_p50\": %s, \"route_ratio_p95\": %s, "
       "\"min_self_approach_mm_raw\": %s, \"min_self_approach_mm\": %s, \"paths_over_10mm\": %d, "
       "\"self_approach_below_2mm\": %d, \"raw_query_ms_p50\": %s, \"raw_query_ms_p95\": %s, "
-      "\"query_ms_p50\": %s, \"query_ms_p95\": %s}%s\n",
+      "\"query_ms_p50\": %s, \"query_ms_p95\": %s, \"improve_ms_p50\": %s, "
+      "\"improve_ms_p95\": %s}%s\n",
       name, rows.size(), improved, jsonNumber(quantile(raw, 0.5)).c_str(),
       jsonNumber(quantile(raw, 0.95)).c_str(), jsonNumber(quantile(post, 0.5)).c_str(),
       jsonNumber(quantile(post, 0.95)).c_str(), jsonNumber(minLong(false) * 1e3).c_str(),
       jsonNumber(minLong(true) * 1e3).c_str(), long_paths, self_below_2,
       jsonNumber(quantile(raw_ms, 0.5)).c_str(), jsonNumber(quantile(raw_ms, 0.95)).c_str(),
       jsonNumber(quantile(total_ms, 0.5)).c_str(), jsonNumber(quantile(total_ms, 0.95)).c_str(),
+      jsonNumber(quantile(improve_ms, 0.5)).c_str(), jsonNumber(quantile(improve_ms, 0.95)).c_str(),
       last ? "" : ",");
 }
 

@@ -8,11 +8,11 @@
 #include <functional>
 #include <limits>
 #include <mutex>
-#include <queue>
 #include <sstream>
 #include <thread>
 
 #include "ctr/planner/catmull_rom.h"
+#include "ctr/planner/search_graph.h"
 #include "ctr/planner/weight.h"
 #include "ctr/roadmap/local_planner.h"
 
@@ -145,34 +145,9 @@ struct Planner::Impl {
   std::vector<std::uint32_t> found;
   std::vector<std::vector<Eigen::Vector3d>> cl;  // centre-line slots
   std::vector<Eigen::Vector3d> cl_current;
-  // Heuristic::landmarks: num_landmarks distances per vertex.
-  std::vector<float> landmarks;
-  int num_landmarks = 0;
+  // The graph in search order, with the landmark distances (Heuristic::landmarks).
+  std::unique_ptr<SearchGraph> graph;
 };
-
-namespace {
-/// Plain Dijkstra over the roadmap from s (distances; infinity where unreachable).
-void dijkstraAll(const roadmap::Roadmap& r, std::uint32_t s, std::vector<double>& d) {
-  d.assign(r.numVertices(), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-  d[s] = 0;
-  q.push({0.0, s});
-  while (!q.empty()) {
-    const auto [dv, v] = q.top();
-    q.pop();
-    if (dv > d[v]) continue;
-    const auto nb = r.neighbours(v);
-    for (std::size_t i = 0; i < nb.size; ++i) {
-      const double nd = dv + static_cast<double>(nb.weights[i]);
-      if (nd < d[nb.ids[i]]) {
-        d[nb.ids[i]] = nd;
-        q.push({nd, nb.ids[i]});
-      }
-    }
-  }
-}
-}  // namespace
 
 Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingProblem problem,
                  const Eigen::Isometry3d& X_WB, PlannerOptions options)
@@ -230,37 +205,17 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
   std::uint32_t count = 0;
   component_ = roadmap::componentLabels(n, r.csrOffsets(), r.csrNeighbours(), &count);
   num_components_ = count;
+  impl_->graph = std::make_unique<SearchGraph>(r, options_.vertex_order,
+                                               options_.heuristic == Heuristic::joint_lower_bound);
   if (options_.heuristic == Heuristic::landmarks && n > 0 && options_.num_landmarks > 0) {
-    // Farthest-first landmarks in the largest component (Goldberg and Harrelson's "farthest").
+    // Farthest-first landmarks in the largest component, starting from its lowest id.
     std::vector<std::uint32_t> size(count, 0);
     for (auto c : component_) ++size[c];
     const auto big =
         static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
     std::uint32_t first = 0;
     while (component_[first] != big) ++first;
-    const int k = options_.num_landmarks;
-    impl_->num_landmarks = k;
-    impl_->landmarks.assign(n * static_cast<std::size_t>(k), 0.0f);
-    std::vector<double> d, closest(n, std::numeric_limits<double>::infinity());
-    dijkstraAll(r, first, d);
-    auto farthest = [&](const std::vector<double>& by) {
-      std::uint32_t best = first;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (std::isfinite(by[i]) && by[i] > by[best]) best = static_cast<std::uint32_t>(i);
-      }
-      return best;
-    };
-    std::uint32_t l = farthest(d);
-    for (int j = 0; j < k; ++j) {
-      dijkstraAll(r, l, d);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(d[i])) continue;
-        impl_->landmarks[i * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] =
-            static_cast<float>(d[i]);
-        closest[i] = std::min(closest[i], d[i]);
-      }
-      l = farthest(closest);
-    }
+    impl_->graph->computeLandmarks(first, options_.num_landmarks);
   }
   impl_->tips.dims = r.dims();
   impl_->tips.tip.resize(3 * n);
@@ -278,26 +233,11 @@ Planner::~Planner() = default;
 
 int Planner::threads() const { return impl_->pool->size(); }
 
-GraphView Planner::graph() const {
-  const roadmap::Roadmap& r = *roadmap_;
-  GraphView g;
-  g.num_vertices = r.numVertices();
-  g.offsets = r.csrOffsets();
-  g.neighbours = r.csrNeighbours();
-  g.weights = g.num_vertices ? r.neighbours(0).weights : nullptr;
-  g.tips = g.num_vertices ? r.tip(0).data() : nullptr;
-  g.phi = g.num_vertices ? r.phi(0).data() : nullptr;
-  g.alpha_base = g.num_vertices ? r.alphaBase(0).data() : nullptr;
-  g.num_sections = r.dims().num_sections;
-  g.num_tubes = r.dims().num_tubes;
-  g.w_phi = r.edgeParams().w_phi;
-  g.w_alpha_rad = r.edgeParams().w_alpha * 180.0 / roadmap::kPi;
-  if (!impl_->landmarks.empty()) {
-    g.landmarks = impl_->landmarks.data();
-    g.num_landmarks = impl_->num_landmarks;
-  }
-  return g;
-}
+GraphView Planner::graph() const { return impl_->graph->view(); }
+
+std::uint32_t Planner::searchId(std::uint32_t v) const { return impl_->graph->searchId(v); }
+
+std::uint32_t Planner::roadmapId(std::uint32_t s) const { return impl_->graph->roadmapId(s); }
 
 Configuration Planner::vertexConfiguration(std::uint32_t i) const {
   Configuration c;
@@ -470,15 +410,21 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
   SearchOptions so;
   so.weight = options_.heuristic_weight;
   so.heuristic = options_.heuristic;
+  so.active_landmarks = options_.active_landmarks;
   std::atomic<double> bound{std::numeric_limits<double>::infinity()};
   if (options_.share_bound && so.weight == 1.0) so.bound = &bound;
+  // The searches run in search ids (SearchGraph); the result is mapped back.
+  const std::uint32_t src_s = im.graph->searchId(src);
+  std::vector<std::uint32_t> targets_s(res.targets.size());
+  for (std::size_t i = 0; i < targets_s.size(); ++i)
+    targets_s[i] = im.graph->searchId(res.targets[i]);
   std::vector<SearchResult> results;
   if (options_.mode == SearchMode::multi_target) {
-    results.push_back(astar(g, im.pool->data(0), src, res.targets.data(), res.targets.size(), so));
+    results.push_back(astar(g, im.pool->data(0), src_s, targets_s.data(), targets_s.size(), so));
   } else {
-    results.resize(res.targets.size());
-    im.pool->run(res.targets.size(), [&](std::size_t task, int thread) {
-      results[task] = astar(g, im.pool->data(thread), src, &res.targets[task], 1, so);
+    results.resize(targets_s.size());
+    im.pool->run(targets_s.size(), [&](std::size_t task, int thread) {
+      results[task] = astar(g, im.pool->data(thread), src_s, &targets_s[task], 1, so);
     });
   }
   std::size_t win = results.size();
@@ -495,8 +441,9 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
   }
   res.status = PlanStatus::found;
   res.cost = results[win].cost;
-  res.target_vertex = results[win].goal;
+  res.target_vertex = im.graph->roadmapId(results[win].goal);
   res.path_vertices = std::move(results[win].path);
+  for (std::uint32_t& v : res.path_vertices) v = im.graph->roadmapId(v);
 
   // --- Smoothing: centripetal Catmull-Rom through the world-frame tips of the control points
   // (the path's vertices, or after post-processing the checked chain thinned to one point per

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Core>
+
 #include "ctr/core/units.h"
 
 namespace ctr::planner {
@@ -74,24 +76,56 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
   };
   const bool alt = options.heuristic == Heuristic::landmarks && g.landmarks && g.num_landmarks > 0;
   const std::size_t nl = static_cast<std::size_t>(g.num_landmarks);
-  auto landmarkBound = [&](std::uint32_t v, std::uint32_t goal) {
-    const float* a = g.landmarks + nl * v;
-    const float* b = g.landmarks + nl * goal;
-    float best = 0;
-    for (std::size_t k = 0; k < nl; ++k) {
-      best = std::max(best, std::abs(a[k] - b[k]) - 1e-6f * (a[k] + b[k]));
+  // Landmarks: all of them (two rows compared whole), or per goal the active_landmarks that
+  // bound the start's distance to it best, each with its distance to the goal.
+  const std::size_t na = !alt ? 0
+                         : options.active_landmarks > 0
+                             ? std::min(nl, static_cast<std::size_t>(options.active_landmarks))
+                             : nl;
+  auto& active = data.activeLandmarks();
+  active.clear();
+  if (alt && na < nl) {
+    const float* s_row = g.landmarks + nl * start;
+    for (std::size_t i = 0; i < num_goals; ++i) {
+      const float* b_row = g.landmarks + nl * goals[i];
+      const std::size_t at = active.size();
+      for (std::size_t k = 0; k < nl; ++k) {
+        const float a = s_row[k], b = b_row[k];
+        active.push_back({static_cast<std::uint32_t>(k), b, std::abs(a - b) - 1e-6f * (a + b)});
+      }
+      const auto first = active.begin() + static_cast<std::ptrdiff_t>(at);
+      std::partial_sort(first, first + static_cast<std::ptrdiff_t>(na), active.end(),
+                        [](const SearchData::Landmark& x, const SearchData::Landmark& y) {
+                          return x.at_start != y.at_start ? x.at_start > y.at_start
+                                                          : x.index < y.index;
+                        });
+      active.resize(at + na);
     }
-    return static_cast<double>(best);
-  };
-  // Unweighted part of the heuristic (min over goals, before kHeuristicScale).
-  auto toGoalAll = [&](std::uint32_t v, std::size_t i) {
-    const std::uint32_t goal = goals[i];
-    const double d = toGoal(v, goal, few ? goal_tip[i] : g.tips + 3 * goal);
-    return alt ? std::max(d, landmarkBound(v, goal)) : d;
-  };
+  }
+  // Unweighted heuristic (before kHeuristicScale): min over goals of max(tip or joint bound,
+  // landmark bound); a goal stops being scanned once it cannot lower the minimum.
   auto h = [&](std::uint32_t v) {
-    double best = toGoalAll(v, 0);
-    for (std::size_t i = 1; i < num_goals; ++i) best = std::min(best, toGoalAll(v, i));
+    const float* a = alt ? g.landmarks + nl * v : nullptr;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < num_goals; ++i) {
+      double hi = toGoal(v, goals[i], few ? goal_tip[i] : g.tips + 3 * goals[i]);
+      if (alt && hi < best) {
+        float lm = 0;
+        if (na == nl) {  // every landmark: one vectorised pass over the two rows
+          const Eigen::Map<const Eigen::ArrayXf> x(a, static_cast<Eigen::Index>(nl)),
+              y(g.landmarks + nl * goals[i], static_cast<Eigen::Index>(nl));
+          lm = std::max(lm, ((x - y).abs() - 1e-6f * (x + y)).maxCoeff());
+        } else {
+          const SearchData::Landmark* l = active.data() + na * i;
+          for (std::size_t j = 0; j < na; ++j) {
+            const float x = a[l[j].index], y = l[j].to_goal;
+            lm = std::max(lm, std::abs(x - y) - 1e-6f * (x + y));
+          }
+        }
+        hi = std::max(hi, static_cast<double>(lm));
+      }
+      best = std::min(best, hi);
+    }
     return best;
   };
   auto isGoal = [&](std::uint32_t v) {
@@ -136,6 +170,16 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
       return out;
     }
     const std::uint64_t b = g.offsets[e.v], end = g.offsets[e.v + 1];
+    // The neighbours' records are scattered over the graph: ask for all of them first so that
+    // their cache misses overlap instead of queueing one after another.
+    for (std::uint64_t q = b; q < end; ++q) {
+      const std::uint32_t k = g.neighbours[q];
+      __builtin_prefetch(&nodes[k]);
+      __builtin_prefetch(g.tips + 3 * static_cast<std::size_t>(k));
+      if (alt) {  // the row spans nl * 4 bytes: every 64-byte line of it
+        for (std::size_t o = 0; o < nl; o += 16) __builtin_prefetch(g.landmarks + nl * k + o);
+      }
+    }
     for (std::uint64_t q = b; q < end; ++q) {
       const std::uint32_t k = g.neighbours[q];
       const double ng = e.g + static_cast<double>(g.weights[q]);

@@ -6,6 +6,7 @@
 
 #include "ctr/planner/planner.h"
 #include "ctr/planner/search.h"
+#include "ctr/planner/search_graph.h"
 #include "test_util.h"
 
 namespace ctr::planner {
@@ -38,12 +39,23 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
     SearchData data;
     std::uniform_int_distribution<std::uint32_t> pick(0, 399);
     int found = 0;
+    // The searches run in the planners' search ids (breadth-first, the same for both
+    // planners); the references in roadmap ids. Paths are mapped back before checking.
+    ASSERT_EQ(planner.searchId(0), landmarks.searchId(0));
+    auto inRoadmap = [&](SearchResult x) {
+      for (auto& v : x.path) v = planner.roadmapId(v);
+      return x;
+    };
     for (int q = 0; q < 40; ++q) {
-      const std::uint32_t s = pick(rng), t = pick(rng);
-      const std::vector<double> d = test::dijkstra(*r, s);
+      const std::uint32_t s0 = pick(rng), t0 = pick(rng);
+      const std::uint32_t s = planner.searchId(s0), t = planner.searchId(t0);
+      ASSERT_EQ(planner.roadmapId(s), s0);
+      const std::vector<double> dr = test::dijkstra(*r, s0);
+      std::vector<double> d(dr.size());  // indexed by search id
+      for (std::uint32_t v = 0; v < d.size(); ++v) d[v] = dr[planner.roadmapId(v)];
       SearchOptions base;
       base.heuristic = heur;
-      const SearchResult a = astar(g, data, s, &t, 1, base);
+      const SearchResult a = inRoadmap(astar(g, data, s, &t, 1, base));
       if (!std::isfinite(d[t])) {
         EXPECT_EQ(a.status, SearchResult::Status::exhausted) << s << " -> " << t;
         continue;
@@ -52,13 +64,13 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
       ASSERT_EQ(a.status, SearchResult::Status::found) << s << " -> " << t;
       EXPECT_NEAR(a.cost, d[t], 1e-9 * (1 + d[t])) << s << " -> " << t;
       ASSERT_FALSE(a.path.empty());
-      EXPECT_EQ(a.path.front(), s);
-      EXPECT_EQ(a.path.back(), t);
+      EXPECT_EQ(a.path.front(), s0);
+      EXPECT_EQ(a.path.back(), t0);
       EXPECT_NEAR(test::pathCost(*r, a.path), a.cost, 1e-9 * (1 + a.cost)) << "valid path";
       for (double w : {1.5, 3.0}) {
         SearchOptions o = base;
         o.weight = w;
-        const SearchResult b = astar(g, data, s, &t, 1, o);
+        const SearchResult b = inRoadmap(astar(g, data, s, &t, 1, o));
         ASSERT_EQ(b.status, SearchResult::Status::found);
         const double c = test::pathCost(*r, b.path);
         ASSERT_GE(c, 0) << "weighted path uses only edges";
@@ -75,17 +87,82 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
         EXPECT_LE(a.expanded, astar(g, data, s, &t, 1).expanded);
       }
       // Landmarks (float distances shrunk by 1e-6: optimal to that tolerance).
-      const SearchResult l = astar(landmarks.graph(), data, s, &t, 1, alt);
+      const SearchResult l = inRoadmap(astar(landmarks.graph(), data, s, &t, 1, alt));
       ASSERT_EQ(l.status, SearchResult::Status::found);
       EXPECT_NEAR(l.cost, d[t], 1e-6 * (1 + d[t]));
       EXPECT_NEAR(test::pathCost(*r, l.path), l.cost, 1e-9 * (1 + l.cost));
-      const SearchResult lm = astar(landmarks.graph(), data, s, goals, 3, alt);
+      const SearchResult lm = inRoadmap(astar(landmarks.graph(), data, s, goals, 3, alt));
       ASSERT_EQ(lm.status, SearchResult::Status::found);
       EXPECT_NEAR(lm.cost, best, 1e-6 * (1 + best));
+      // Two active landmarks per goal: still admissible and consistent, the same optimum.
+      SearchOptions two = alt;
+      two.active_landmarks = 2;
+      const SearchResult la = inRoadmap(astar(landmarks.graph(), data, s, goals, 3, two));
+      ASSERT_EQ(la.status, SearchResult::Status::found);
+      EXPECT_NEAR(la.cost, best, 1e-6 * (1 + best));
+      EXPECT_NEAR(test::pathCost(*r, la.path), la.cost, 1e-9 * (1 + la.cost));
       ASSERT_EQ(m.status, SearchResult::Status::found);
       EXPECT_NEAR(m.cost, best, 1e-9 * (1 + best));
     }
     EXPECT_GT(found, 10) << "the random graphs should be mostly connected";
+  }
+}
+
+// The search graph is the roadmap's graph relabelled: a permutation, every edge with its
+// weight, tips moved along; breadth-first: each component contiguous from its lowest id, hop
+// counts from that root nondecreasing along the order (checked by a BFS written here).
+TEST(SearchGraph, BreadthFirstRelabellingKeepsEveryEdge) {
+  std::mt19937_64 rng(test::testSeed());
+  const auto h = test::randomGraph(rng, 500, 0.01);
+  const auto r = writeAndOpen(h, "search_graph");
+  const std::size_t n = r->numVertices();
+  for (const VertexOrder order : {VertexOrder::roadmap, VertexOrder::bfs}) {
+    const SearchGraph sg(*r, order, /*with_joints=*/true);
+    const GraphView g = sg.view();
+    ASSERT_EQ(g.num_vertices, n);
+    std::vector<int> hit(n, 0);
+    for (std::uint32_t v = 0; v < n; ++v) {
+      ASSERT_EQ(sg.roadmapId(sg.searchId(v)), v);
+      ++hit[sg.searchId(v)];
+      if (order == VertexOrder::roadmap) {
+        EXPECT_EQ(sg.searchId(v), v);
+      }
+    }
+    EXPECT_EQ(std::count(hit.begin(), hit.end(), 1), static_cast<std::ptrdiff_t>(n));
+    for (std::uint32_t s = 0; s < n; ++s) {
+      const std::uint32_t v = sg.roadmapId(s);
+      const auto nb = r->neighbours(v);
+      ASSERT_EQ(g.offsets[s + 1] - g.offsets[s], nb.size);
+      for (std::size_t q = 0; q < nb.size; ++q) {
+        EXPECT_EQ(sg.roadmapId(g.neighbours[g.offsets[s] + q]), nb.ids[q]);
+        EXPECT_EQ(g.weights[g.offsets[s] + q], nb.weights[q]);
+      }
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(g.tips[3 * s + d], r->tip(v)[d]);
+      EXPECT_EQ(g.phi[static_cast<std::size_t>(g.num_sections) * s], r->phi(v)[0]);
+    }
+    if (order != VertexOrder::bfs) continue;
+    std::vector<int> hops(n, -1);
+    std::uint32_t root = 0;
+    for (std::uint32_t s = 0; s < n; ++s) {
+      const std::uint32_t v = sg.roadmapId(s);
+      if (hops[v] < 0) {  // a new component starts at its lowest id
+        for (std::uint32_t u = 0; u < v; ++u) ASSERT_GE(hops[u], 0) << "lower id not seen";
+        root = s;
+        std::vector<std::uint32_t> q{v};
+        hops[v] = 0;
+        for (std::size_t i = 0; i < q.size(); ++i) {
+          const auto nb = r->neighbours(q[i]);
+          for (std::size_t k = 0; k < nb.size; ++k) {
+            if (hops[nb.ids[k]] < 0) {
+              hops[nb.ids[k]] = hops[q[i]] + 1;
+              q.push_back(nb.ids[k]);
+            }
+          }
+        }
+      } else if (s > root) {
+        EXPECT_GE(hops[v], hops[sg.roadmapId(s - 1)]) << "search id " << s;
+      }
+    }
   }
 }
 
@@ -95,16 +172,16 @@ TEST(AStar, SharedBoundPrunesWithoutChangingTheAnswer) {
   const auto r = writeAndOpen(h, "bound");
   Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
   SearchData data;
-  const std::uint32_t s = 0, t = 1;
-  const std::vector<double> d = test::dijkstra(*r, s);
-  if (!std::isfinite(d[t])) GTEST_SKIP() << "0 and 1 not connected with this seed";
-  std::atomic<double> bound{d[t]};  // exactly the optimum: the search must still find it
+  const std::uint32_t s = planner.searchId(0), t = planner.searchId(1);
+  const double opt = test::dijkstra(*r, 0)[1];  // roadmap vertex 0 -> 1
+  if (!std::isfinite(opt)) GTEST_SKIP() << "0 and 1 not connected with this seed";
+  std::atomic<double> bound{opt};  // exactly the optimum: the search must still find it
   SearchOptions o;
   o.bound = &bound;
   const SearchResult a = astar(planner.graph(), data, s, &t, 1, o);
   ASSERT_EQ(a.status, SearchResult::Status::found);
-  EXPECT_NEAR(a.cost, d[t], 1e-9);
-  std::atomic<double> tight{d[t] * 0.5};
+  EXPECT_NEAR(a.cost, opt, 1e-9);
+  std::atomic<double> tight{opt * 0.5};
   o.bound = &tight;
   EXPECT_EQ(astar(planner.graph(), data, s, &t, 1, o).status, SearchResult::Status::bounded_out);
 }

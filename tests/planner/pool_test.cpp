@@ -81,6 +81,13 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
   Planner alt(b.r, b.problem, somePose(), ol);
   ol.mode = SearchMode::multi_target;
   Planner alt_multi(b.r, b.problem, somePose(), ol);
+  // The same searches in the roadmap's own ids, and with 3 active landmarks per goal.
+  PlannerOptions oro = ol;
+  oro.vertex_order = VertexOrder::roadmap;
+  Planner alt_roadmap_order(b.r, b.problem, somePose(), oro);
+  PlannerOptions oa = ol;
+  oa.active_landmarks = 3;
+  Planner alt_active(b.r, b.problem, somePose(), oa);
   auto evaluator = b.problem.make_evaluator();
   int found = 0, several = 0;
   for (const Query& q : queries(planner, rng, 30)) {
@@ -130,7 +137,7 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
         EXPECT_LE(j.expanded, m.expanded) << "the joint bound is tighter";
       }
     }
-    for (const Planner* lp : {&alt, &alt_multi}) {
+    for (const Planner* lp : {&alt, &alt_multi, &alt_roadmap_order, &alt_active}) {
       const PlanResult l = lp->plan(q.start, q.target);
       ASSERT_EQ(l.status, PlanStatus::found);
       EXPECT_NEAR(l.cost, res.cost, 1e-6 * (1 + best));

@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 
 #include "ctr/planner/search.h"
+#include "ctr/planner/search_graph.h"
 #include "ctr/planner/shortcut.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/roadmap/sampler.h"
@@ -52,12 +53,19 @@ struct PlannerOptions {
   /// (docs/planner.md).
   Heuristic heuristic = Heuristic::landmarks;
   /// Heuristic::landmarks: landmarks chosen farthest-first in the largest component, one
-  /// Dijkstra over it each at construction (num_landmarks x 4 bytes per vertex).
-  int num_landmarks = 16;
+  /// Dijkstra over it each at construction (num_landmarks x 4 bytes per vertex). [decision] 32:
+  /// on the default 1M roadmap half the expansions of 16 (p95 21k against 38k), 128 MB and
+  /// ~12 s of construction there (docs/planner.md "Search order and landmarks").
+  int num_landmarks = 32;
+  /// Heuristic::landmarks: landmarks used per search (SearchOptions::active_landmarks; 0: all).
+  int active_landmarks = 0;
   /// [decision] multi_target by default: one A* towards all of V^T (h = min over targets)
   /// returns the same cheapest path as SPEC 4's one search per target in parallel, and on
   /// 2 cores it is 2.3x faster at the median on the default 1M roadmap (docs/benchmarks.md).
   SearchMode mode = SearchMode::multi_target;
+  /// How the searches number the vertices (search_graph.h). [decision] bfs: the same costs,
+  /// faster on large roadmaps (docs/planner.md "Search order"); roadmap: the roadmap's ids.
+  VertexOrder vertex_order = VertexOrder::bfs;
   int threads = 0;  ///< search threads incl. the caller (0: hardware_concurrency, at most 8)
   /// Share the cheapest cost found between the parallel searches (pruning; w == 1 only).
   bool share_bound = true;
@@ -179,8 +187,11 @@ class Planner {
   /// Every edge weight >= the joint lower bound (Heuristic::joint_lower_bound is admissible).
   bool jointBoundHolds() const { return joint_bound_ok_; }
   int threads() const;
-  /// The graph as the searches see it (tips in the base frame).
+  /// The graph as the searches see it (tips in the base frame), in search ids: searchId()
+  /// maps a roadmap vertex into it, roadmapId() back (the identity for VertexOrder::roadmap).
   GraphView graph() const;
+  std::uint32_t searchId(std::uint32_t roadmap_vertex) const;
+  std::uint32_t roadmapId(std::uint32_t search_vertex) const;
 
  private:
   struct Impl;

@@ -66,6 +66,12 @@ class SearchData {
     double f, g;
     std::uint32_t v;
   };
+  /// One landmark of a search for one goal: its index, its distance to the goal, and its
+  /// bound at the start.
+  struct Landmark {
+    std::uint32_t index;
+    float to_goal, at_start;
+  };
   /// Starts a new search over n vertices: bumps the generation (clears only on wrap-around or
   /// when the size changes).
   void begin(std::size_t n);
@@ -74,11 +80,13 @@ class SearchData {
   std::vector<Node>& nodes() { return nodes_; }
   const std::vector<Node>& nodes() const { return nodes_; }
   std::vector<Entry>& heap() { return heap_; }
+  std::vector<Landmark>& activeLandmarks() { return landmarks_; }
   std::uint32_t generation() const { return gen_; }
 
  private:
   std::vector<Node> nodes_;
   std::vector<Entry> heap_;
+  std::vector<Landmark> landmarks_;
   std::uint32_t gen_ = 0;
 };
 
@@ -103,6 +111,10 @@ struct SearchOptions {
   /// Shared cost bound (may be null): vertices whose g + h exceeds it are pruned, and a found
   /// path lowers it. Only for weight == 1 (then pruning never changes the result).
   std::atomic<double>* bound = nullptr;
+  /// Heuristic::landmarks: per goal, use only this many landmarks, those that bound the
+  /// start's distance to that goal best (Goldberg and Harrelson's active landmarks; fixed for
+  /// the search, so the heuristic stays consistent); 0 or >= num_landmarks: all.
+  int active_landmarks = 0;
 };
 
 /// A* from `start` to the nearest (in cost) of `goals` (h = min over goals of the scaled tip
