@@ -360,10 +360,18 @@ bool SessionLogReader::loadBlock() {
     std::uint16_t type;
     std::uint32_t count, bytes;
     if (!readBlock(type, count, bytes)) return false;
+    if (type != kBlockRecords) continue;
     // 64-bit product: a 32-bit count * record_bytes can wrap around to `bytes` (a crafted log
-    // would then have next() read far past the block).
-    if (type != kBlockRecords || std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes)
-      continue;
+    // would then have next() read far past the block). A records block whose size is not its
+    // count of records is damage, not an end: reading stops there, the records before it kept.
+    if (std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes) {
+      info_.clean_end = false;
+      info_.end_detail = "damaged block " + std::to_string(info_.blocks - 1) + ": claims " +
+                         std::to_string(count) + " records of " +
+                         std::to_string(info_.record_bytes) + " bytes in " + std::to_string(bytes) +
+                         " bytes (records before it kept)";
+      return false;
+    }
     block_count_ = count;
     block_pos_ = 0;
     return true;

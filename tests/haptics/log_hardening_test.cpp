@@ -10,6 +10,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <vector>
 
 #include "../support/temp_dir.h"
@@ -74,6 +75,33 @@ TEST(SessionLogHardening, CountTimesRecordSizeWrapping32BitsIsNotRecords) {
   SessionLogReader r(p);
   const LogInfo info = r.readAll();
   EXPECT_EQ(info.records, 0u);
+  EXPECT_FALSE(info.clean_end) << "a block that is not its records is damage";
+  EXPECT_NE(info.end_detail.find("damaged block 0"), std::string::npos) << info.end_detail;
+}
+
+// Issue 23's file: good records, then a last block (CRC correct) claiming 536,870,912 records
+// in 0 bytes. Before, the reader skipped it and called the end clean; it is damage, and the
+// records before it are kept.
+TEST(SessionLogHardening, ALastBlockClaimingRecordsInZeroBytesIsDamage) {
+  const std::string p = tmp("claims.ctrlog");
+  {
+    SessionLogWriter w(p, "h", 10);
+    for (int i = 0; i < 25; ++i) {
+      LogRecord r;
+      r.tick = static_cast<std::uint64_t>(i);
+      r.t_s = 1e-3 * i;
+      w.append(r);
+    }
+  }  // 3 record blocks (10, 10, 5) and the summary
+  std::ifstream in(p, std::ios::binary);
+  std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), {});
+  block(b, 1, 536870912u, 0, 0);
+  save(p, b);
+  SessionLogReader r(p);
+  const LogInfo info = r.readAll();
+  EXPECT_EQ(info.records, 25u);
+  EXPECT_FALSE(info.clean_end);
+  EXPECT_NE(info.end_detail.find("claims 536870912 records"), std::string::npos) << info.end_detail;
 }
 
 TEST(SessionLogHardening, SizesBeyondTheFileAreRefusedBeforeAllocation) {
