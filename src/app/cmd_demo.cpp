@@ -20,6 +20,7 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
+#include "ctr/core/clock.h"
 #include "ctr/session/metrics.h"
 #include "ctr/session/session.h"
 #include "demo.h"
@@ -49,9 +50,6 @@ struct DemoOptions {
 };
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 void writeText(const std::filesystem::path& p, const std::string& text) {
   std::ofstream f(p);
@@ -71,7 +69,7 @@ void runDemo(const DemoOptions& o) {
   std::printf("== 1/5 kinematics of the robot\n");
   auto t = Clock::now();
   const int failures = runKinematicsDemo(o.robot, o.out);
-  const double kinematics_s = since(t);
+  const double kinematics_s = core::secondsSince(t);
   if (failures > 0) {
     std::fprintf(stderr, "error: %d configuration(s) found no equilibrium\n", failures);
     exitCode() = 1;
@@ -103,7 +101,7 @@ void runDemo(const DemoOptions& o) {
     std::printf("roadmap: %s (%zu vertices)\n", roadmap_path.c_str(),
                 openRoadmapFor(s, roadmap_path)->numVertices());
   }
-  const double roadmap_s = since(t);
+  const double roadmap_s = core::secondsSince(t);
 
   std::printf("== 3/5 deterministic guided session by the simulated operator (seed %llu)\n",
               static_cast<unsigned long long>(o.seed));
@@ -127,7 +125,7 @@ void runDemo(const DemoOptions& o) {
         return true;
       });
   progress.finish();
-  const double session_s = since(t);
+  const double session_s = core::secondsSince(t);
   std::printf("targets reached: %d of %d in %.1f s of session time (%.1f s wall): %s\n",
               r.targets_reached, r.targets, r.duration_s, session_s, log.c_str());
 
@@ -157,7 +155,7 @@ void runDemo(const DemoOptions& o) {
 #else
   std::printf("this build has no renderer (ctr_render): no pictures\n");
 #endif
-  const double pictures_s = since(t);
+  const double pictures_s = core::secondsSince(t);
 
   std::printf("== 5/5 metrics (the paper's i-vi)\n");
   const session::SessionMetrics m = session::computeMetrics(session_log);
@@ -168,7 +166,7 @@ void runDemo(const DemoOptions& o) {
       m.duration_s, m.tip_travel_m * 1e3, m.setpoint_travel_m * 1e3, m.error_integral_m_min,
       m.dp_ik_mm, m.dt_opt_ms, m.targets_reached, m.targets);
 
-  const double total_s = since(t_all);
+  const double total_s = core::secondsSince(t_all);
   char stages[512];
   std::snprintf(stages, sizeof stages,
                 "{\"kinematics\": %.2f, \"roadmap\": %.2f, \"session\": %.2f, \"pictures\": %.2f, "

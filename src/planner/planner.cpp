@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "ctr/core/clock.h"
 #include "ctr/planner/catmull_rom.h"
 #include "ctr/planner/search_graph.h"
 #include "ctr/planner/weight.h"
@@ -20,9 +21,6 @@ namespace ctr::planner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// A small persistent pool: `size() - 1` workers plus the calling thread, each with its own
 /// SearchData (index 0: the caller). run() hands tasks out through an atomic counter.
@@ -341,10 +339,10 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
     }
     if (res.source_vertex != kNoVertex) res.source_method = SourceMethod::nearest_fallback;
   }
-  res.times.source_s = since(t_start);
+  res.times.source_s = core::secondsSince(t_start);
   if (res.source_vertex == kNoVertex) {
     res.status = PlanStatus::no_source;
-    res.query_time_s = since(t_start);
+    res.query_time_s = core::secondsSince(t_start);
     return res;
   }
   res.source_weight = best_w;
@@ -369,8 +367,8 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
   res.reachable_candidates = near.size();
   if (res.candidates == 0 || near.empty()) {
     res.status = res.candidates == 0 ? PlanStatus::no_candidates : PlanStatus::not_connected;
-    res.times.targets_s = since(t_targets);
-    res.query_time_s = since(t_start);
+    res.times.targets_s = core::secondsSince(t_targets);
+    res.query_time_s = core::secondsSince(t_start);
     return res;
   }
   const std::size_t nc = near.size();
@@ -402,7 +400,7 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
     }
     pick = next;
   }
-  res.times.targets_s = since(t_targets);
+  res.times.targets_s = core::secondsSince(t_targets);
 
   // --- A* (parallel per target, or one multi-goal search).
   const auto t_search = Clock::now();
@@ -433,10 +431,10 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
     if (results[i].status != SearchResult::Status::found) continue;
     if (win == results.size() || results[i].cost < results[win].cost) win = i;
   }
-  res.times.search_s = since(t_search);
+  res.times.search_s = core::secondsSince(t_search);
   if (win == results.size()) {  // cannot happen within one component; never hang or lie
     res.status = PlanStatus::not_connected;
-    res.query_time_s = since(t_start);
+    res.query_time_s = core::secondsSince(t_start);
     return res;
   }
   res.status = PlanStatus::found;
@@ -492,7 +490,7 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
                    r.phi(v).data(), r.alphaTip(v).data(), r.alphaBase(v).data()});
   }
   smooth(ctl, res.samples, res.path_length);
-  res.times.smooth_s = since(t_smooth);
+  res.times.smooth_s = core::secondsSince(t_smooth);
   if (options_.post_process && im.evaluator && res.path_vertices.size() >= 3) {
     const auto t_improve = Clock::now();
     const std::vector<ChainPoint> chain =
@@ -529,9 +527,9 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
     } else {
       res.raw_path_length = res.path_length;
     }
-    res.times.improve_s = since(t_improve);
+    res.times.improve_s = core::secondsSince(t_improve);
   }
-  res.query_time_s = since(t_start);
+  res.query_time_s = core::secondsSince(t_start);
   return res;
 }
 

@@ -7,15 +7,13 @@
 #include <cstdio>
 #include <thread>
 
+#include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
 #include "ctr/roadmap/goal.h"
 
 namespace ctr::roadmap {
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 std::vector<StageStats> specsAsStats(const SamplingProblem& problem, const BuildRequest& request) {
   const std::vector<StageSpec>& stages = request.stages;
   std::vector<StageStats> out;
@@ -71,7 +69,7 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
   log("centre lines of " + std::to_string(vertices.size()) + " vertices ...");
   const Centrelines c = computeCentrelines(problem, vertices, request.threads, request.stop);
   if (stopped()) return rep;
-  info.centreline_s = since(t0);
+  info.centreline_s = core::secondsSince(t0);
   t0 = Clock::now();
   log("local planning ...");
   PlannerStats ps;
@@ -87,7 +85,7 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         if (Clock::now() < next) continue;
         next += std::chrono::seconds(5);
-        const double el = since(start);
+        const double el = core::secondsSince(start);
         const double d = static_cast<double>(done.load());
         const double n = static_cast<double>(vertices.size());
         char buf[160];
@@ -123,7 +121,7 @@ BuildReport finishRoadmap(const SamplingProblem& problem, const BuildRequest& re
         " over eps_max, " + std::to_string(ls.refused_joints) + " joints, " +
         std::to_string(ls.refused_h_cl) + " h_cl)");
   }
-  info.edges_s = since(t0);
+  info.edges_s = core::secondsSince(t0);
   info.planner = ps;
   info.total_s += info.sampling_s + info.centreline_s + info.edges_s;
   log("writing " + request.out_path + " ...");

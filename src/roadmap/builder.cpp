@@ -17,6 +17,7 @@
 
 #include <xxhash.h>
 
+#include "ctr/core/clock.h"
 #include "ctr/core/write_all.h"
 #include "ctr/roadmap/goal.h"
 
@@ -24,9 +25,6 @@ namespace ctr::roadmap {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// CPU time of the calling thread [s] (true core-seconds even on a loaded machine).
 double threadCpuSeconds() {
@@ -531,12 +529,12 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector
   std::uint32_t tick_stage = 0;
   auto account = [&](bool final) {
     std::lock_guard<std::mutex> lock(mu);
-    const double dt = since(last_tick);
+    const double dt = core::secondsSince(last_tick);
     last_tick = Clock::now();
     ledger.addWall(tick_stage, dt);
     if (journal) {
       journal->appendWall(tick_stage, dt);
-      if (final || since(last_sync) >= options.sync_interval_s) {
+      if (final || core::secondsSince(last_sync) >= options.sync_interval_s) {
         journal->sync();
         last_sync = Clock::now();
       }
@@ -557,7 +555,7 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector
       p.accepted = std::min<std::uint64_t>(ledger.acceptedSoFar(s), stages[s].count);
       p.target = stages[s].count;
       p.evaluated = ledger.evaluatedSoFar(s);
-      p.elapsed_s = since(t0);
+      p.elapsed_s = core::secondsSince(t0);
       p.samples_per_s = rate;
       p.final = final;
       // ETA: remaining vertices of this stage at its acceptance, later stages unknown unless
@@ -585,7 +583,7 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector
       }
       if (finished) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (since(last_tick) >= options.progress_interval_s) account(false);
+      if (core::secondsSince(last_tick) >= options.progress_interval_s) account(false);
     }
   } catch (const std::exception& e) {
     {
@@ -600,7 +598,7 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector
   account(true);
   if (failed) throw std::runtime_error("sampling failed: " + error);
   out.complete = ledger.done();
-  out.wall_s = since(t0);
+  out.wall_s = core::secondsSince(t0);
   out.stats = ledger.stats();
   if (out.complete) out.vertices = ledger.assemble(problem.dims);
   return out;

@@ -1,5 +1,6 @@
 #include "ctr/roadmap/local_planner.h"
 
+#include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
 #include "ctr/core/worker_error.h"
 
@@ -22,9 +23,6 @@ namespace ctr::roadmap {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 int threadCount(int threads) {
   return threads > 0 ? threads
@@ -610,7 +608,7 @@ Selection selectNeighbours(const VertexSet& v, const Centrelines& c, const Candi
     stats->candidates += candidates;
     stats->passed += passed;
     stats->selected += selected;
-    stats->select_s += since(t0);
+    stats->select_s += core::secondsSince(t0);
   }
   return sel;
 }
@@ -661,7 +659,7 @@ CsrGraph mutualGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
   });
   if (stats) {
     stats->edges = g.numEdges();
-    stats->csr_s += since(t0);
+    stats->csr_s += core::secondsSince(t0);
   }
   return g;
 }
@@ -721,7 +719,7 @@ CsrGraph unionGraph(const Selection& sel, std::size_t n, PlannerStats* stats) {
   });
   if (stats) {
     stats->edges = g.numEdges();
-    stats->csr_s += since(t0);
+    stats->csr_s += core::secondsSince(t0);
   }
   return g;
 }

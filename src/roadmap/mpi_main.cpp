@@ -22,6 +22,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/terminal.h"
@@ -45,10 +46,6 @@ struct AssignMsg {
   std::uint64_t block;
   double gamma, d_col, d_sta;
 };
-
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 void bcastBytes(std::vector<unsigned char>& buf, int root) {
   unsigned long long n = buf.size();
@@ -178,19 +175,19 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
         --active;
       }
     }
-    if (since(last_tick) >= 0.5 || active == 0) {
-      const double dt = since(last_tick);
+    if (ctr::core::secondsSince(last_tick) >= 0.5 || active == 0) {
+      const double dt = ctr::core::secondsSince(last_tick);
       last_tick = Clock::now();
       ledger.addWall(tick_stage, dt);
       journal.appendWall(tick_stage, dt);
-      if (since(last_sync) >= q.sync_interval_s) {
+      if (ctr::core::secondsSince(last_sync) >= q.sync_interval_s) {
         journal.sync();
         last_sync = Clock::now();
       }
       const std::uint32_t s =
           ledger.done() ? static_cast<std::uint32_t>(q.stages.size() - 1) : ledger.currentStage();
       tick_stage = s;
-      if (progress && since(last_progress) >= 0.5) {
+      if (progress && ctr::core::secondsSince(last_progress) >= 0.5) {
         last_progress = Clock::now();
         Progress p;
         p.stage = s;
@@ -199,7 +196,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
         p.accepted = std::min<std::uint64_t>(ledger.acceptedSoFar(s), q.stages[s].count);
         p.target = q.stages[s].count;
         p.evaluated = ledger.evaluatedSoFar(s);
-        p.elapsed_s = since(t0);
+        p.elapsed_s = ctr::core::secondsSince(t0);
         std::uint64_t eval = 0;
         for (std::uint32_t k = 0; k < q.stages.size(); ++k) eval += ledger.evaluatedSoFar(k);
         p.samples_per_s = static_cast<double>(eval - last_eval) / dt;
@@ -260,7 +257,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   bcastVector(v.alpha_base, 0);
   bcastVector(v.tip, 0);
   const Centrelines c = computeCentrelines(problem, v, o.threads);
-  info.centreline_s = since(tc);
+  info.centreline_s = ctr::core::secondsSince(tc);
   auto te = Clock::now();
   const CandidateIndex index(v, q.edges);
   const std::size_t n = v.size();
@@ -294,7 +291,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   CsrGraph g = selectionGraph(all, n, q.edges.rule, &ps);
   g = addLinks(g, v, c, q.edges, links);  // the goal stage's walk links, as in finishRoadmap
   ps.edges = g.numEdges();
-  info.edges_s = since(te);
+  info.edges_s = ctr::core::secondsSince(te);
   info.planner = ps;
   info.total_s = info.sampling_s + info.centreline_s + info.edges_s;
   RoadmapContents rc = roadmapContents(problem, q.random, q.edges, stats, v, g, info);
