@@ -19,11 +19,13 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/limits.h"
 #include "ctr/kinematics/robot_model.h"
 
 namespace ctr::kinematics::detail {
 
-constexpr int kMaxTubes = 16;
+/// The tube capacity of the passes' fixed-size scratch: core's (RobotModel refuses more).
+constexpr int kMaxTubes = core::kMaxTubes;
 
 inline double value(double x) { return x; }
 template <class T>

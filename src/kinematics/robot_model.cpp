@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ctr/core/fnv1a.h"
+#include "ctr/core/limits.h"
 #include "ctr/core/units.h"
 
 namespace ctr::kinematics {
@@ -29,7 +30,10 @@ RobotModel::RobotModel(std::vector<TubeParams> tubes, std::vector<SectionParams>
       tubes_(std::move(tubes)),
       sections_(std::move(sections)) {
   if (tubes_.empty()) fail("robot has no tubes");
-  if (tubes_.size() > 16) fail("robot has more than 16 tubes");
+  if (tubes_.size() > static_cast<std::size_t>(core::kMaxTubes)) {
+    fail("robot has more than " + std::to_string(core::kMaxTubes) +
+         " tubes (core::kMaxTubes: the capacity of every module's fixed-size records)");
+  }
   for (std::size_t i = 0; i < tubes_.size(); ++i) {
     const TubeParams& t = tubes_[i];
     const std::string who = "tube " + std::to_string(i) + " (" + t.name + ")";

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "ctr/core/limits.h"
 #include "ctr/core/units.h"
 #include "ctr/kinematics/jacobian.h"
 #include "ctr/kinematics/stability.h"
@@ -512,6 +513,28 @@ TEST(RobotModel, RejectsBadPlacementsWithReasons) {
                            test::makeTube(0.1, 0.05, 1, 1.0e-3, 0.8e-3)},
                           {}),
                std::invalid_argument);
+}
+
+// The tube capacity is core's (every module's fixed-size records hold core::kMaxTubes): a
+// robot of that many nested straight tubes is accepted, one more is refused with the reason.
+TEST(RobotModel, RefusesMoreTubesThanTheCoreCapacity) {
+  auto nested = [](int n) {
+    std::vector<TubeParams> tubes;
+    for (int i = 0; i < n; ++i) {
+      const double od = 0.6e-3 + 0.3e-3 * i;
+      tubes.push_back(test::makeTube(0.3 - 0.01 * i, 0.0, 0.0, od, od - 0.1e-3));
+    }
+    return tubes;
+  };
+  EXPECT_NO_THROW(RobotModel(nested(core::kMaxTubes), {}));
+  try {
+    RobotModel(nested(core::kMaxTubes + 1), {});
+    ADD_FAILURE() << "a robot of " << core::kMaxTubes + 1 << " tubes was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("more than " + std::to_string(core::kMaxTubes) + " tubes"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(RobotModel, TubeEndsOverloadsAgree) {

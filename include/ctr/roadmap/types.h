@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ctr/core/limits.h"
+#include "ctr/core/thresholds.h"
 #include "ctr/core/units.h"
 
 namespace ctr::roadmap {
@@ -31,8 +32,8 @@ struct Dims {
 
 /// Acceptance thresholds of (7): accept iff d_col >= d_col and d_sta >= d_sta.
 struct AcceptThresholds {
-  double d_col = 1e-3;               ///< d_col^thres [m]
-  double d_sta = 5.0 * kPi / 180.0;  ///< d_sta^thres [rad]
+  double d_col = core::kDColThreshold;  ///< d_col^thres [m]
+  double d_sta = core::kDStaThreshold;  ///< d_sta^thres [rad]
 };
 
 /// One entry of the sampling schedule: gamma_phi of (5), how many vertices to accept with it,

@@ -14,6 +14,7 @@
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/core/bad_input.h"
+#include "ctr/core/thresholds.h"
 #include "ctr/core/units.h"
 #include "ctr/kinematics/robot_model.h"
 
@@ -21,8 +22,8 @@ namespace ctr::scene {
 
 /// Acceptance thresholds of (7) and discretisations (SI).
 struct Thresholds {
-  double d_col = 1e-3;                        ///< d_col^thres [m]
-  double d_sta = 5.0 * core::kPi / 180.0;     ///< d_sta^thres [rad]
+  double d_col = core::kDColThreshold;        ///< d_col^thres [m]
+  double d_sta = core::kDStaThreshold;        ///< d_sta^thres [rad]
   double arc_step_fk = 1e-3;                  ///< eps_Arc,FK [m]
   double arc_step_sta = 2e-3;                 ///< eps_Arc,Sta [m]
   double angle_step_sta = core::kPi / 180.0;  ///< eps_alpha,Sta [rad]
