@@ -17,6 +17,7 @@
 #include "ctr/ik/cost.h"
 #include "ctr/ik/pool.h"
 #include "ctr/kinematics/tip_to_base.h"
+#include "task_target.h"
 #ifdef CTR_IK_HAS_SCENE
 #include "ctr/ik/scene_collision.h"
 #include "ctr/scene/scene.h"
@@ -30,7 +31,7 @@ namespace {
 struct IkOptions {
   std::string scene;
   std::string target_mm;
-  int target_index = -1;
+  int target_index = kTargetNotGiven;  // 1-based (task_target.h)
   std::string from_phi_mm, from_alpha_deg;
   bool from_tip_angles = false;
   double time_ms = 200;
@@ -40,9 +41,9 @@ struct IkOptions {
 
 void runIk(const IkOptions& o) {
   // What needs no scene is checked before the (seconds-long) anatomy is built.
-  if (!o.target_mm.empty() && o.target_index >= 0)
+  if (!o.target_mm.empty() && o.target_index != kTargetNotGiven)
     throw UsageError{"--target-index and --target-mm exclude each other"};
-  if (o.target_mm.empty() && o.target_index < 0)
+  if (o.target_mm.empty() && o.target_index == kTargetNotGiven)
     throw UsageError{"--target-mm (or --target-index) is required"};
   Eigen::VectorXd target(3);
   if (!o.target_mm.empty())
@@ -74,11 +75,8 @@ void runIk(const IkOptions& o) {
 #endif
   const kinematics::RobotModel& model = *problem->robot;
   const int ns = model.numSections(), nt = model.numTubes();
-  if (o.target_index >= 0) {
-    if (o.target_index >= static_cast<int>(scene_targets.size()))
-      throw UsageError{"--target-index: the scene has " + std::to_string(scene_targets.size()) +
-                       " targets"};
-    target = scene_targets[o.target_index];
+  if (o.target_index != kTargetNotGiven) {
+    target = scene_targets[taskTargetIndex("--target-index", o.target_index, scene_targets.size())];
   }
 
   // Start: --from-phi-mm / --from-alpha-deg, else the cold-start search from the default start.
@@ -168,7 +166,7 @@ const CommandRegistrar kRegisterIk("ik", [](CLI::App& root) {
   sub->add_option("--target-mm", opts->target_mm,
                   "target tip position X,Y,Z in the world frame [mm]");
   sub->add_option("--target-index", opts->target_index,
-                  "instead of --target-mm: the scene's task target number (0-based)");
+                  "instead of --target-mm: the scene's task target I (1-based)");
   sub->add_option(
       "--from-phi-mm", opts->from_phi_mm,
       "start: extension of each section, innermost first [mm] (default 35% of phi_max)");

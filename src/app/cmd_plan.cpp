@@ -20,13 +20,14 @@
 #include "ctr/scene/tip_route_options.h"
 #include "ctr/session/follow.h"
 #include "scene_roadmap.h"
+#include "task_target.h"
 
 namespace ctr::app {
 namespace {
 
 struct PlanOptions {
   std::string roadmap, scene;
-  int target_index = 0;  // 1-based; 0: not given
+  int target_index = kTargetNotGiven;  // 1-based (task_target.h)
   std::string target_mm;
   std::string from_phi_mm, from_alpha_deg;
   bool from_tip_angles = false;
@@ -83,7 +84,7 @@ planner::Configuration startConfiguration(const scene::Scene& s, const PlanOptio
 
 void runPlan(const PlanOptions& o) {
   if (o.roadmap.empty()) throw UsageError{"--roadmap: required"};
-  if ((o.target_index > 0) == !o.target_mm.empty()) {
+  if ((o.target_index != kTargetNotGiven) == !o.target_mm.empty()) {
     throw UsageError{"give exactly one of --target-index I and --target-mm X,Y,Z"};
   }
   if (o.targets_max < 1) throw UsageError{"--targets-max: must be >= 1"};
@@ -94,12 +95,8 @@ void runPlan(const PlanOptions& o) {
     throw UsageError{"--speed-mm-s: must lie in (0, 100]"};
   const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
   Eigen::Vector3d p_WT;
-  if (o.target_index > 0) {
-    if (o.target_index > static_cast<int>(s.targets_W.size())) {
-      throw UsageError{"--target-index: the scene has " + std::to_string(s.targets_W.size()) +
-                       " targets (1-based)"};
-    }
-    p_WT = s.targets_W[static_cast<std::size_t>(o.target_index - 1)];
+  if (o.target_index != kTargetNotGiven) {
+    p_WT = s.targets_W[taskTargetIndex("--target-index", o.target_index, s.targets_W.size())];
   } else {
     p_WT = parseVector("--target-mm", o.target_mm, 3, "x, y, z in the world frame", 1e-3);
   }

@@ -14,6 +14,7 @@
 #include "ctr/render/scene_frames.h"
 #include "ctr/scene/scene.h"
 #include "pictures.h"
+#include "task_target.h"
 
 namespace ctr::app {
 namespace {
@@ -22,7 +23,7 @@ struct RenderCli {
   std::string scene;
   ConfigurationFlags configuration;
   std::string set_point_mm;
-  int target_index = 0;
+  int target_index = kTargetNotGiven;  // 1-based (task_target.h)
   std::string png;
   PictureOptions picture;
 };
@@ -58,10 +59,12 @@ void runRender(const RenderCli& o) {
     req.tip_angles = true;
     checkPlacement(model, req.s_end);
   }
-  if (o.target_index < 0 || o.target_index > static_cast<int>(s.targets_W.size())) {
-    throw UsageError{"--target-index: expected 1.." + std::to_string(s.targets_W.size())};
-  }
-  fo.target_index = o.target_index;
+  fo.target_index =  // 0: no current target
+      o.target_index == kTargetNotGiven
+          ? 0
+          : static_cast<int>(
+                taskTargetIndex("--target-index", o.target_index, s.targets_W.size())) +
+                1;
   fo.overlay = ro.overlay;
   kinematics::KinematicsData data(model, req.arc_step);
   const FkResult r = solveFk(model, req, data);

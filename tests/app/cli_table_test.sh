@@ -96,6 +96,12 @@ expect2 "ik --target-mm 1,2"
 expect2 "ik --target-mm 1,2,3 --target-index 0"
 expect2 "ik --target-mm 1,2,3 --time-ms -5"
 expect2 "ik --target-index 99999"
+# One numbering of task targets for every command (1..N): 0 names none, and says so.
+for c in "ik --target-index 0" "plan --roadmap $src/tests/data/default-core.rmap --target-index 0" \
+  "render --target-index 0 --png $tmp/out.png"; do
+  expect2 "$c" "$tmp/out.png"
+  grep -q "targets are numbered 1\.\.13" stderr.txt || fail "[$c] $(cat stderr.txt)"
+done
 # --- roadmap
 expect2 "roadmap"
 expect2 "roadmap build"
