@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "ctr/haptics/device.h"
-#include "ctr/haptics/snapshot.h"
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/handover.h"
+#include "ctr/haptics/channels.h"
 
 namespace ctr::haptics {
 namespace {

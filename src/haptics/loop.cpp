@@ -207,7 +207,7 @@ class SessionLogger {
       }
     });
   }
-  SessionLogWriter writer_;
+  HapticsLogWriter writer_;
   std::unique_ptr<Queue> queue_;
   std::atomic<bool> running_{true}, failed_{false};
   core::WorkerError error_;

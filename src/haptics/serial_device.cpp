@@ -25,8 +25,8 @@
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/protocol.h"
-#include "ctr/haptics/snapshot.h"
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/handover.h"
+#include "ctr/haptics/channels.h"
 
 namespace ctr::haptics {
 

@@ -78,7 +78,7 @@ std::size_t logRecordBytes() {
   return n;
 }
 
-SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
+HapticsLogWriter::HapticsLogWriter(const std::string& path, const std::string& header_text,
                                    std::uint32_t records_per_block)
     : path_(path),
       what_("session log " + path),
@@ -87,13 +87,13 @@ SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& h
   writeHeader(header_text, LogContainer{});
 }
 
-SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
+HapticsLogWriter::HapticsLogWriter(const std::string& path, const std::string& header_text,
                                    const LogContainer& container)
     : path_(path), what_("session log " + path), per_block_(0) {
   writeHeader(header_text, container);
 }
 
-void SessionLogWriter::writeHeader(const std::string& header_text, const LogContainer& cont) {
+void HapticsLogWriter::writeHeader(const std::string& header_text, const LogContainer& cont) {
   const std::string& path = path_;
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) {
@@ -127,14 +127,14 @@ void SessionLogWriter::writeHeader(const std::string& header_text, const LogCont
   good_end_ = h.size();
 }
 
-SessionLogWriter::~SessionLogWriter() {
+HapticsLogWriter::~HapticsLogWriter() {
   try {
     close();
   } catch (...) {
   }
 }
 
-void SessionLogWriter::append(const LogRecord& r) {
+void HapticsLogWriter::append(const LogRecord& r) {
   if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
   std::uint8_t* p = buf_.data() + kBlockHeader + in_buf_ * logRecordBytes();
   visitRecord(r, [&](const char*, const auto& v) { putLe(p, v); });
@@ -142,13 +142,13 @@ void SessionLogWriter::append(const LogRecord& r) {
   if (++in_buf_ == per_block_) flush();
 }
 
-void SessionLogWriter::flush() {
+void HapticsLogWriter::flush() {
   if (in_buf_ == 0 || fd_ < 0) return;
   writeBuffered(kBlockRecords, in_buf_, in_buf_ * logRecordBytes());
   in_buf_ = 0;
 }
 
-void SessionLogWriter::writeSummary(const std::string& text) {
+void HapticsLogWriter::writeSummary(const std::string& text) {
   flush();
   if (fd_ < 0) return;
   std::vector<std::uint8_t> b(kBlockHeader + text.size() + 4);
@@ -158,7 +158,7 @@ void SessionLogWriter::writeSummary(const std::string& text) {
   std::swap(b, buf_);
 }
 
-void SessionLogWriter::writeBlock(std::uint16_t type, std::uint32_t count,
+void HapticsLogWriter::writeBlock(std::uint16_t type, std::uint32_t count,
                                   const std::uint8_t* payload, std::size_t n) {
   flush();
   if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
@@ -175,7 +175,7 @@ void SessionLogWriter::writeBlock(std::uint16_t type, std::uint32_t count,
 }
 
 // The payload is already in buf_ after the header.
-void SessionLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n) {
+void HapticsLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n) {
   std::uint8_t* p = buf_.data();
   putLe(p, kBlockMagic);
   putLe(p, type);
@@ -203,7 +203,7 @@ void SessionLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, st
   good_end_ += kBlockHeader + n + 4;
 }
 
-void SessionLogWriter::close() {
+void HapticsLogWriter::close() {
   if (fd_ < 0) return;
   flush();
   ::fsync(fd_);

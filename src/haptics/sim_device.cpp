@@ -3,7 +3,7 @@
 #include "ctr/core/seqlock.h"
 #include "ctr/core/units.h"
 #include "ctr/core/worker_error.h"
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 
 #include <fcntl.h>
 #include <pthread.h>

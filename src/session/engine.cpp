@@ -27,7 +27,7 @@ SessionOptions alignMapping(SessionOptions o, const Robot& robot) {
 const char* toString(Mode m) { return m == Mode::kGuided ? "guided" : "free"; }
 
 SessionEngine::SessionEngine(EngineModels models, const Eigen::VectorXd& q_start,
-                             SessionOptions options, SessionLogV2Writer* log)
+                             SessionOptions options, SessionLogWriter* log)
     : models_(std::move(models)),
       options_(options),
       log_(log),

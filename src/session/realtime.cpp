@@ -18,9 +18,9 @@
 #include "ctr/core/snapshots.h"
 #include "ctr/core/stop.h"
 #include "ctr/core/worker_error.h"
+#include "ctr/haptics/channels.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/sim_device.h"
-#include "ctr/haptics/snapshots.h"
 #include "ctr/haptics/tick.h"
 #include "ctr/ik/pool.h"
 #include "run_summary.h"
@@ -122,7 +122,7 @@ class Runner {
       const double start_unix =
           std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
               .count();
-      log_ = std::make_unique<SessionLogV2Writer>(log_path, sessionHeader(setup), start_unix);
+      log_ = std::make_unique<SessionLogWriter>(log_path, sessionHeader(setup), start_unix);
     }
     engine_ =
         std::make_unique<SessionEngine>(setup.models, setup.q_start, setup.options, log_.get());
@@ -605,7 +605,7 @@ class Runner {
   std::string faults_text_;
   std::vector<haptics::FaultSpec> fault_specs_;
   Operator op_;
-  std::unique_ptr<SessionLogV2Writer> log_;
+  std::unique_ptr<SessionLogWriter> log_;
   std::unique_ptr<SessionEngine> engine_;
   DeviceRig rig_;
   std::unique_ptr<ik::IkPool> pool_;

@@ -278,9 +278,9 @@ SessionSetup setupFromLog(const SessionLog& log, const SessionConfig& c) {
 
 RunResult runDeterministic(SessionSetup& setup, const std::string& log_path,
                            const Progress& progress) {
-  std::unique_ptr<SessionLogV2Writer> log;
+  std::unique_ptr<SessionLogWriter> log;
   if (!log_path.empty()) {
-    log = std::make_unique<SessionLogV2Writer>(log_path, sessionHeader(setup), 0.0);
+    log = std::make_unique<SessionLogWriter>(log_path, sessionHeader(setup), 0.0);
   }
   SessionEngine engine(setup.models, setup.q_start, setup.options, log.get());
   Operator op(setup.config.op, setup.op_params);
@@ -315,10 +315,10 @@ ReplayResult replayLog(const SessionLog& original, const std::string& roadmap_ov
                        const std::string& out_path, const Progress& progress) {
   const SessionConfig c = configFromLog(original, roadmap_override);
   SessionSetup setup = setupFromLog(original, c);
-  std::unique_ptr<SessionLogV2Writer> log;
+  std::unique_ptr<SessionLogWriter> log;
   if (!out_path.empty()) {
-    log = std::make_unique<SessionLogV2Writer>(out_path, original.info.header_text,
-                                               original.info.start_unix_s);
+    log = std::make_unique<SessionLogWriter>(out_path, original.info.header_text,
+                                             original.info.start_unix_s);
   }
   // Keep what the replay writes to compare it with the original as it goes.
   SessionEngine engine(setup.models, setup.q_start, setup.options, log.get());

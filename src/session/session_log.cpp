@@ -185,8 +185,8 @@ bool sameRecord(const SessionRecord& a, const SessionRecord& b) {
   return x == y;
 }
 
-SessionLogV2Writer::SessionLogV2Writer(const std::string& path, const std::string& header_text,
-                                       double start_unix_s, std::uint32_t records_per_block)
+SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
+                                   double start_unix_s, std::uint32_t records_per_block)
     : path_(path),
       w_(path, header_text,
          haptics::LogContainer{kSessionLogVersion, static_cast<std::uint32_t>(sessionRecordBytes()),
@@ -195,25 +195,25 @@ SessionLogV2Writer::SessionLogV2Writer(const std::string& path, const std::strin
   recs_.reserve(per_block_ * sessionRecordBytes());
 }
 
-SessionLogV2Writer::~SessionLogV2Writer() {
+SessionLogWriter::~SessionLogWriter() {
   try {
     close();
   } catch (...) {
   }
 }
 
-void SessionLogV2Writer::append(const SessionRecord& r) {
+void SessionLogWriter::append(const SessionRecord& r) {
   visitRecord(r, [&](const char*, const auto& v) { put(recs_, v); });
   ++records_;
   if (++n_recs_ >= per_block_) flush();
 }
 
-void SessionLogV2Writer::event(const Event& e) {
+void SessionLogWriter::event(const Event& e) {
   serialise(e, evs_);
   ++n_evs_;
 }
 
-void SessionLogV2Writer::flush() {
+void SessionLogWriter::flush() {
   if (n_evs_ > 0) {
     w_.writeBlock(haptics::kLogBlockEvents, n_evs_, evs_.data(), evs_.size());
     evs_.clear();
@@ -226,12 +226,12 @@ void SessionLogV2Writer::flush() {
   }
 }
 
-void SessionLogV2Writer::writeSummary(const std::string& text) {
+void SessionLogWriter::writeSummary(const std::string& text) {
   flush();
   w_.writeSummary(text);
 }
 
-void SessionLogV2Writer::close() {
+void SessionLogWriter::close() {
   flush();
   w_.close();
 }

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
 
   // Session log: 250 records in blocks of 100, and a summary (mode 1: CRCs fixed by the harness).
   {
-    haptics::SessionLogWriter w(tmp + ".ctrlog", "device = fuzz seed\n", 100);
+    haptics::HapticsLogWriter w(tmp + ".ctrlog", "device = fuzz seed\n", 100);
     for (int i = 0; i < 25; ++i) {
       haptics::LogRecord r;
       r.tick = static_cast<std::uint64_t>(i);

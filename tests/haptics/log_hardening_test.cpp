@@ -85,7 +85,7 @@ TEST(SessionLogHardening, CountTimesRecordSizeWrapping32BitsIsNotRecords) {
 TEST(SessionLogHardening, ALastBlockClaimingRecordsInZeroBytesIsDamage) {
   const std::string p = tmp("claims.ctrlog");
   {
-    SessionLogWriter w(p, "h", 10);
+    HapticsLogWriter w(p, "h", 10);
     for (int i = 0; i < 25; ++i) {
       LogRecord r;
       r.tick = static_cast<std::uint64_t>(i);
@@ -136,7 +136,7 @@ TEST(SessionLogHardening, FileSizeLimitLeavesAValidLogUpToItsLastBlock) {
     rlimit rl{limit, limit};
     if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
     try {
-      SessionLogWriter w(p, std::string(4000, 'h'), 10);
+      HapticsLogWriter w(p, std::string(4000, 'h'), 10);
       for (int i = 0; i < 1000; ++i) {
         LogRecord r;
         r.tick = static_cast<std::uint64_t>(i);

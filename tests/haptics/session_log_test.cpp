@@ -15,7 +15,7 @@ using namespace ctr::haptics;
 namespace {
 std::string tmp(const std::string& name) { return ctr::test_support::uniqueTempPath(name); }
 void writeLog(const std::string& path, int n) {
-  SessionLogWriter w(path, "device = test\n", 100);
+  HapticsLogWriter w(path, "device = test\n", 100);
   for (int i = 0; i < n; ++i) {
     LogRecord r;
     r.tick = i;

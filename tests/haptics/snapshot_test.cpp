@@ -5,7 +5,7 @@
 #include <atomic>
 #include <thread>
 
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 
 using namespace ctr::haptics;
 

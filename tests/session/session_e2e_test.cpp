@@ -98,7 +98,7 @@ TEST_F(SessionE2e, AChangedInputDivergesFirstAtItsTick) {
   SessionLog log = readSessionLog(a);
   const std::size_t k = 1234;
   {  // the same log with the hand 1 mm off at tick k
-    SessionLogV2Writer w(m, log.info.header_text, 0.0);
+    SessionLogWriter w(m, log.info.header_text, 0.0);
     std::size_t ev = 0;
     for (std::size_t i = 0; i < log.records.size(); ++i) {
       while (ev < log.events.size() && log.events[ev].tick <= log.records[i].tick) {

@@ -48,7 +48,7 @@ TEST(SessionLogV2, RoundTripsRecordsEventsHeaderAndSummary) {
       formatHeader({{"format", "ctrguide session log 2"}, {"seed", "7"}},
                    {{"scene", "name: x\nrobot: y\n"}, {"operator", "a = 1"}});
   {
-    SessionLogV2Writer w(path, header, 0.0, 10);
+    SessionLogWriter w(path, header, 0.0, 10);
     for (std::uint64_t k = 0; k < 25; ++k) {
       if (k == 3) {
         Event e;
@@ -94,7 +94,7 @@ TEST(SessionLogV2, RoundTripsRecordsEventsHeaderAndSummary) {
 TEST(SessionLogV2, ACutFileKeepsItsCompleteBlocks) {
   const std::string path = tmpPath("cut.ctrlog");
   {
-    SessionLogV2Writer w(path, "format = ctrguide session log 2\n", 0.0, 10);
+    SessionLogWriter w(path, "format = ctrguide session log 2\n", 0.0, 10);
     for (std::uint64_t k = 0; k < 30; ++k) w.append(makeRecord(k));
   }
   // A crash while the last block was written: cut into it.
@@ -108,7 +108,7 @@ TEST(SessionLogV2, ACutFileKeepsItsCompleteBlocks) {
 TEST(SessionLogV2, AVersion1LogIsRefusedWithAOneLineReason) {
   const std::string path = tmpPath("v1.ctrlog");
   {
-    haptics::SessionLogWriter w(path, "device = sim\n");
+    haptics::HapticsLogWriter w(path, "device = sim\n");
     w.append(haptics::LogRecord{});
   }
   EXPECT_EQ(logVersion(path), 1u);
@@ -122,7 +122,7 @@ TEST(SessionLogV2, AVersion1LogIsRefusedWithAOneLineReason) {
   }
   // ... and the v1 reader refuses a v2 log, naming what reads it.
   const std::string p2 = tmpPath("v2.ctrlog");
-  { SessionLogV2Writer w(p2, "format = 2\n", 0.0); }
+  { SessionLogWriter w(p2, "format = 2\n", 0.0); }
   try {
     haptics::SessionLogReader r(p2);
     FAIL() << "a v2 log was read as v1";

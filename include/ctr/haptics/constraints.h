@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 
 namespace ctr::anatomy {
 class Anatomy;

@@ -15,7 +15,7 @@
 
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/session_log.h"
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 #include "ctr/haptics/tick.h"
 
 namespace ctr::haptics {

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 
 namespace ctr::haptics {
 
@@ -61,15 +61,17 @@ struct LogRecord {
 /// Bytes of one serialised record.
 std::size_t logRecordBytes();
 
-class SessionLogWriter {
+/// Writes the haptics log (format v1: `ctrguide haptics`'s records) or, through the second
+/// constructor, another format's blocks in the same container (session::SessionLogWriter's v2).
+class HapticsLogWriter {
  public:
   /// Creates the file (throws std::runtime_error naming it). records_per_block: 100 = 0.1 s.
-  SessionLogWriter(const std::string& path, const std::string& header_text,
+  HapticsLogWriter(const std::string& path, const std::string& header_text,
                    std::uint32_t records_per_block = 100);
   /// A writer of another format on the same container: blocks come only through writeBlock().
-  SessionLogWriter(const std::string& path, const std::string& header_text,
+  HapticsLogWriter(const std::string& path, const std::string& header_text,
                    const LogContainer& container);
-  ~SessionLogWriter();
+  ~HapticsLogWriter();
   /// Buffers a record; writes a block when full.
   void append(const LogRecord& r);
   /// Writes the partial block now.

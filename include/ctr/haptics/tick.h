@@ -11,7 +11,7 @@
 
 #include "ctr/haptics/constraints.h"
 #include "ctr/haptics/friction.h"
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 
 namespace ctr::haptics {
 

@@ -22,7 +22,7 @@
 #include <Eigen/Geometry>
 
 #include "ctr/core/snapshots.h"
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 #include "ctr/haptics/tick.h"
 #include "ctr/ik/cost.h"
 #include "ctr/session/det_ik.h"
@@ -87,7 +87,7 @@ class SessionEngine {
  public:
   /// q_start = [phi, alpha^T] (must be safe). log may be null.
   SessionEngine(EngineModels models, const Eigen::VectorXd& q_start, SessionOptions options,
-                SessionLogV2Writer* log);
+                SessionLogWriter* log);
   ~SessionEngine();
   SessionEngine(const SessionEngine&) = delete;
   SessionEngine& operator=(const SessionEngine&) = delete;
@@ -155,7 +155,7 @@ class SessionEngine {
 
   EngineModels models_;
   SessionOptions options_;
-  SessionLogV2Writer* log_;
+  SessionLogWriter* log_;
   Robot robot_;
   haptics::HapticTick haptic_;
   DeterministicIk ik_;

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "ctr/haptics/snapshots.h"
+#include "ctr/haptics/channels.h"
 #include "ctr/ik/pool.h"
 #include "ctr/planner/planner.h"
 

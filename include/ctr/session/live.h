@@ -17,7 +17,7 @@
 #include "ctr/core/seqlock.h"
 #include "ctr/core/snapshots.h"
 #include "ctr/core/spsc_ring.h"
-#include "ctr/haptics/snapshot.h"
+#include "ctr/haptics/handover.h"
 #include "ctr/session/engine.h"
 #include "ctr/session/session_log.h"
 

@@ -116,12 +116,12 @@ std::size_t sessionRecordBytes();
 bool sameRecord(const SessionRecord& a, const SessionRecord& b);
 
 /// Writes a v2 log. Not thread safe: one writer thread (the session's).
-class SessionLogV2Writer {
+class SessionLogWriter {
  public:
   /// Creates the file (std::runtime_error naming it). start_unix_s: 0 for deterministic logs.
-  SessionLogV2Writer(const std::string& path, const std::string& header_text, double start_unix_s,
-                     std::uint32_t records_per_block = 100);
-  ~SessionLogV2Writer();
+  SessionLogWriter(const std::string& path, const std::string& header_text, double start_unix_s,
+                   std::uint32_t records_per_block = 100);
+  ~SessionLogWriter();
   void append(const SessionRecord& r);
   void event(const Event& e);
   /// Writes the buffered events, then the buffered records.
@@ -133,7 +133,7 @@ class SessionLogV2Writer {
 
  private:
   std::string path_;
-  haptics::SessionLogWriter w_;
+  haptics::HapticsLogWriter w_;
   std::uint32_t per_block_;
   std::vector<std::uint8_t> recs_, evs_;
   std::uint32_t n_recs_ = 0, n_evs_ = 0;

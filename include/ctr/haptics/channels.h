@@ -1,4 +1,5 @@
 #pragma once
+// The haptic loop's three channels (HapticChannels; the hand-over mechanisms are handover.h).
 // The values exchanged with the 1 kHz haptic loop are the core contract
 // (include/ctr/core/snapshots.h: GuidancePath, IkSnapshot, SetPointSnapshot, shared with the IK
 // pool and the planner); this header names them in ctr::haptics and bundles the loop's three
@@ -10,7 +11,7 @@
 //   (HapticChannels::set_point)
 
 #include "ctr/core/snapshots.h"
-#include "ctr/haptics/snapshot.h"
+#include "ctr/haptics/handover.h"
 
 namespace ctr::haptics {
 

@@ -1,5 +1,6 @@
 #pragma once
-// Lock-free hand-over of plain values between one writer thread and one reader thread, for the
+// Lock-free hand-over of plain values between one writer thread and one reader thread (the
+// mechanisms; the haptic loop's channels built on them: channels.h), for the
 // 1 kHz loop (STYLE "Real-time code"): neither side ever blocks, allocates or takes a lock.
 //
 //   Seqlock<T>     small T (<= a few hundred bytes), copied on every read: core::Seqlock
