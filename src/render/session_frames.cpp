@@ -29,7 +29,7 @@ void recordFrame(const scene::Scene& scene, const session::SessionRecord& r,
                  const std::vector<Eigen::Vector3d>& path_W, const std::vector<std::uint8_t>& done,
                  double loop_hz, const Eigen::Matrix3d& R_WD, CameraKind camera, Frame& f) {
   const kinematics::RobotModel& model = *scene.robot;
-  const int nj = std::min(model.numJoints(), session::kLogJoints);
+  const int nj = std::min(model.numJoints(), core::kMaxJoints);
   f.scene = &scene;
   f.camera = camera;
   f.camera_pose.reset();

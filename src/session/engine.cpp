@@ -40,7 +40,8 @@ SessionEngine::SessionEngine(EngineModels models, const Eigen::VectorXd& q_start
   out_.p_W = robot_.tipW();
   done_.assign(models_.targets_W.size(), 0);
   current_ = models_.targets_W.empty() ? -1 : 0;
-  if (models_.problem->robot->numSections() + models_.problem->robot->numTubes() > kLogJoints) {
+  if (models_.problem->robot->numSections() + models_.problem->robot->numTubes() >
+      core::kMaxJoints) {
     throw std::invalid_argument("SessionEngine: more joints than a session log holds");
   }
 }

@@ -20,13 +20,18 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/limits.h"
+#include "ctr/core/snapshots.h"
 #include "ctr/haptics/session_log.h"
 
 namespace ctr::session {
 
 constexpr std::uint32_t kSessionLogVersion = 2;
-constexpr int kLogJoints = 16;
-using Vec3 = std::array<double, 3>;
+using core::Vec3;
+// A record holds core::kMaxJoints joint values; the v2 format's record size depends on it.
+static_assert(core::kMaxJoints == 16,
+              "session log v2 records hold 16 joints: a new capacity "
+              "is a new log version");
 
 /// Supervisor bits (APP.md 2), per tick.
 enum SupervisorBits : std::uint32_t {
@@ -59,9 +64,9 @@ struct SessionRecord {
   double ik_error = 0, ik_cost = 0, ik_d_col = 0, ik_d_sta = 0;
   std::uint8_t ik_safe = 0;
   std::int32_t n_q = 0;
-  std::array<double, kLogJoints> ik_q{};
+  std::array<double, core::kMaxJoints> ik_q{};
   // the robot of record
-  std::array<double, kLogJoints> robot_q{};
+  std::array<double, core::kMaxJoints> robot_q{};
   Vec3 robot_tip_W{};
   double robot_d_col = 0, robot_d_sta = 0;
   std::uint8_t robot_step = 0;  ///< session::RobotStep
