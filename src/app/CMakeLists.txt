@@ -57,6 +57,8 @@ foreach(m kinematics config anatomy scene roadmap ik haptics planner session ren
     target_link_libraries(ctrguide PRIVATE ctr_${m})
   endif()
 endforeach()
+# --version, from project(VERSION) in the root CMakeLists.txt (the session log's "program" too).
+target_compile_definitions(ctrguide PRIVATE "CTR_VERSION=\"${PROJECT_VERSION}\"")
 if(TARGET ctr_session)
   target_compile_definitions(ctrguide PRIVATE CTR_APP_HAS_SESSION=1)
 endif()

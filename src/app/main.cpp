@@ -23,7 +23,7 @@ std::string oneLine(std::string s) {
 int main(int argc, char** argv) {
   CLI::App app{"CTRGuide: safe guidance of unstable concentric tube robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ctrguide 0.1.0");
+  app.set_version_flag("--version", std::string("ctrguide ") + CTR_VERSION);
   ctr::app::setupCommands(app);
   try {
     app.parse(argc, argv);
