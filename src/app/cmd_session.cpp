@@ -19,11 +19,8 @@
 #include "ctr/session/metrics.h"
 #include "ctr/session/session.h"
 #include "progress.h"
-#if __has_include("ctr/session/realtime.h")
 #include "ctr/session/realtime.h"
-#define CTR_HAVE_REALTIME 1
-#endif
-#if defined(CTR_HAVE_REALTIME) && defined(CTR_RENDER_HAS_WINDOW)
+#if defined(CTR_RENDER_HAS_WINDOW)  // ctr_render built with GLFW and Dear ImGui (CMake)
 #include "ctr/render/renderer.h"
 #include "ctr/render/window.h"
 #define CTR_HAVE_WINDOW 1
@@ -146,7 +143,6 @@ void runSession(const SessionCli& c) {
   }
   session::SessionSetup setup = session::buildSetup(cfg);
   if (!c.deterministic) {
-#if defined(CTR_HAVE_REALTIME)
     // SIGINT/SIGTERM end the session at its next tick; the log keeps everything.
     session::RealtimeStats stats;
     session::RealtimeOptions ro;
@@ -229,9 +225,6 @@ void runSession(const SessionCli& c) {
     // are reported ("faults", events in the log), not a failure.
     exitCode() = 0;
     return;
-#else
-    throw UsageError{"real-time sessions are not in this build: give --sim --deterministic"};
-#endif
   }
   ProgressLine progress("session", !c.quiet && !c.json);
   const session::RunResult r =
