@@ -22,6 +22,7 @@
 
 #include "ctr/anatomy/anatomy.h"
 #include "ctr/core/fnv1a.h"
+#include "ctr/core/threads.h"
 #include "ctr/core/worker_error.h"
 
 namespace ctr::anatomy {
@@ -590,8 +591,7 @@ void Anatomy::Impl::buildGrid() {
       }
     }
   };
-  const int workers =
-      static_cast<int>(std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
+  const int workers = core::resolveThreads(0, 0, 8);
   core::runOnThreads(workers, error, work);
 }
 

@@ -1,5 +1,6 @@
 // The IK pool: solver threads, arbitration (14), snapshots, one-shot solve.
 #include "ctr/ik/pool.h"
+#include "ctr/core/threads.h"
 
 #include "ctr/core/worker_error.h"
 
@@ -50,9 +51,7 @@ IkPool::IkPool(std::shared_ptr<const IkProblem> problem, const Eigen::VectorXd& 
     throw std::invalid_argument("IkPool: q_start has the wrong size");
   if (options_.configs.empty()) throw std::invalid_argument("IkPool: no optimiser configs");
   t0_ns_ = nowNs();
-  int n = options_.num_threads;
-  if (n <= 0) n = static_cast<int>(std::thread::hardware_concurrency()) - 1;
-  num_threads_ = std::max(1, n);
+  num_threads_ = core::resolveThreads(options_.num_threads, 1);
 
   stats_.optimizers.resize(options_.configs.size());
   for (std::size_t k = 0; k < options_.configs.size(); ++k) {

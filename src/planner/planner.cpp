@@ -1,4 +1,5 @@
 #include "ctr/planner/planner.h"
+#include "ctr/core/threads.h"
 
 #include <algorithm>
 #include <atomic>
@@ -96,11 +97,7 @@ class SearchPool {
   bool stop_ = false;
 };
 
-int poolSize(int threads) {
-  if (threads > 0) return threads;
-  const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(hw, 1, 8);
-}
+int poolSize(int threads) { return core::resolveThreads(threads, 0, 8); }
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "ctr/roadmap/build.h"
+#include "ctr/core/threads.h"
 
 #include <unistd.h>
 
@@ -170,8 +171,7 @@ BuildReport buildRoadmap(const SamplingProblem& problem, BuildRequest request) {
   const auto t0 = Clock::now();
   SamplingOutcome out = sampleVertices(problem, request.stages, request.random, so);
   BuildInfo info;
-  info.threads = static_cast<std::uint32_t>(
-      request.threads > 0 ? request.threads : std::max(1u, std::thread::hardware_concurrency()));
+  info.threads = static_cast<std::uint32_t>(core::resolveThreads(request.threads));
   info.ranks = static_cast<std::uint32_t>(request.ranks);
   // Sampling wall time over all runs (resumed ones included), from the journal's records.
   for (const auto& s : out.stats) info.sampling_s += s.wall_s;

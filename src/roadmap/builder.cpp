@@ -1,4 +1,5 @@
 #include "ctr/roadmap/builder.h"
+#include "ctr/core/threads.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -482,9 +483,7 @@ SamplingOutcome sampleVertices(const SamplingProblem& problem, const std::vector
     random = h.random;
     out.blocks_resumed = journal->blocksReplayed();
   }
-  int threads = options.threads > 0
-                    ? options.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads = core::resolveThreads(options.threads);
   std::mutex mu;
   std::atomic<bool> failed{false};
   std::string error;

@@ -1,4 +1,5 @@
 #include "ctr/roadmap/feasibility.h"
+#include "ctr/core/threads.h"
 
 #include <algorithm>
 #include <array>
@@ -30,11 +31,6 @@ std::uint32_t largestComponent(const Roadmap& roadmap, std::vector<std::uint32_t
   std::vector<std::size_t> size(num_comp, 0);
   for (std::uint32_t l : label) ++size[l];
   return static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
-}
-
-int resolveThreads(int threads) {
-  return threads > 0 ? threads
-                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 // ---- Diagnosis of uncovered targets -------------------------------------------------------
@@ -290,7 +286,7 @@ std::vector<TargetDiagnosis> diagnoseTargets(const scene::Scene& scene,
   if (o.diagnose_samples == 0 || targets_W.empty()) return out;
   const SamplingProblem problem = sceneProblem(scene);
   const int ns = problem.dims.num_sections, nt = problem.dims.num_tubes, nj = ns + nt;
-  const int threads = resolveThreads(o.threads);
+  const int threads = core::resolveThreads(o.threads);
   const std::size_t n = o.diagnose_samples, num_targets = targets_W.size();
   const Eigen::Isometry3d X_BW = scene.X_WB.inverse();
   std::vector<Eigen::Vector3d> p_BT;  // targets in the base frame, where tips are
@@ -462,7 +458,7 @@ AcceptanceEstimate estimateAcceptance(const scene::Scene& scene, double gamma,
   const std::uint64_t blocks = (samples + kBlock - 1) / kBlock;
   std::atomic<std::uint64_t> next{0}, accepted{0};
   core::WorkerError error;
-  core::runOnThreads(resolveThreads(threads), error, [&] {
+  core::runOnThreads(core::resolveThreads(threads), error, [&] {
     auto ev = problem.make_evaluator();
     double phi[kMaxSections], alpha[kMaxTubes];
     VertexRecord v;

@@ -1,4 +1,5 @@
 #include "ctr/roadmap/local_planner.h"
+#include "ctr/core/threads.h"
 
 #include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
@@ -24,11 +25,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-int threadCount(int threads) {
-  return threads > 0 ? threads
-                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 /// Runs f(begin, end) over [first, last) in dynamically handed-out chunks on `threads` threads;
 /// a raised stop token (null: none) ends it at the next chunk.
 template <class F>
@@ -44,7 +40,7 @@ void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_
       f(b, std::min(last, b + chunk));
     }
   };
-  core::runOnThreads(threadCount(threads), error, run);
+  core::runOnThreads(core::resolveThreads(threads), error, run);
 }
 
 /// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used).
@@ -93,7 +89,7 @@ Centrelines computeCentrelines(const SamplingProblem& problem, const VertexSet& 
       }
     }
   };
-  core::runOnThreads(threadCount(threads), error, run);
+  core::runOnThreads(core::resolveThreads(threads), error, run);
   if (core::stopRequested(stop)) return Centrelines{};
   c.offsets.resize(n + 1);
   c.offsets[0] = 0;

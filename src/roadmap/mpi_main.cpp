@@ -24,6 +24,7 @@
 
 #include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
+#include "ctr/core/threads.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/terminal.h"
 
@@ -227,8 +228,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
   const bool goal_done = appendGoalStage(problem, q, v, stats, links);
   BuildInfo info;
   info.ranks = static_cast<std::uint32_t>(world);
-  info.threads =
-      static_cast<std::uint32_t>(o.threads > 0 ? o.threads : std::thread::hardware_concurrency());
+  info.threads = static_cast<std::uint32_t>(ctr::core::resolveThreads(o.threads));
   for (const auto& s : stats) info.sampling_s += s.wall_s;
   // Local planning across ranks when large, else on this rank's threads.
   int distributed = (goal_done && world > 1 && v.size() >= distributed_min) ? 1 : 0;

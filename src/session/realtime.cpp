@@ -1,4 +1,5 @@
 #include "ctr/session/realtime.h"
+#include "ctr/core/threads.h"
 
 #include <time.h>
 #include <unistd.h>
@@ -126,10 +127,8 @@ class Runner {
     }
     engine_ =
         std::make_unique<SessionEngine>(setup.models, setup.q_start, setup.options, log_.get());
-    int threads = opt_.ik_threads;
-    if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency()) - 1;
     ik::PoolOptions po;
-    po.num_threads = std::max(1, threads);
+    po.num_threads = core::resolveThreads(opt_.ik_threads, 1);  // one core kept for the loop
     pool_ = std::make_unique<ik::IkPool>(setup.models.problem, setup.q_start, po);
     channels_ = std::make_unique<haptics::HapticChannels>();
     // The loop's tick: the engine's configuration (mapping aligned so that the hand's start is
