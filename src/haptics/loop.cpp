@@ -1,4 +1,5 @@
 #include "ctr/haptics/loop.h"
+#include "ctr/core/clock.h"
 
 #include <pthread.h>
 #include <sched.h>
@@ -17,17 +18,7 @@
 namespace ctr::haptics {
 
 namespace {
-std::int64_t nowNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-timespec toTimespec(std::int64_t ns) {
-  timespec ts;
-  ts.tv_sec = ns / 1000000000LL;
-  ts.tv_nsec = ns % 1000000000LL;
-  return ts;
-}
+using core::monotonicNs;
 }  // namespace
 
 RealtimeGrant applyRealtime(const RealtimeRequest& req) {
@@ -376,20 +367,18 @@ void HapticLoop::run() {
     grant_.detail = "realtime: not requested\n";
   grant_ready_.store(true);
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
-  const std::int64_t start = nowNs();
+  const std::int64_t start = monotonicNs();
   DeadlineSchedule sched(start, period_ns);
   std::int64_t prev_wake = start;
   while (running_.load(std::memory_order_relaxed)) {
-    const timespec ts = toTimespec(sched.next());
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-    }
-    const std::int64_t wake = nowNs();
+    core::sleepUntilNs(sched.next());
+    const std::int64_t wake = monotonicNs();
     const double latency_us = (wake - sched.next()) * 1e-3;
     latency_.add(latency_us);
     if (ticks_.load(std::memory_order_relaxed) > 0) period_.add((wake - prev_wake) * 1e-3);
     prev_wake = wake;
     tickOnce((sched.next() - start) * 1e-9, latency_us * 1e-6);
-    const std::int64_t done = nowNs();
+    const std::int64_t done = monotonicNs();
     compute_.add((done - wake) * 1e-3);
     sched.advance(done);
     overruns_.store(sched.overruns(), std::memory_order_relaxed);

@@ -1,4 +1,5 @@
 #include "ctr/haptics/sim_device.h"
+#include "ctr/core/clock.h"
 
 #include "ctr/core/seqlock.h"
 #include "ctr/core/units.h"
@@ -543,18 +544,12 @@ struct SimulatedDevice::Impl {
       pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
     }
     const auto period_ns = static_cast<std::int64_t>(1e9 / opt.rate_hz);
-    timespec next;
-    clock_gettime(CLOCK_MONOTONIC, &next);
+    std::int64_t next = core::monotonicNs();
     while (running.load()) {
-      next.tv_nsec += period_ns;
-      while (next.tv_nsec >= 1000000000) {
-        next.tv_nsec -= 1000000000;
-        ++next.tv_sec;
-      }
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
-      }
-      const double late = monotonicSeconds() - (next.tv_sec + next.tv_nsec * 1e-9);
-      if (late > 4.0 * period_ns * 1e-9) clock_gettime(CLOCK_MONOTONIC, &next);  // skip ahead
+      next += period_ns;
+      core::sleepUntilNs(next);
+      const std::int64_t late_ns = core::monotonicNs() - next;
+      if (late_ns > 4 * period_ns) next = core::monotonicNs();  // skip ahead, never burst
       core::failPoint("haptics.sim_device");
       tickOnce();
       ++k;

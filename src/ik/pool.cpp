@@ -1,5 +1,6 @@
 // The IK pool: solver threads, arbitration (14), snapshots, one-shot solve.
 #include "ctr/ik/pool.h"
+#include "ctr/core/clock.h"
 #include "ctr/core/threads.h"
 
 #include "ctr/core/worker_error.h"
@@ -15,10 +16,7 @@ namespace ctr::ik {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
+using core::monotonicNs;  // libstdc++'s steady_clock is the same CLOCK_MONOTONIC
 
 Eigen::Vector3d toVec(const core::Vec3& p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
 }  // namespace
@@ -50,7 +48,7 @@ IkPool::IkPool(std::shared_ptr<const IkProblem> problem, const Eigen::VectorXd& 
   if (q_start.size() != model.numJoints())
     throw std::invalid_argument("IkPool: q_start has the wrong size");
   if (options_.configs.empty()) throw std::invalid_argument("IkPool: no optimiser configs");
-  t0_ns_ = nowNs();
+  t0_ns_ = monotonicNs();
   num_threads_ = core::resolveThreads(options_.num_threads, 1);
 
   stats_.optimizers.resize(options_.configs.size());
@@ -76,7 +74,7 @@ IkPool::IkPool(std::shared_ptr<const IkProblem> problem, const Eigen::VectorXd& 
 
 IkPool::~IkPool() { stop(); }
 
-double IkPool::now() const { return static_cast<double>(nowNs() - t0_ns_) * 1e-9; }
+double IkPool::now() const { return static_cast<double>(monotonicNs() - t0_ns_) * 1e-9; }
 
 void IkPool::start() {
   if (!threads_.empty()) return;

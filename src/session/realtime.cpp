@@ -1,4 +1,5 @@
 #include "ctr/session/realtime.h"
+#include "ctr/core/clock.h"
 #include "ctr/core/threads.h"
 
 #include <time.h>
@@ -44,19 +45,7 @@ constexpr double kProbeTipMove = 1e-6;        // the robot's tip moved [m]
 constexpr double kProbeTimeout = 2.0;         // a probe gives up after this long [s]
 constexpr double kLate = 5e-3;                // a session wake-up this late is counted [s]
 
-std::int64_t nowNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-void sleepUntil(std::int64_t ns) {
-  timespec ts;
-  ts.tv_sec = ns / 1000000000LL;
-  ts.tv_nsec = ns % 1000000000LL;
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
+using core::monotonicNs;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -238,11 +227,11 @@ class Runner {
     int arms_noted = 1;
     haptics::HandState hand;
     Eigen::Vector3d x_i = Eigen::Vector3d::Zero(), v_i = Eigen::Vector3d::Zero();
-    std::int64_t next = nowNs();
+    std::int64_t next = monotonicNs();
     while (!stop_session_.load(std::memory_order_relaxed)) {
       next += period;
-      sleepUntil(next);
-      const std::int64_t woke = nowNs();
+      core::sleepUntilNs(next);
+      const std::int64_t woke = monotonicNs();
       if (static_cast<double>(woke - next) * 1e-9 > kLate) {
         ++session_late_;
         next = woke;  // skip ahead, never burst
