@@ -1,5 +1,4 @@
 #include "ctr/haptics/loop.h"
-#include "ctr/core/clock.h"
 
 #include <pthread.h>
 #include <sched.h>
@@ -13,6 +12,7 @@
 
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include "ctr/core/clock.h"
 #include "ctr/core/worker_error.h"
 
 namespace ctr::haptics {

@@ -1,6 +1,6 @@
 #include "ctr/haptics/sim_device.h"
-#include "ctr/core/clock.h"
 
+#include "ctr/core/clock.h"
 #include "ctr/core/seqlock.h"
 #include "ctr/core/units.h"
 #include "ctr/core/worker_error.h"

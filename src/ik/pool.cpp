@@ -1,8 +1,8 @@
 // The IK pool: solver threads, arbitration (14), snapshots, one-shot solve.
 #include "ctr/ik/pool.h"
+
 #include "ctr/core/clock.h"
 #include "ctr/core/threads.h"
-
 #include "ctr/core/worker_error.h"
 
 #include <algorithm>

@@ -1,5 +1,4 @@
 #include "ctr/planner/planner.h"
-#include "ctr/core/threads.h"
 
 #include <algorithm>
 #include <atomic>
@@ -13,6 +12,7 @@
 #include <thread>
 
 #include "ctr/core/clock.h"
+#include "ctr/core/threads.h"
 #include "ctr/planner/catmull_rom.h"
 #include "ctr/planner/search_graph.h"
 #include "ctr/planner/weight.h"

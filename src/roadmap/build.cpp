@@ -1,5 +1,4 @@
 #include "ctr/roadmap/build.h"
-#include "ctr/core/threads.h"
 
 #include <unistd.h>
 
@@ -10,6 +9,7 @@
 
 #include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
+#include "ctr/core/threads.h"
 #include "ctr/roadmap/goal.h"
 
 namespace ctr::roadmap {

@@ -1,5 +1,4 @@
 #include "ctr/roadmap/builder.h"
-#include "ctr/core/threads.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -19,6 +18,7 @@
 #include <xxhash.h>
 
 #include "ctr/core/clock.h"
+#include "ctr/core/threads.h"
 #include "ctr/core/write_all.h"
 #include "ctr/roadmap/goal.h"
 

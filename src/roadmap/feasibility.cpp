@@ -1,5 +1,4 @@
 #include "ctr/roadmap/feasibility.h"
-#include "ctr/core/threads.h"
 
 #include <algorithm>
 #include <array>
@@ -13,6 +12,7 @@
 #include <utility>
 
 #include "ctr/anatomy/anatomy.h"
+#include "ctr/core/threads.h"
 #include "ctr/core/units.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/kinematics/stability.h"

@@ -1,8 +1,8 @@
 #include "ctr/roadmap/local_planner.h"
-#include "ctr/core/threads.h"
 
 #include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
+#include "ctr/core/threads.h"
 #include "ctr/core/worker_error.h"
 
 #include <algorithm>

@@ -1,6 +1,4 @@
 #include "ctr/session/realtime.h"
-#include "ctr/core/clock.h"
-#include "ctr/core/threads.h"
 
 #include <time.h>
 #include <unistd.h>
@@ -17,8 +15,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ctr/core/clock.h"
 #include "ctr/core/snapshots.h"
 #include "ctr/core/stop.h"
+#include "ctr/core/threads.h"
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/channels.h"
 #include "ctr/haptics/device.h"
