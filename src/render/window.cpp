@@ -18,6 +18,7 @@
 #include <fstream>
 #include <thread>
 
+#include "ctr/core/units.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/protocol.h"
 #include "ctr/render/image.h"
@@ -328,7 +329,7 @@ struct SessionWindow::Impl {
     }
     if (ImGui::CollapsingHeader("gauges (10 s)", ImGuiTreeNodeFlags_DefaultOpen)) {
       plotOf("d_col", &Sample::d_col, 1e3, th.d_col, "mm");
-      plotOf("d_sta", &Sample::d_sta, 180.0 / 3.14159265358979323846, th.d_sta, "deg");
+      plotOf("d_sta", &Sample::d_sta, core::kRadToDeg, th.d_sta, "deg");
       plotOf("IK error", &Sample::ik_error, 1e3, -1, "mm");
     }
     if (ImGui::CollapsingHeader("rates", ImGuiTreeNodeFlags_DefaultOpen)) {

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/units.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/roadmap/sampler.h"
 
@@ -29,7 +30,7 @@ struct ShortcutOptions {
   double min_step = 1.0 / 4096;
   /// First step: at most this change of any phi [m] and of any alpha^T [rad].
   double first_phi_step = 0.5e-3;
-  double first_alpha_step = 2.0 * 3.14159265358979323846 / 180.0;
+  double first_alpha_step = 2.0 * core::kPi / 180.0;
   /// Evaluations of (7) allowed per path (the improvement stops, keeping what it has).
   int max_evaluations = 4000;
 };
