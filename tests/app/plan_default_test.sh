@@ -4,12 +4,8 @@
 # default's raw_path_length_mm); the post-processed path is never longer than A*'s.
 # Usage: plan_default_test.sh CTRGUIDE FIXTURE_ROADMAP
 set -u
-bin=$1
-rmap=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# shellcheck source=check_lib.sh
+. "$(dirname "$0")/check_lib.sh"
 num() { grep -o "\"$1\": [0-9.e+-]*" "$2" | head -1 | awk '{print $2}'; }
 for i in 1 7; do
   "$bin" plan --roadmap "$rmap" --target-index $i --json >"$tmp/def.json" 2>"$tmp/err" ||
@@ -25,5 +21,4 @@ for i in 1 7; do
   awk -v d="$d" -v r="$r" -v a="$a" 'BEGIN { exit !(d <= r + 1e-9 && (r - a < 1e-6 && a - r < 1e-6)) }' ||
     fail "target $i: lengths $d / $r / $a"
 done
-[ $fails -eq 0 ] && echo "plan default: ok"
-exit $((fails > 0))
+finish "plan default"

@@ -4,12 +4,8 @@
 # free_s, guided_s, path_mm), every leg's times within --leg-seconds, fractions in [0, 1].
 # Usage: scene_legs_test.sh CTRGUIDE FIXTURE_ROADMAP
 set -u
-bin=$1
-rmap=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# shellcheck source=check_lib.sh
+. "$(dirname "$0")/check_lib.sh"
 "$bin" scene check --roadmap "$rmap" --samples 0 --diagnose-samples 0 --legs --leg-seconds 20 \
   --json >"$tmp/legs.json" 2>"$tmp/err.txt"
 rc=$?
