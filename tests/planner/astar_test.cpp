@@ -140,6 +140,25 @@ TEST(SearchGraph, BreadthFirstRelabellingKeepsEveryEdge) {
       for (int d = 0; d < 3; ++d) EXPECT_EQ(g.tips[3 * s + d], r->tip(v)[d]);
       EXPECT_EQ(g.phi[static_cast<std::size_t>(g.num_sections) * s], r->phi(v)[0]);
     }
+    // Landmarks (in either order): distinct, farthest-first from roadmap vertex 0's component,
+    // and each column the graph distance from its landmark (Dijkstra written apart), 0 where
+    // unreachable, in float.
+    SearchGraph lg(*r, order, false);
+    lg.computeLandmarks(0, 4);
+    const GraphView lv = lg.view();
+    ASSERT_EQ(lv.num_landmarks, 4);
+    const auto& lms = lg.landmarkVertices();
+    ASSERT_EQ(lms.size(), 4u);
+    for (std::size_t j = 0; j < lms.size(); ++j) {
+      for (std::size_t i = 0; i < j; ++i) EXPECT_NE(lms[i], lms[j]);
+      const std::vector<double> d = test::dijkstra(*r, lms[j]);
+      EXPECT_TRUE(std::isfinite(test::dijkstra(*r, 0)[lms[j]])) << "outside vertex 0's component";
+      for (std::uint32_t v = 0; v < n; ++v) {
+        const float got = lv.landmarks[4 * static_cast<std::size_t>(lg.searchId(v)) + j];
+        EXPECT_FLOAT_EQ(got, std::isfinite(d[v]) ? static_cast<float>(d[v]) : 0.0f)
+            << "vertex " << v;
+      }
+    }
     if (order != VertexOrder::bfs) continue;
     std::vector<int> hops(n, -1);
     std::uint32_t root = 0;
