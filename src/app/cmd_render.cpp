@@ -59,12 +59,10 @@ void runRender(const RenderCli& o) {
     req.tip_angles = true;
     checkPlacement(model, req.s_end);
   }
-  fo.target_index =  // 0: no current target
-      o.target_index == kTargetNotGiven
-          ? 0
-          : static_cast<int>(
-                taskTargetIndex("--target-index", o.target_index, s.targets_W.size())) +
-                1;
+  if (o.target_index != kTargetNotGiven) {
+    taskTargetIndex("--target-index", o.target_index, s.targets_W.size());  // refuses 0, > N
+  }
+  fo.target_index = o.target_index == kTargetNotGiven ? 0 : o.target_index;  // 0: none
   fo.overlay = ro.overlay;
   kinematics::KinematicsData data(model, req.arc_step);
   const FkResult r = solveFk(model, req, data);
