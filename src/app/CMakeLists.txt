@@ -12,7 +12,7 @@ set(CTR_CMD_NEEDS_log haptics)
 set(CTR_CMD_NEEDS_device haptics)
 set(CTR_CMD_NEEDS_replay session)
 set(CTR_CMD_NEEDS_anatomy anatomy config)  # uses the JSON helpers of cmd_fk
-set(CTR_CMD_NEEDS_render render scene config)  # uses solveFk of cmd_fk
+set(CTR_CMD_NEEDS_render render scene config)  # uses the configuration flags of cmd_fk
 file(GLOB CTR_APP_COMMAND_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 set(CTR_APP_COMMANDS "")
 foreach(src IN LISTS CTR_APP_COMMAND_FILES)

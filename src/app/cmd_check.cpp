@@ -9,7 +9,7 @@
 
 #include "cmd_fk.h"
 #include "command_registry.h"
-#include "ctr/anatomy/anatomy.h"
+#include "ctr/scene/acceptance.h"
 #include "ctr/scene/scene.h"
 
 namespace ctr::app {
@@ -24,7 +24,7 @@ struct CheckOptions {
 void runCheck(const CheckOptions& o) {
   // The configuration is checked against the scene's robot before the (seconds-long) anatomy
   // is built: a bad argument is refused at once.
-  FkRequest req;
+  kinematics::ConfigurationRequest req;
   scene::Scene s;
   try {
     parseConfiguration(
@@ -38,29 +38,14 @@ void runCheck(const CheckOptions& o) {
   req.arc_step = s.thresholds.arc_step_fk;
 
   kinematics::KinematicsData data(model, req.arc_step);
-  FkResult r = solveFk(model, req, data);
+  const kinematics::ConfigurationSolution r = kinematics::solveConfiguration(model, req, data);
   const scene::Thresholds& t = s.thresholds;
-  double d_col = std::nan(""), d_sta = std::nan("");
-  bool inside = false, accepted = false;
-  int outside_points = 0;
-  if (r.bvp.converged) {
-    d_col = anatomy::collisionDistance(*s.anatomy, s.X_WB, data, scene::collisionOptions(t, false));
-    kinematics::StabilityOptions so;
-    so.arc_step = t.arc_step_sta;
-    so.angle_step = t.angle_step_sta;
-    if (so.arc_step != kinematics::StabilityOptions{}.arc_step ||
-        so.angle_step !=
-            kinematics::StabilityOptions{}.angle_step) {  // solveFk swept with the defaults
-      kinematics::StabilityData sdata(model, so.arc_step);
-      r.stability = kinematics::stabilityReference(model, req.s_end, data.alpha_tip, so, sdata);
-    }
-    d_sta = r.stability.d_sta;
-    for (int i = 0; i < data.num_points; ++i) {
-      if (!s.anatomy->inside(s.X_WB * data.p_BC[static_cast<std::size_t>(i)])) ++outside_points;
-    }
-    inside = outside_points == 0;
-    accepted = scene::accepted(t, d_col, d_sta);
-  }
+  scene::AcceptanceCheck c;
+  c.d_col = c.d_sta = std::nan("");
+  if (r.bvp.converged) c = scene::checkAcceptance(s, req.s_end, r, data);
+  const double d_col = c.d_col, d_sta = c.d_sta;
+  const bool inside = c.inside, accepted = c.accepted;
+  const int outside_points = c.outside_points;
   const Eigen::Vector3d tip_W = s.X_WB * data.p_BTip;
   if (o.json) {
     std::printf("{\n  \"scene\": %s,\n  \"source\": %s,\n", jsonString(s.name).c_str(),

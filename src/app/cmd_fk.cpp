@@ -34,8 +34,8 @@ std::string joined(const Eigen::VectorXd& v, double scale, const char* fmt) {
   return out;
 }
 
-void printText(const kinematics::RobotModel& model, const FkRequest& req, const FkResult& r,
-               const kinematics::KinematicsData& d) {
+void printText(const kinematics::RobotModel& model, const kinematics::ConfigurationRequest& req,
+               const kinematics::ConfigurationSolution& r, const kinematics::KinematicsData& d) {
   std::printf("robot       %s (%d tubes, %d sections)\n", model.name().c_str(), model.numTubes(),
               model.numSections());
   std::printf("phi         %s mm\n", joined(r.phi, 1e3, "%.3f").c_str());
@@ -65,8 +65,8 @@ void printText(const kinematics::RobotModel& model, const FkRequest& req, const 
   }
 }
 
-void printJson(const kinematics::RobotModel& model, const FkRequest& req, const FkResult& r,
-               const kinematics::KinematicsData& d) {
+void printJson(const kinematics::RobotModel& model, const kinematics::ConfigurationRequest& req,
+               const kinematics::ConfigurationSolution& r, const kinematics::KinematicsData& d) {
   const bool ok = r.bvp.converged;
   const double nan = std::nan("");
   std::printf("{\n");
@@ -113,7 +113,7 @@ void runFk(const FkOptions& o) {
     throw UsageError{"--arc-step-mm: expected one step in [0.01, 10] mm, got '" + o.arc_step_mm +
                      "'"};
   }
-  FkRequest req;
+  kinematics::ConfigurationRequest req;
   req.arc_step = step[0] * 1e-3;
   req.tip_angles = o.tip_angles;
   if (!o.beta_mm.empty()) {
@@ -128,7 +128,7 @@ void runFk(const FkOptions& o) {
   checkPlacement(*model, req.s_end);
 
   kinematics::KinematicsData data(*model, req.arc_step);
-  const FkResult r = solveFk(*model, req, data);
+  const kinematics::ConfigurationSolution r = kinematics::solveConfiguration(*model, req, data);
   if (o.json) {
     printJson(*model, req, r, data);
   } else {
@@ -168,36 +168,8 @@ const CommandRegistrar kRegisterFk("fk", [](CLI::App& root) {
 }  // namespace
 
 void checkPlacement(const kinematics::RobotModel& model, const Eigen::VectorXd& s_end) {
-  std::string reason = model.checkTubeEnds(s_end);
-  if (reason.empty()) reason = model.checkPhi(model.phiFromTubeEnds(s_end));
+  const std::string reason = kinematics::placementError(model, s_end);
   if (!reason.empty()) throw UsageError{"invalid tube placement: " + reason};
-}
-
-FkResult solveFk(const kinematics::RobotModel& model, const FkRequest& request,
-                 kinematics::KinematicsData& data) {
-  FkResult r;
-  r.phi = model.phiFromTubeEnds(request.s_end);
-  if (request.tip_angles) {
-    kinematics::PassOptions pass;
-    pass.arc_step = request.arc_step;
-    kinematics::solveTipToBase(model, request.s_end, request.alpha, pass, data);
-    r.bvp.converged = true;
-    r.bvp.stable = data.S > 0;
-    r.bvp.start_index = 0;
-    r.bvp.roots_found = 1;
-  } else {
-    kinematics::BvpOptions bvp;
-    bvp.arc_step = request.arc_step;
-    bvp.explore_all_roots = true;
-    r.bvp = kinematics::solveBaseToTip(model, request.s_end, request.alpha, Eigen::VectorXd(), bvp,
-                                       data);
-  }
-  if (r.bvp.converged) {
-    kinematics::StabilityData sdata(model);
-    r.stability = kinematics::stabilityReference(model, request.s_end, data.alpha_tip,
-                                                 kinematics::StabilityOptions{}, sdata);
-  }
-  return r;
 }
 
 void addConfigurationFlags(CLI::App* sub, ConfigurationFlags& f) {
@@ -211,7 +183,7 @@ void addConfigurationFlags(CLI::App* sub, ConfigurationFlags& f) {
 }
 
 void parseConfiguration(const kinematics::RobotModel& model, const ConfigurationFlags& f,
-                        FkRequest& req) {
+                        kinematics::ConfigurationRequest& req) {
   if (f.beta_mm.empty() == f.phi_mm.empty()) {
     throw UsageError{"give exactly one of --beta-mm (clamp positions) and --phi-mm (extensions)"};
   }

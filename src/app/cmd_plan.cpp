@@ -59,13 +59,13 @@ planner::Configuration startConfiguration(const scene::Scene& s, const PlanOptio
     const Eigen::VectorXd alpha =
         parseVector("--from-alpha-deg", o.from_alpha_deg, model.numTubes(),
                     "one per tube, innermost first", kDeg);
-    FkRequest req;
+    kinematics::ConfigurationRequest req;
     req.s_end = model.tubeEndsFromPhi(phi);
     req.alpha = alpha;
     req.tip_angles = o.from_tip_angles;
     req.arc_step = s.thresholds.arc_step_fk;
     kinematics::KinematicsData data(model, req.arc_step);
-    const FkResult r = solveFk(model, req, data);
+    const kinematics::ConfigurationSolution r = kinematics::solveConfiguration(model, req, data);
     if (!r.bvp.converged) throw UsageError{"--from-alpha-deg: no equilibrium for these angles"};
     alpha_tip = data.alpha_tip;
   }

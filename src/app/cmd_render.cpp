@@ -38,7 +38,7 @@ void runRender(const RenderCli& o) {
   }
   // A given configuration is checked against the scene's robot before the (seconds-long)
   // anatomy is built: a bad argument is refused at once.
-  FkRequest req;
+  kinematics::ConfigurationRequest req;
   scene::Scene s;
   try {
     if (o.configuration.given()) {
@@ -65,7 +65,7 @@ void runRender(const RenderCli& o) {
   fo.target_index = o.target_index == kTargetNotGiven ? 0 : o.target_index;  // 0: none
   fo.overlay = ro.overlay;
   kinematics::KinematicsData data(model, req.arc_step);
-  const FkResult r = solveFk(model, req, data);
+  const kinematics::ConfigurationSolution r = kinematics::solveConfiguration(model, req, data);
   render::Frame f;
   if (r.bvp.converged) {
     Eigen::VectorXd q(ns + nt);

@@ -83,7 +83,7 @@ int runKinematicsDemo(const std::string& robot, const std::string& out) {
                      ",\n  \"source\": " + jsonString(source) +
                      ",\n  \"shapes_csv\": \"demo_shapes.csv\",\n  \"configurations\": [\n";
 
-  FkRequest req;
+  kinematics::ConfigurationRequest req;
   kinematics::KinematicsData data(*model, req.arc_step);
   int failures = 0;
   char buf[256];
@@ -98,7 +98,7 @@ int runKinematicsDemo(const std::string& robot, const std::string& out) {
       req.alpha[i] = cfg.alpha_deg[i] * kDeg;
     }
     checkPlacement(*model, req.s_end);
-    const FkResult r = solveFk(*model, req, data);
+    const kinematics::ConfigurationSolution r = kinematics::solveConfiguration(*model, req, data);
     const bool ok = r.bvp.converged;
     failures += ok ? 0 : 1;
 

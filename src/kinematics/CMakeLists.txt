@@ -2,5 +2,6 @@
 # only (STYLE: the link lines are the architecture).
 ctr_add_module(kinematics
   SOURCES robot_model.cpp tip_to_base.cpp base_to_tip.cpp stability.cpp jacobian.cpp
+          configuration.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS ctr_core)

@@ -7,6 +7,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CTR_DEFAULT_SCE
 
 find_package(yaml-cpp REQUIRED)
 ctr_add_module(scene
-  SOURCES scene.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
+  SOURCES scene.cpp acceptance.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
   PUBLIC_DEPS ctr_anatomy ctr_config ctr_kinematics
   PRIVATE_DEPS ctr_core yaml-cpp)

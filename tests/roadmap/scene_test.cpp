@@ -1,7 +1,8 @@
 // The real sampler on the default scene: accepted vertices really pass (7) when re-checked
 // with the kinematics and anatomy code directly (exact d_col, the reference stability sweep),
 // edges meet (8) on real centre lines, the file round-trips with the scene's identity, and the
-// evaluator allocates nothing per sample (operator new counted: tests/support/counting_new.h).
+// evaluator allocates nothing per sample (operator new counted: tests/support/counting_new.h);
+// the sampler and `check`'s scene::checkAcceptance decide (7) alike.
 #include "../support/counting_new.h"
 
 #include <gtest/gtest.h>
@@ -12,10 +13,12 @@
 #include <vector>
 
 #include "ctr/anatomy/anatomy.h"
+#include "ctr/kinematics/configuration.h"
 #include "ctr/kinematics/stability.h"
 #include "ctr/kinematics/tip_to_base.h"
 #include "ctr/roadmap/build.h"
 #include "ctr/roadmap/scene_evaluator.h"
+#include "ctr/scene/acceptance.h"
 #include "ctr/scene/scene.h"
 #include "test_util.h"
 
@@ -103,6 +106,47 @@ TEST(SceneRoadmap, EvaluatorAllocatesNothingPerSample) {
   EXPECT_EQ(again, accepted);
   EXPECT_EQ(allocations, 0) << "operator new calls in " << kSamples << " evaluations";
   std::printf("%d of %d accepted, %ld allocations\n", accepted, kSamples, allocations);
+}
+
+// The sampler's early-exit (7) and scene::checkAcceptance (every value, `ctrguide check`) give
+// one decision, except where d_sta lies within SPEC 1.4's 0.1 deg of the threshold (the sampler
+// sweeps with stabilityAtLeast, the check with the reference sweep).
+TEST(SceneRoadmap, SamplerAndCheckAcceptTheSameConfigurations) {
+  const std::uint64_t seed = test::testSeed();
+  const scene::Scene s = scene::defaultScene();
+  const SamplingProblem p = sceneProblem(s);
+  std::unique_ptr<SampleEvaluator> ev = p.make_evaluator();
+  std::mt19937 engine(static_cast<std::uint32_t>(seed));
+  const AcceptThresholds thr = sceneThresholds(s);
+  const kinematics::RobotModel& robot = *s.robot;
+  kinematics::KinematicsData data(robot, s.thresholds.arc_step_fk);
+  int agreed = 0, accepted = 0, near = 0;
+  for (int i = 0; i < 400; ++i) {
+    VertexRecord r;
+    drawSample(engine, p, i % 2 ? 0.9 : 0.4, r.phi.data(), r.alpha_tip.data());
+    const bool sampler = ev->evaluate(r.phi.data(), r.alpha_tip.data(), thr, r);
+    kinematics::ConfigurationRequest req;
+    req.s_end =
+        robot.tubeEndsFromPhi(Eigen::Map<const Eigen::VectorXd>(r.phi.data(), robot.numSections()));
+    req.alpha = Eigen::Map<const Eigen::VectorXd>(r.alpha_tip.data(), robot.numTubes());
+    req.tip_angles = true;
+    req.arc_step = s.thresholds.arc_step_fk;
+    const kinematics::ConfigurationSolution sol = kinematics::solveConfiguration(robot, req, data);
+    const scene::AcceptanceCheck c = scene::checkAcceptance(s, req.s_end, sol, data);
+    if (std::abs(c.d_sta - s.thresholds.d_sta) < 0.1 * kPi / 180 ||
+        std::abs(c.d_col - s.thresholds.d_col) < 1e-9) {
+      ++near;
+      continue;
+    }
+    EXPECT_EQ(sampler, c.accepted)
+        << "sample " << i << " (seed " << seed << "): d_col " << c.d_col * 1e3 << " mm, d_sta "
+        << c.d_sta * 180 / kPi << " deg";
+    agreed += sampler == c.accepted;
+    accepted += c.accepted;
+  }
+  std::printf("seed %llu: %d agreed (%d accepted), %d within 0.1 deg of d_sta's threshold\n",
+              static_cast<unsigned long long>(seed), agreed, accepted, near);
+  EXPECT_GT(accepted, 0);
 }
 
 }  // namespace
