@@ -6,7 +6,7 @@ find_library(CTR_XXHASH_LIBRARY xxhash REQUIRED)
 find_path(CTR_NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 set(CTR_ROADMAP_SOURCES types.cpp sampler.cpp builder.cpp local_planner.cpp roadmap_file.cpp
-    build.cpp goal.cpp synthetic.cpp info.cpp command.cpp prune.cpp)
+    build.cpp goal.cpp goal_explore.cpp synthetic.cpp info.cpp command.cpp prune.cpp)
 set(CTR_ROADMAP_SCENE_DEPS)
 if(TARGET ctr_kinematics AND TARGET ctr_anatomy)
   list(APPEND CTR_ROADMAP_SOURCES scene_evaluator.cpp)

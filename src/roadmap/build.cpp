@@ -148,6 +148,25 @@ bool appendGoalStage(const SamplingProblem& problem, const BuildRequest& request
   GoalStageResult g =
       sampleGoalStage(problem, request.goal, request.random, stage, vertices, request.stop);
   if (!g.complete) return false;
+  if (request.log) {
+    for (std::size_t t = 0; t < g.targets.size(); ++t) {
+      const GoalTargetOutcome& o = g.targets[t];
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "goal target %zu: nearest %.2f -> %.2f mm, %u within the radius before, "
+                    "%u near + %u walk vertices added, %llu walk evaluations",
+                    t + 1, o.start_distance * 1e3, o.best_distance * 1e3, o.near_before,
+                    o.near_added, o.walk_added, static_cast<unsigned long long>(o.evaluated));
+      std::string text = line;
+      if (o.explored > 0) {
+        text += ", exploration " + std::to_string(o.explored) + " evaluations, " +
+                (o.explore_reached
+                     ? "joined to the start by " + std::to_string(o.bridge_added) + " vertices"
+                     : std::string("not joined"));
+      }
+      request.log(text);
+    }
+  }
   for (const auto& v : g.vertices) vertices.append(v);
   stats.push_back(g.stats);
   links = std::move(g.links);

@@ -9,37 +9,19 @@
 
 #include <xxhash.h>
 
+#include "goal_explore.h"
+#include "goal_steps.h"
+
 namespace ctr::roadmap {
 namespace {
 
-// Walk and cluster steps (docs/roadmap.md, "Goal-biased stage"). A walk step moves every phi by
-// N(0, sigma_phi s) and every tip angle by N(0, sigma_alpha s), s = clamp(distance / 5 mm,
-// 1/20, 1) times an adaptive factor: about 1 mm of tip per step far away, finer near the goal.
-constexpr double kSigmaPhi = 1e-3;       // [m]
-constexpr double kSigmaAlpha = 0.05;     // [rad]
-constexpr double kScaleDistance = 5e-3;  // [m]
-// A walk configuration becomes a vertex when its tip has moved kChainTip from the last one kept
-// or a joint has moved kChainPhi / kChainAlpha: well inside the edge box of (8) (f_ee <= 4 mm,
-// |dphi| < 5 mm, |dalpha^B| < 40 deg), so that consecutive chain vertices can be joined.
-constexpr double kChainTip = 1e-3;                  // [m]
-constexpr double kChainPhi = 2.5e-3;                // [m]
-constexpr double kChainAlpha = 20.0 * kPi / 180.0;  // [rad]
-// A step that moves the tip or a joint further than this from the current configuration counts
-// as a failure (the step shrinks): with the spacing above, a link is then at most 2.5 mm of tip,
-// 4.5 mm of phi and 35 deg of alpha^B, inside (8)'s box (tests:
-// GoalStage.LinksFormAForestAndMeetTheEdgeRule).
-constexpr double kStepTip = 1.5e-3;                // [m]
-constexpr double kStepPhi = 2e-3;                  // [m]
-constexpr double kStepAlpha = 15.0 * kPi / 180.0;  // [rad]
-// A walk's end is kept as a vertex only this far (tip) from the last kept one: clear of (8)'s
-// eps_min = 0.2 mm.
-constexpr double kSettleTip = 0.3e-3;  // [m]
+using namespace goal_steps;  // the step rules (goal_steps.h)
+
 // Cluster samples around a configuration within the radius.
 constexpr double kClusterPhi = 0.3e-3;   // [m]
 constexpr double kClusterAlpha = 0.015;  // [rad]
 constexpr int kSeeds = 4;                // nearest earlier vertices a target's walks start from
-constexpr int kFailuresToShrink = 20;    // consecutive rejected steps before halving the step
-constexpr double kMinFactor = 1.0 / 16;
+constexpr double kClMargin = 0.9;        // a bridge link's h_cl below 0.9 eps_cl (rounding)
 
 using Clock = std::chrono::steady_clock;
 
@@ -49,25 +31,6 @@ double threadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-double wrapAngle(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a <= 0) a += 2 * kPi;
-  return a - kPi;
-}
-
-/// Standard normal number from two 32-bit draws (Box-Muller; portable, unlike
-/// std::normal_distribution).
-double gaussian(std::mt19937& engine) {
-  const double u1 = unitFromBits(static_cast<std::uint32_t>(engine()));
-  const double u2 = unitFromBits(static_cast<std::uint32_t>(engine()));
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
-}
-
-double tipDistance(const VertexRecord& v, const std::array<double, 3>& t) {
-  const double dx = v.tip[0] - t[0], dy = v.tip[1] - t[1], dz = v.tip[2] - t[2];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
-}
-
 struct TargetRun {
   std::vector<VertexRecord> vertices;
   std::vector<VertexLink> links;
@@ -75,9 +38,43 @@ struct TargetRun {
 };
 
 /// A vertex and its index in the roadmap (earlier stages first, then the goal stage's).
-struct Indexed {
-  VertexRecord v;
-  std::uint32_t index = 0;
+using Indexed = Root;
+
+/// h_cl of (8) between two configurations (docs/roadmap.md: RMS over the centre lines
+/// resampled every `step` from the base plane, the shorter repeating its tip), in double
+/// precision (the local planner's int16 quantisation differs by < 5 um).
+double linkRms(SampleEvaluator& ev, double step, const VertexRecord& a, const VertexRecord& b,
+               std::vector<Eigen::Vector3d>& cl_a, std::vector<Eigen::Vector3d>& cl_b) {
+  ev.centreline(a.phi.data(), a.alpha_tip.data(), step, cl_a);
+  ev.centreline(b.phi.data(), b.alpha_tip.data(), step, cl_b);
+  const std::size_t n = std::max(cl_a.size(), cl_b.size());
+  if (cl_a.empty() || cl_b.empty()) return 0.0;
+  double sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += (cl_a[std::min(i, cl_a.size() - 1)] - cl_b[std::min(i, cl_b.size() - 1)]).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(n));
+}
+
+/// Union-find over roadmap indices, joined by links (path halving, union by index: the lower
+/// index is the representative, so the result does not depend on the order of joins).
+class Links {
+ public:
+  explicit Links(std::size_t n) : parent_(n) {
+    for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
+  }
+  std::uint32_t find(std::uint32_t i) {
+    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void join(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
 };
 
 class TargetWalker {
@@ -85,21 +82,31 @@ class TargetWalker {
   /// `first_index`: the roadmap index this target's first kept vertex gets.
   TargetWalker(const SamplingProblem& problem, const GoalSpec& goal, SampleEvaluator& evaluator,
                std::mt19937& engine, const std::array<double, 3>& target, std::uint32_t stage,
-               std::uint64_t cap, std::uint32_t first_index, const std::atomic<bool>* stop)
+               std::uint64_t cap, std::uint64_t spare, std::uint64_t& bridge_pool, Links& joined,
+               bool has_start, std::uint32_t start_index, std::uint32_t first_index,
+               const std::atomic<bool>* stop)
       : p_(problem),
+        rules_(problem),
         g_(goal),
         ev_(evaluator),
         eng_(engine),
         t_(target),
         stage_(stage),
         cap_(cap),
+        spare_(spare),
+        bridge_pool_(bridge_pool),
+        joined_(joined),
+        has_start_(has_start),
+        start_index_(start_index),
         first_(first_index),
         stop_(stop) {}
 
   /// Walks from `leading` (in order: the previous target's end, the start), then from the
   /// nearest earlier vertices, until one ends within the radius; then samples around. Returns
   /// where the walks got nearest (a leading seed for the next target).
-  Indexed run(const VertexSet& prior, const std::vector<Indexed>& leading, TargetRun& out) {
+  /// `rooted`: the configurations of earlier targets and stages joined to the start by links.
+  Indexed run(const VertexSet& prior, const std::vector<Indexed>& leading,
+              const std::vector<Indexed>& rooted, TargetRun& out) {
     GoalTargetOutcome& o = out.outcome;
     // Nearest earlier vertices (ties by index: deterministic) and those within the radius.
     std::vector<std::pair<double, std::size_t>> d(prior.size());
@@ -126,20 +133,71 @@ class TargetWalker {
     double end_distance = tipDistance(end.v, t_);
     if (k + leading.size() == 0) return end;
     const bool covered = o.near_before >= g_.per_target;
-    // Walks, leading seeds first, then the nearest earlier vertices, until one ends within the
-    // radius. A covered target still gets the walk from the leading seed (it joins the chain).
-    std::vector<Indexed> seeds = leading;
-    for (std::size_t s = 0; s < k && !covered; ++s)
-      seeds.push_back(priorVertex(prior, d[s].second));
+    // Walks, leading seeds first, until one ends within the radius. A covered target still
+    // gets the walk from the leading seed (it joins the chain).
     bool reached = false;
-    for (std::size_t s = 0; s < seeds.size() && !reached && budgetLeft(out); ++s) {
-      const Indexed e = walk(seeds[s], out, pool, reached);
+    const auto walkFrom = [&](const Indexed& seed) {
+      const Indexed e = walk(seed, out, pool, reached);
       const double de = tipDistance(e.v, t_);
       if (reached || de < end_distance) {
         end = e;
         end_distance = de;
       }
+    };
+    for (std::size_t s = 0; s < leading.size() && !reached && budgetLeft(out); ++s) {
+      walkFrom(leading[s]);
       if (covered) break;
+    }
+    const bool from_start = reached;
+    // Then from the nearest earlier vertices (coverage, perhaps in another component).
+    for (std::size_t s = 0; s < k && !covered && !reached && budgetLeft(out); ++s) {
+      walkFrom(priorVertex(prior, d[s].second));
+    }
+    // The target's configurations are not joined to the start (no walk from its chain got
+    // there): connect the two by an exploration (RRT-Connect) between the configurations
+    // linked to the start and those within the radius with the chain that reached them, so
+    // that the target joins the start's chain where a greedy walk cannot get round an obstacle;
+    // when no walk got there at all, a goal-biased RRT from the start's side.
+    if (!from_start && pool.empty() && !rooted.empty() && g_.explore_evaluations > 0) {
+      std::vector<Indexed> joined = rooted;
+      for (std::size_t i = 0; i < out.vertices.size(); ++i) {
+        const Indexed c{out.vertices[i], first_ + static_cast<std::uint32_t>(i)};
+        if (joinedToStart(c.index)) joined.push_back(c);
+      }
+      Indexed e;
+      if (explorer(out).reach(joined, t_, g_.radius, g_.explore_evaluations,
+                              bridgeSink(out, pool, e))) {
+        o.explore_reached = true;
+        end = e;
+        end_distance = tipDistance(e.v, t_);
+      }
+    } else if (!from_start && !rooted.empty() && g_.explore_evaluations > 0) {
+      // The start's side: every vertex links join to it. The target's: the vertices linked to
+      // where the walks ended (the next target's walks begin there), earlier ones within the
+      // radius included.
+      std::vector<Indexed> joined = rooted, side;
+      const std::uint32_t end_set = joined_.find(end.index);
+      for (const Indexed& c : pool)
+        if (c.index < first_ && joined_.find(c.index) == end_set) side.push_back(c);
+      for (std::size_t i = 0; i < out.vertices.size(); ++i) {
+        const Indexed c{out.vertices[i], first_ + static_cast<std::uint32_t>(i)};
+        if (joinedToStart(c.index)) {
+          joined.push_back(c);
+        } else if (joined_.find(c.index) == end_set) {
+          side.push_back(c);
+        }
+      }
+      if (joinedToStart(end.index)) side.clear();
+      if (!side.empty()) {
+        Indexed e;
+        o.explore_reached = explorer(out).connect(joined, side, t_, g_.radius,
+                                                  g_.explore_evaluations, bridgeSink(out, pool, e));
+        // A new end within the radius (the goal-biased search's): the next target starts there.
+        if (o.explore_reached && e.index >= first_) {
+          end = e;
+          end_distance = tipDistance(e.v, t_);
+        }
+      }
     }
     if (covered) return end;
     // Samples around the configurations within the radius, each linked to its base.
@@ -153,7 +211,7 @@ class TargetWalker {
       // alpha^B by more than (8)'s 40 deg).
       if (accept(c, out) && tipDistance(c, t_) < g_.radius && tipApart(c, base.v, kSettleTip) &&
           !stepTooLong(c, base.v)) {
-        pool.push_back(keep(c, out, true, base.index));
+        pool.push_back(keep(c, out, true, base));
         misses = 0;
       } else {
         ++misses;
@@ -169,15 +227,7 @@ class TargetWalker {
   }
 
   VertexRecord perturb(const VertexRecord& from, double sigma_phi, double sigma_alpha) {
-    VertexRecord c = from;
-    for (int k = 0; k < p_.dims.num_sections; ++k) {
-      const double v = from.phi[k] + sigma_phi * gaussian(eng_);
-      c.phi[k] = std::clamp(v, 0.0, p_.phi_max[static_cast<std::size_t>(k)]);
-    }
-    for (int i = 0; i < p_.dims.num_tubes; ++i) {
-      c.alpha_tip[i] = wrapAngle(from.alpha_tip[i] + sigma_alpha * gaussian(eng_));
-    }
-    return c;
+    return rules_.perturb(eng_, from, sigma_phi, sigma_alpha);
   }
 
   bool accept(VertexRecord& c, TargetRun& out) {
@@ -191,10 +241,10 @@ class TargetWalker {
   }
 
   /// Keeps c as a vertex linked to vertex `from`; returns it with its roadmap index.
-  Indexed keep(const VertexRecord& c, TargetRun& out, bool near, std::uint32_t from) {
+  Indexed keep(const VertexRecord& c, TargetRun& out, bool near, const Indexed& from) {
     const auto index = first_ + static_cast<std::uint32_t>(out.vertices.size());
     out.vertices.push_back(c);
-    out.links.push_back({from, index});
+    link(from, {c, index}, out);
     if (near) {
       ++out.outcome.near_added;
     } else {
@@ -204,31 +254,25 @@ class TargetWalker {
     return {c, index};
   }
 
-  static bool tipApart(const VertexRecord& a, const VertexRecord& b, double d) {
-    double tip2 = 0;
-    for (int k = 0; k < 3; ++k) tip2 += (a.tip[k] - b.tip[k]) * (a.tip[k] - b.tip[k]);
-    return tip2 >= d * d;
+  /// Records the link a-b; it joins the two in `joined_` when it will be an edge (h_cl is the
+  /// one part of (8) the walks' step bounds do not bound).
+  void link(const Indexed& a, const Indexed& b, TargetRun& out) {
+    out.links.push_back({a.index, b.index});
+    if (centrelineRms(a.v, b.v) < g_.link_eps_cl) joined_.join(a.index, b.index);
+  }
+  bool joinedToStart(std::uint32_t i) {
+    return has_start_ && joined_.find(i) == joined_.find(start_index_);
   }
 
-  /// Whether c has moved at least (tip, phi, alpha) from `from` in the tip or in any joint.
   bool movedFrom(const VertexRecord& c, const VertexRecord& from, double tip, double phi,
                  double alpha) const {
-    double tip2 = 0;
-    for (int k = 0; k < 3; ++k) tip2 += (c.tip[k] - from.tip[k]) * (c.tip[k] - from.tip[k]);
-    if (tip2 >= tip * tip) return true;
-    for (int k = 0; k < p_.dims.num_sections; ++k) {
-      if (std::abs(c.phi[k] - from.phi[k]) >= phi) return true;
-    }
-    for (int i = 0; i < p_.dims.num_tubes; ++i) {
-      if (std::abs(wrapAngle(c.alpha_base[i] - from.alpha_base[i])) >= alpha) return true;
-    }
-    return false;
+    return rules_.movedFrom(c, from, tip, phi, alpha);
   }
   bool farFromLastKept(const VertexRecord& c, const VertexRecord& last) const {
-    return movedFrom(c, last, kChainTip, kChainPhi, kChainAlpha);
+    return rules_.farFromLastKept(c, last);
   }
   bool stepTooLong(const VertexRecord& c, const VertexRecord& cur) const {
-    return movedFrom(c, cur, kStepTip, kStepPhi, kStepAlpha);
+    return rules_.stepTooLong(c, cur);
   }
 
   /// Greedy walk from `seed` (an accepted vertex): a step is kept when (7) accepts it and the
@@ -261,14 +305,84 @@ class TargetWalker {
       // Within the radius and clear of eps_min from the last vertex (else the link could not
       // be an edge: walk on, the next steps get nearer the target and further from it).
       if (dist < g_.radius && tipApart(cur, last.v, kSettleTip)) {
-        const Indexed kept = keep(cur, out, true, last.index);
+        const Indexed kept = keep(cur, out, true, last);
         pool.push_back(kept);
         reached = true;
         return kept;
       }
-      if (farFromLastKept(cur, last.v)) last = keep(cur, out, false, last.index);
+      if (farFromLastKept(cur, last.v)) last = keep(cur, out, false, last);
     }
     return settle(cur, last, out);
+  }
+
+  Explorer explorer(TargetRun& out) {
+    return Explorer(p_, ev_, eng_, g_.thresholds, stage_, out.outcome.explored, stop_);
+  }
+  /// Keeps a path the exploration found as a bridge; one ending at a new vertex (`end`) adds it
+  /// to the pool.
+  PathSink bridgeSink(TargetRun& out, std::vector<Indexed>& pool, Indexed& end) {
+    return [this, &out, &pool, &end](const std::vector<VertexRecord>& path, std::uint32_t first,
+                                     std::uint32_t last) {
+      if (!keepBridge(path, first, last, out, &end)) return false;
+      if (last == kNewEnd) pool.push_back(end);
+      return true;
+    };
+  }
+
+  double centrelineRms(const VertexRecord& a, const VertexRecord& b) {
+    return linkRms(ev_, p_.centreline_step, a, b, cl_a_, cl_b_);
+  }
+
+  /// Whether a link between a and b fits (8) as the walks' do: the tips 0.3-3.5 mm apart, no
+  /// phi more than 4.5 mm and no alpha^B more than 35 deg.
+  bool linkFits(const VertexRecord& a, const VertexRecord& b) const {
+    return tipApart(a, b, kSettleTip) && !tipApart(a, b, kChainTip + kStepTip + 1e-3) &&
+           !movedFrom(a, b, 1e9, kChainPhi + kStepPhi, kChainAlpha + kStepAlpha);
+  }
+
+  /// Keeps the inside of `path` (its ends: vertices `first_vertex` and `last_vertex` of the
+  /// roadmap) as a chain: a vertex whenever the tip or a joint has moved the chain spacing from
+  /// the last kept one, linked to it, and the last linked to `last_vertex`; if every link fits
+  /// and the target's budget allows; false (nothing kept) otherwise.
+  /// With last_vertex kNewEnd the path's end is kept as a new vertex (`end`), not linked to one.
+  bool keepBridge(const std::vector<VertexRecord>& path, std::uint32_t first_vertex,
+                  std::uint32_t last_vertex, TargetRun& out, Indexed* end = nullptr) {
+    const bool new_end = last_vertex == kNewEnd;
+    std::vector<std::size_t> kept{0};
+    for (std::size_t j = 1; j + 1 < path.size(); ++j) {
+      if (farFromLastKept(path[j], path[kept.back()])) kept.push_back(j);
+    }
+    // The end too close to the last kept one: link the one before to it instead.
+    if (kept.size() > 1 && !tipApart(path.back(), path[kept.back()], kSettleTip)) kept.pop_back();
+    kept.push_back(path.size() - 1);
+    for (std::size_t j = 1; j < kept.size(); ++j) {
+      if (!linkFits(path[kept[j - 1]], path[kept[j]]) ||
+          !(centrelineRms(path[kept[j - 1]], path[kept[j]]) < kClMargin * g_.link_eps_cl))
+        return false;
+    }
+    // A bridge may use what earlier targets left unkept, keeping room for the samples around
+    // the target's configurations; the cap grows by what it used.
+    const std::uint64_t near = out.outcome.near_before + out.outcome.near_added + (new_end ? 1 : 0);
+    const std::uint64_t room = near >= g_.per_target ? 0 : g_.per_target - near;
+    const std::uint64_t bridge = kept.size() - (new_end ? 1 : 2);
+    const std::uint64_t need = out.vertices.size() + bridge + room;
+    if (need > cap_ + spare_ + bridge_pool_) return false;
+    if (need > cap_ + spare_) bridge_pool_ -= need - (cap_ + spare_);
+    cap_ = std::max(cap_, need);
+    out.outcome.bridge_added = static_cast<std::uint32_t>(bridge);
+    Indexed last{path[0], first_vertex};
+    for (std::size_t j = 1; j + 1 < kept.size(); ++j) {
+      const VertexRecord& c = path[kept[j]];
+      last = keep(c, out, tipDistance(c, t_) < g_.radius, last);
+    }
+    if (new_end) {
+      const VertexRecord& c = path.back();
+      last = keep(c, out, tipDistance(c, t_) < g_.radius, last);
+      if (end) *end = last;
+    } else {
+      link(last, {path.back(), last_vertex}, out);
+    }
+    return true;
   }
 
   /// Where a walk that did not reach the radius ends, as a vertex (the next walk's seed must be
@@ -276,16 +390,23 @@ class TargetWalker {
   /// last kept vertex (else the two could not share an edge) and the budget allows, else last.
   Indexed settle(const VertexRecord& cur, const Indexed& last, TargetRun& out) {
     if (!tipApart(cur, last.v, kSettleTip) || out.vertices.size() >= cap_) return last;
-    return keep(cur, out, false, last.index);
+    return keep(cur, out, false, last);
   }
 
   const SamplingProblem& p_;
+  StepRules rules_;
   const GoalSpec& g_;
   SampleEvaluator& ev_;
   std::mt19937& eng_;
   std::array<double, 3> t_;
   std::uint32_t stage_;
-  std::uint64_t cap_;
+  std::uint64_t cap_;           ///< vertices this target may keep
+  std::uint64_t spare_;         ///< vertices earlier targets left unkept (a bridge may use them)
+  std::uint64_t& bridge_pool_;  ///< the stage's vertices for bridges still unused
+  Links& joined_;               ///< union-find of the links that will be edges (the stage's)
+  bool has_start_;
+  std::uint32_t start_index_;
+  std::vector<Eigen::Vector3d> cl_a_, cl_b_;  // centre-line scratch
   std::uint32_t first_;
   const std::atomic<bool>* stop_;
 };
@@ -305,7 +426,7 @@ StageStats goalStageSpec(const GoalSpec& goal) {
   StageStats s;
   s.gamma = 0;
   s.thresholds = goal.thresholds;
-  s.target = goal.budget;
+  s.target = goal.budget + goal.bridge_budget;
   return s;
 }
 
@@ -314,8 +435,12 @@ std::uint64_t goalHash(const SamplingProblem& problem, const GoalSpec& goal) {
   std::ostringstream os;
   os.precision(17);
   // "links": the walks' links are edges (a roadmap built before them is rebuilt).
+  // "explore": the exploration from the start's chain (a roadmap built before it is rebuilt).
   os << "goal links " << goal.budget << ' ' << goal.per_target << ' ' << goal.radius << ' '
      << goal.evaluations;
+  if (goal.explore_evaluations > 0)
+    os << " explore " << goal.explore_evaluations << ' ' << goal.bridge_budget << ' '
+       << goal.link_eps_cl;
   for (const auto& t : problem.targets_B) os << ' ' << t[0] << ' ' << t[1] << ' ' << t[2];
   os << " start";
   for (double v : problem.start_phi) os << ' ' << v;
@@ -357,20 +482,49 @@ GoalStageResult sampleGoalStage(const SamplingProblem& problem, const GoalSpec& 
     }
   }
   const std::vector<Indexed> start = leading;
+  // The configurations joined to the start by links (the exploration's roots): a union-find
+  // over the links (earlier-stage vertices included: a bridge may end at one).
+  Links joined(first + goal.budget + goal.bridge_budget + 1);
+  std::uint64_t bridge_pool = goal.bridge_budget, bridges_used = 0;
+  std::vector<Indexed> rooted = start;
+  std::vector<std::uint32_t> touched_prior;  // earlier-stage vertices some link names
   for (std::size_t t = 0; t < nt; ++t) {
     std::mt19937 engine = blockEngine(random, stage, t);
     const auto next = first + static_cast<std::uint32_t>(res.vertices.size());
-    TargetWalker w(problem, goal, *evaluator, engine, problem.targets_B[t], stage, cap, next, stop);
+    // What the earlier targets left of their caps (a bridge may use it, then the bridges'
+    // share: the stage stays within budget + bridge_budget).
+    const std::uint64_t allowed = cap * t + (with_start ? 1 : 0) + bridges_used;
+    const std::uint64_t spare = allowed > res.vertices.size() ? allowed - res.vertices.size() : 0;
+    const std::uint64_t pool_before = bridge_pool;
+    TargetWalker w(problem, goal, *evaluator, engine, problem.targets_B[t], stage, cap, spare,
+                   bridge_pool, joined, !start.empty(), first, next, stop);
     TargetRun run;
-    const Indexed end = w.run(prior, leading, run);
+    const Indexed end = w.run(prior, leading, rooted, run);
     if (stop && stop->load()) {
       res.complete = false;
       return res;
     }
-    res.stats.evaluated += run.outcome.evaluated;
+    bridges_used += pool_before - bridge_pool;
+    res.stats.evaluated += run.outcome.evaluated + run.outcome.explored;
     res.targets.push_back(run.outcome);
     res.vertices.insert(res.vertices.end(), run.vertices.begin(), run.vertices.end());
     res.links.insert(res.links.end(), run.links.begin(), run.links.end());
+    for (const VertexLink& l : run.links) {
+      for (const std::uint32_t e : {l.a, l.b})
+        if (e < first) touched_prior.push_back(e);
+    }
+    if (!start.empty()) {
+      rooted.clear();
+      std::sort(touched_prior.begin(), touched_prior.end());
+      touched_prior.erase(std::unique(touched_prior.begin(), touched_prior.end()),
+                          touched_prior.end());
+      for (const std::uint32_t i : touched_prior)
+        if (joined.find(i) == joined.find(first)) rooted.push_back({prior.record(i), i});
+      for (std::size_t i = 0; i < res.vertices.size(); ++i) {
+        const auto index = first + static_cast<std::uint32_t>(i);
+        if (joined.find(index) == joined.find(first)) rooted.push_back({res.vertices[i], index});
+      }
+    }
     // The next target's walks: from where this one got nearest, then from the start.
     leading.clear();
     if (!start.empty() || !run.vertices.empty() || prior.size() > 0) leading.push_back(end);

@@ -2,7 +2,8 @@
 // that uniform sampling at the same budget misses gets per_target vertices within the radius,
 // every added vertex passes (7), the stage is deterministic for a seed (and a build across
 // thread counts), an unreachable target adds no unsafe vertex, and a build carries the stage
-// with the target's vertices joined to the start.
+// with the target's vertices joined to the start; where a wall stops the walk, the exploration
+// gets round it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -269,6 +270,143 @@ TEST(GoalStage, BuildCarriesTheStageAndJoinsTheTargetToTheStart) {
     edges += edge;
   }
   EXPECT_GT(edges, g.links.size() / 2) << "seed " << seed;
+}
+
+/// A point robot in a plane with a wall: tip = (phi_0, phi_1, 0) [m], alpha^B = alpha^T; the
+/// wall x in [20, 24] mm, y < 40 mm is forbidden (d_col: distance of the tip to it and to the
+/// box [0, 50] mm^2). A greedy walk from the origin toward (40, 5) mm stops at the wall; a path
+/// exists round its end (y > 40 mm).
+class WallEvaluator final : public SampleEvaluator {
+ public:
+  bool evaluate(const double* phi, const double* a, const AcceptThresholds& thr,
+                VertexRecord& out) override {
+    const double x = phi[0], y = phi[1];
+    const double dx = std::max({2e-2 - x, 0.0, x - 2.4e-2}), dy = std::max(y - 4e-2, 0.0);
+    const double wall = std::hypot(dx, dy);
+    const double box = std::min({x + 5e-3, 5.5e-2 - x, y + 5e-3, 5.5e-2 - y});
+    const double d_col = std::min(wall, box);
+    if (d_col < thr.d_col) return false;
+    out.tip = {x, y, 0.0};
+    out.alpha_base[0] = a[0];
+    out.d_col = static_cast<float>(d_col);
+    out.d_sta = 1.0f;
+    return true;
+  }
+  void centreline(const double* phi, const double*, double,
+                  std::vector<Eigen::Vector3d>& out) override {
+    out.assign(1, Eigen::Vector3d(phi[0], phi[1], 0.0));
+  }
+};
+
+SamplingProblem wallProblem() {
+  SamplingProblem p;
+  p.dims = {2, 1};
+  p.phi_max = {0.05, 0.05};
+  p.max_reach = 0.08;
+  p.robot_name = "point";
+  p.scene_name = "wall";
+  p.make_evaluator = [] { return std::make_unique<WallEvaluator>(); };
+  p.start_phi = {0.0, 0.0};
+  p.start_alpha_tip = {0.0};
+  p.targets_B = {{0.04, 0.005, 0.0}};
+  return p;
+}
+
+TEST(GoalStage, ExplorationJoinsTheTargetRoundAnObstacleTheWalkCannot) {
+  const std::uint64_t seed = test::testSeed();
+  const SamplingProblem p = wallProblem();
+  const RandomParams r = seeded(seed);
+  const VertexSet prior = uniformVertices(p, r, 300);
+  const auto first = static_cast<std::uint32_t>(prior.size());
+  GoalSpec goal = goalSpec(300);
+  const auto joinedToStart = [&](const GoalStageResult& g) {
+    // Union-find over the links; the start is the stage's first vertex.
+    std::vector<std::uint32_t> up(first + g.vertices.size());
+    for (std::size_t i = 0; i < up.size(); ++i) up[i] = static_cast<std::uint32_t>(i);
+    const auto find = [&](std::uint32_t i) {
+      while (up[i] != i) i = up[i];
+      return i;
+    };
+    for (const VertexLink& l : g.links) up[find(l.a)] = find(l.b);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < g.vertices.size(); ++i) {
+      const double dt = std::hypot(g.vertices[i].tip[0] - 0.04, g.vertices[i].tip[1] - 0.005);
+      n += dt < goal.radius && find(first + static_cast<std::uint32_t>(i)) == find(first);
+    }
+    return n;
+  };
+  // Without the exploration the walk from the start stops at the wall; the target's vertices
+  // come from walks from earlier vertices and are not joined to the start.
+  goal.explore_evaluations = 0;
+  const GoalStageResult walk = sampleGoalStage(p, goal, r, 2, prior);
+  ASSERT_EQ(walk.targets.size(), 1u);
+  EXPECT_GE(walk.targets[0].near_before + walk.targets[0].near_added, goal.per_target);
+  EXPECT_EQ(joinedToStart(walk), 0u) << "seed " << seed;
+  // With it: the target's vertices joined to the start by links, the chain going round the
+  // wall's end, every link within (8)'s box as the walks' are, every vertex passing (7) again.
+  goal.explore_evaluations = 100000;
+  const GoalStageResult g = sampleGoalStage(p, goal, r, 2, prior);
+  ASSERT_EQ(g.targets.size(), 1u);
+  const GoalTargetOutcome& o = g.targets[0];
+  std::printf("seed %llu: exploration %llu evaluations, %u walk + %u near vertices\n",
+              static_cast<unsigned long long>(seed), static_cast<unsigned long long>(o.explored),
+              o.walk_added, o.near_added);
+  EXPECT_TRUE(o.explore_reached) << "seed " << seed;
+  EXPECT_GE(joinedToStart(g), goal.per_target) << "seed " << seed;
+  EXPECT_LE(o.explored, goal.explore_evaluations);
+  EXPECT_LE(g.vertices.size(), goal.budget);
+  const auto record = [&](std::uint32_t i) {
+    return i < first ? prior.record(i) : g.vertices[i - first];
+  };
+  for (const VertexLink& l : g.links) {
+    const VertexRecord a = record(l.a), b = record(l.b);
+    const double d = std::hypot(a.tip[0] - b.tip[0], a.tip[1] - b.tip[1]);
+    EXPECT_LE(d, 3.5e-3 + 1e-12) << l.a << "-" << l.b;
+    EXPECT_GE(d, 0.3e-3 - 1e-12) << l.a << "-" << l.b;
+    for (int k = 0; k < 2; ++k) EXPECT_LE(std::abs(a.phi[k] - b.phi[k]), 4.5e-3 + 1e-12);
+    EXPECT_LE(std::abs(std::remainder(a.alpha_base[0] - b.alpha_base[0], 2 * kPi)),
+              35 * kPi / 180 + 1e-9);
+  }
+  WallEvaluator ev;
+  for (const VertexRecord& v : g.vertices) {
+    VertexRecord again = v;
+    EXPECT_TRUE(ev.evaluate(again.phi.data(), again.alpha_tip.data(), goal.thresholds, again));
+  }
+  EXPECT_TRUE(std::any_of(g.vertices.begin(), g.vertices.end(),
+                          [](const VertexRecord& v) { return v.tip[1] > 0.04; }));
+}
+
+TEST(GoalStage, ExplorationReachesATargetNoWalkGetsTo) {
+  // No earlier vertices: the walk from the start stops at the wall and nothing else walks; the
+  // goal-biased search from the start's side gets round it.
+  const std::uint64_t seed = test::testSeed();
+  const SamplingProblem p = wallProblem();
+  const RandomParams r = seeded(seed);
+  VertexSet none;
+  none.dims = p.dims;
+  GoalSpec goal = goalSpec(300);
+  goal.explore_evaluations = 0;
+  const GoalStageResult walk = sampleGoalStage(p, goal, r, 1, none);
+  ASSERT_EQ(walk.targets.size(), 1u);
+  EXPECT_EQ(walk.targets[0].near_added, 0u) << "seed " << seed;
+  goal.explore_evaluations = 100000;
+  const GoalStageResult g = sampleGoalStage(p, goal, r, 1, none);
+  ASSERT_EQ(g.targets.size(), 1u);
+  const GoalTargetOutcome& o = g.targets[0];
+  std::printf("seed %llu: exploration %llu evaluations, %u bridge vertices, %u near\n",
+              static_cast<unsigned long long>(seed), static_cast<unsigned long long>(o.explored),
+              o.bridge_added, o.near_added);
+  EXPECT_TRUE(o.explore_reached) << "seed " << seed;
+  EXPECT_GE(o.near_added, goal.per_target) << "seed " << seed;
+  // A chain: every vertex linked once to an earlier one (the start first), so all join it.
+  std::vector<int> into(g.vertices.size(), 0);
+  for (const VertexLink& l : g.links) {
+    ASSERT_LT(l.a, l.b);
+    ++into[l.b];
+  }
+  for (std::size_t i = 1; i < into.size(); ++i) EXPECT_EQ(into[i], 1) << "vertex " << i;
+  EXPECT_TRUE(std::any_of(g.vertices.begin(), g.vertices.end(),
+                          [](const VertexRecord& v) { return v.tip[1] > 0.04; }));
 }
 
 }  // namespace

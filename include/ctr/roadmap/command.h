@@ -47,7 +47,10 @@ EdgeRule defaultEdgeRule();
 constexpr std::uint64_t kGoalVerticesPerTarget = 150;
 
 /// The builder's goal stage for a scene with `num_targets` targets (docs/roadmap.md,
-/// "Goal-biased stage"): budget min(1 % of the total, 150 per target); none without targets.
+/// "Goal-biased stage"): budget min(1 % of the total, 150 per target) out of the total, and as
+/// many again for the exploration's bridges (which a build uses only where no walk joins a
+/// target to the start, so a build may hold up to 1 % more vertices than asked); none without
+/// targets.
 GoalSpec defaultGoal(std::uint64_t total, std::size_t num_targets,
                      const AcceptThresholds& thresholds);
 

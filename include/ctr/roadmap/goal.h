@@ -1,8 +1,9 @@
 #pragma once
 // The goal-biased stage (docs/roadmap.md, "Goal-biased stage"): after the gamma_phi stages, for
 // each target of the scene in order, greedy walks in joint space toward the target - from where
-// the previous target's walks ended (the start configuration for the first), from the start,
-// then from the nearest earlier vertices - until one brings the tip within the goal radius;
+// the previous target's walks ended (the start configuration for the first), from the start;
+// when neither reaches, an exploration (RRT) from every configuration linked to the start; then
+// walks from the nearest earlier vertices - until one brings the tip within the goal radius;
 // then samples around the configurations within the radius. A walk keeps a vertex about every
 // millimetre, so consecutive ones lie within the edge rule (8), and records the link between
 // them (VertexLink), which the builder keeps as an edge. Every configuration it keeps
@@ -29,9 +30,14 @@ struct GoalTargetOutcome {
   std::uint32_t near_before = 0;  ///< earlier vertices with the tip within the radius
   std::uint32_t near_added = 0;   ///< vertices added within the radius
   std::uint32_t walk_added = 0;   ///< walk vertices added outside the radius
-  std::uint64_t evaluated = 0;    ///< evaluator calls
-  double start_distance = 0;      ///< tip distance of the nearest earlier vertex [m]
-  double best_distance = 0;       ///< nearest tip distance after the stage [m]
+  std::uint64_t evaluated = 0;    ///< evaluator calls of the walks and clusters
+  std::uint64_t explored = 0;     ///< evaluator calls of the exploration (0: not needed)
+  bool explore_reached =
+      false;  ///< the exploration joined the target's configurations to the start
+  std::uint32_t bridge_added =
+      0;                      ///< vertices of the exploration's path (within walk_added/near_added)
+  double start_distance = 0;  ///< tip distance of the nearest earlier vertex [m]
+  double best_distance = 0;   ///< nearest tip distance after the stage [m]
 };
 
 struct GoalStageResult {

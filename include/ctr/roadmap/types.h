@@ -105,7 +105,14 @@ struct GoalSpec {
   std::uint32_t per_target = 30;      ///< vertices wanted with the tip within `radius` of a target
   double radius = 1e-3;               ///< goal radius [m]
   std::uint32_t evaluations = 20000;  ///< evaluator calls per target, at most
-  AcceptThresholds thresholds;        ///< (7) of the stage (the build's)
+  /// Evaluator calls per target of the exploration from the start's chain when no walk from it
+  /// reaches (goal.h; 0: no exploration).
+  std::uint32_t explore_evaluations = 100000;
+  /// Vertices the stage may add beyond `budget` for the exploration's bridges (first come,
+  /// first served; a bridge uses what earlier targets left of their share first).
+  std::uint64_t bridge_budget = 0;
+  double link_eps_cl = 3e-3;    ///< (8)'s eps_cl^thres, which every bridge link meets [m]
+  AcceptThresholds thresholds;  ///< (7) of the stage (the build's)
 };
 
 /// What a scene says about building its roadmap (the scene file's `roadmap:` and thresholds);
