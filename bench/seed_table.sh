@@ -3,7 +3,8 @@
 # of seeds 1-5 (the demo's size), then which targets are covered (>= 20 vertices within 1 mm)
 # and which the start reaches (`plan --target-index I` from the retracted start).
 # Usage: bench/seed_table.sh SCENE|default OUTDIR [seeds...]   (ctrguide from build/release, or
-# $CTRGUIDE). A roadmap already in OUTDIR is reused (the build column then times the check).
+# $CTRGUIDE; more `roadmap build` flags in $CTR_BUILD_FLAGS, e.g. --bridges). A roadmap already
+# in OUTDIR is reused (the build column then times the check).
 set -euo pipefail
 scene=$1 out=$2
 shift 2
@@ -19,7 +20,8 @@ for s in "${seeds[@]}"; do
   r=$out/seed$s.rmap
   t0=$(date +%s)
   # An existing roadmap of the same build is kept (the builder checks its hashes).
-  "$exe" roadmap build "${scene_args[@]}" --out "$r" --vertices 200000 --seed "$s" \
+  # shellcheck disable=SC2086
+  "$exe" roadmap build "${scene_args[@]}" --out "$r" --vertices 200000 --seed "$s" ${CTR_BUILD_FLAGS:-} \
     >>"$out/seed$s.build.log" 2>&1
   t1=$(date +%s)
   "$exe" scene check "${scene_args[@]}" --roadmap "$r" --samples 0 --diagnose-samples 0 --json \

@@ -21,7 +21,6 @@ GoalSpec defaultGoal(std::uint64_t total, std::size_t num_targets,
   g.thresholds = thresholds;
   if (num_targets == 0) return g;
   g.budget = std::min<std::uint64_t>(total / 100, kGoalVerticesPerTarget * num_targets);
-  g.bridge_budget = g.budget;  // the bridges (goal.h): at most as many again
   return g;
 }
 
@@ -65,6 +64,10 @@ BuildRequest makeBuildRequest(const BuildCliOptions& o, const SceneBuildDefaults
   q.edges.k_e = o.k_e;
   q.edges.eps_cl = o.eps_cl_mm * 1e-3;
   q.goal.link_eps_cl = q.edges.eps_cl;
+  if (o.bridges && q.goal.budget > 0) {
+    q.goal.explore_evaluations = kExploreEvaluations;
+    q.goal.bridge_budget = q.goal.budget;  // at most as many again
+  }
   q.edges.rule = o.edge_rule ? *o.edge_rule : scene.edges ? *scene.edges : defaultEdgeRule();
   q.edges.max_candidates = o.max_candidates;
   q.threads = o.threads;

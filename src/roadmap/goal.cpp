@@ -102,9 +102,10 @@ class TargetWalker {
         stop_(stop) {}
 
   /// Walks from `leading` (in order: the previous target's end, the start), then from the
-  /// nearest earlier vertices, until one ends within the radius; then samples around. Returns
+  /// nearest earlier vertices, until one ends within the radius; when no walk from the start's
+  /// chain got there, the exploration (goal_explore.h) from `rooted` (the configurations of
+  /// earlier targets and stages joined to the start by links); then samples around. Returns
   /// where the walks got nearest (a leading seed for the next target).
-  /// `rooted`: the configurations of earlier targets and stages joined to the start by links.
   Indexed run(const VertexSet& prior, const std::vector<Indexed>& leading,
               const std::vector<Indexed>& rooted, TargetRun& out) {
     GoalTargetOutcome& o = out.outcome;

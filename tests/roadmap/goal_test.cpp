@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "ctr/roadmap/build.h"
+#include "ctr/roadmap/command.h"
 #include "ctr/roadmap/goal.h"
 #include "ctr/roadmap/local_planner.h"
 #include "ctr/roadmap/synthetic.h"
@@ -407,6 +408,30 @@ TEST(GoalStage, ExplorationReachesATargetNoWalkGetsTo) {
   for (std::size_t i = 1; i < into.size(); ++i) EXPECT_EQ(into[i], 1) << "vertex " << i;
   EXPECT_TRUE(std::any_of(g.vertices.begin(), g.vertices.end(),
                           [](const VertexRecord& v) { return v.tip[1] > 0.04; }));
+}
+
+TEST(GoalStage, BridgesOnlyWhenAsked) {
+  // `roadmap build` without --bridges builds what it built before them (the goal hash names no
+  // exploration); with it, the exploration's budget and its vertices' share.
+  SceneBuildDefaults scene;
+  scene.num_targets = 13;
+  BuildCliOptions o;
+  o.out = "unused.rmap";
+  o.vertices = 200000;
+  o.seed = 1;
+  const BuildRequest plain = makeBuildRequest(o, scene);
+  EXPECT_EQ(plain.goal.explore_evaluations, 0u);
+  EXPECT_EQ(plain.goal.bridge_budget, 0u);
+  o.bridges = true;
+  const BuildRequest bridged = makeBuildRequest(o, scene);
+  EXPECT_EQ(bridged.goal.explore_evaluations, kExploreEvaluations);
+  EXPECT_EQ(bridged.goal.bridge_budget, bridged.goal.budget);
+  EXPECT_EQ(bridged.goal.budget, plain.goal.budget);
+  SamplingProblem p = wallProblem();
+  EXPECT_NE(goalHash(p, plain.goal), goalHash(p, bridged.goal));
+  GoalSpec before = plain.goal;  // a spec as built before the bridges existed
+  before.link_eps_cl = 1.0;      // not hashed without the exploration
+  EXPECT_EQ(goalHash(p, plain.goal), goalHash(p, before));
 }
 
 }  // namespace

@@ -105,9 +105,9 @@ struct GoalSpec {
   std::uint32_t per_target = 30;      ///< vertices wanted with the tip within `radius` of a target
   double radius = 1e-3;               ///< goal radius [m]
   std::uint32_t evaluations = 20000;  ///< evaluator calls per target, at most
-  /// Evaluator calls per target of the exploration from the start's chain when no walk from it
-  /// reaches (goal.h; 0: no exploration).
-  std::uint32_t explore_evaluations = 100000;
+  /// Evaluator calls per target of each of the exploration's searches when no walk from the
+  /// start's chain reaches (goal.h; 0, the default: no exploration).
+  std::uint32_t explore_evaluations = 0;
   /// Vertices the stage may add beyond `budget` for the exploration's bridges (first come,
   /// first served; a bridge uses what earlier targets left of their share first).
   std::uint64_t bridge_budget = 0;
