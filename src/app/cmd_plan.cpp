@@ -13,6 +13,7 @@
 #include "command_registry.h"
 #include "ctr/anatomy/tip_route.h"
 #include "ctr/ik/scene_collision.h"
+#include "ctr/planner/path_csv.h"
 #include "ctr/planner/path_quality.h"
 #include "ctr/planner/planner.h"
 #include "ctr/roadmap/scene_evaluator.h"
@@ -152,22 +153,7 @@ void runPlan(const PlanOptions& o) {
   if (!o.csv.empty()) {
     std::ofstream out(o.csv);
     if (!out) throw std::runtime_error(o.csv + ": cannot write");
-    out << "index,x_mm,y_mm,z_mm,vertex";
-    for (int k = 0; k < ns; ++k) out << ",phi" << k << "_mm";
-    for (int i = 0; i < nt; ++i) out << ",alpha_tip" << i << "_deg";
-    for (int i = 0; i < nt; ++i) out << ",alpha_base" << i << "_deg";
-    out << "\n";
-    char buf[64];
-    for (std::size_t j = 0; j < r.samples.size(); ++j) {
-      const auto& p = r.samples[j];
-      std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%.6f,%u", j, p.p_W.x() * 1e3, p.p_W.y() * 1e3,
-                    p.p_W.z() * 1e3, p.vertex);
-      out << buf;
-      for (int k = 0; k < ns; ++k) out << ',' << p.phi[k] * 1e3;
-      for (int i = 0; i < nt; ++i) out << ',' << p.alpha_tip[i] / kDeg;
-      for (int i = 0; i < nt; ++i) out << ',' << p.alpha_base[i] / kDeg;
-      out << "\n";
-    }
+    planner::writePathCsv(out, r.samples, ns, nt);
     if (!out.flush()) throw std::runtime_error(o.csv + ": write failed");
   }
 

@@ -259,7 +259,9 @@ class TargetWalker {
   /// one part of (8) the walks' step bounds do not bound).
   void link(const Indexed& a, const Indexed& b, TargetRun& out) {
     out.links.push_back({a.index, b.index});
-    if (centrelineRms(a.v, b.v) < g_.link_eps_cl) joined_.join(a.index, b.index);
+    // Only the exploration reads which vertices links join (no centre lines spent without it).
+    if (g_.explore_evaluations > 0 && centrelineRms(a.v, b.v) < g_.link_eps_cl)
+      joined_.join(a.index, b.index);
   }
   bool joinedToStart(std::uint32_t i) {
     return has_start_ && joined_.find(i) == joined_.find(start_index_);
