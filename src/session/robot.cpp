@@ -18,6 +18,7 @@ Robot::Robot(std::shared_ptr<const ik::IkProblem> problem, const Eigen::VectorXd
       data_(*problem_),
       q_(q_start),
       q_try_(q_start),
+      dq_(q_start.size()),
       alpha_base_(problem_->robot->numTubes()),
       alpha_base_target_(problem_->robot->numTubes()) {
   if (q_start.size() != problem_->numVariables()) {
@@ -84,8 +85,13 @@ RobotStep Robot::stepTowards(const Eigen::Ref<const Eigen::VectorXd>& q_target,
   }
   // alpha^B is nonlinear in q: the configuration actually reached must keep the rotation
   // limits too (with slack for the linearisation); else a shorter step, at most four halvings.
+  // The way to q_target: phi straight, each tip angle the short way round (q holds alpha^T in
+  // (-pi, pi]; an order across +-pi is a small turn, not a turn back through 0).
+  dq_ = q_target - q_;
+  for (int i = 0; i < nt; ++i) dq_[ns + i] = wrapAngle(dq_[ns + i]);
   for (int attempt = 0; attempt < 5; ++attempt, fraction *= 0.5) {
-    q_try_ = q_ + fraction * (q_target - q_);
+    q_try_ = q_ + fraction * dq_;
+    for (int i = 0; i < nt; ++i) q_try_[ns + i] = wrapAngle(q_try_[ns + i]);
     const ik::Evaluation e = ik::evaluate(*problem_, eval_.p_WTip, q_try_, data_);
     if (!e.safe) return RobotStep::kHeldUnsafe;
     bool within = true;

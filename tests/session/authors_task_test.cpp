@@ -55,9 +55,9 @@ TEST(AuthorsTask, PlanThenFollowReachesAtLeastFourTargetsSafely) {
   po.post_process = true;  // as in sessions
   const planner::Planner planner(rm, roadmap::sceneProblem(s), s.X_WB, po);
   auto ik_problem = ik::makeSceneProblem(s);
-  // Each target from the scene's start: followed in sequence, the IK stops 1.35 mm short of
-  // target 1 against the wall (min d_col 0.001 mm) on this roadmap, and from there the planner
-  // finds no target connected (measured; docs/roadmap.md, the authors' task).
+  // Each target from the scene's start (measured 2026-12-22: 1, 2, 4, 5 and 8 reached; 3 stops
+  // 2.4 mm short against the wall; 10-12 are not connected without `roadmap build --bridges`;
+  // docs/roadmap.md, the authors' task).
   const Eigen::VectorXd q = test::startConfiguration(s);
   FollowOptions fo;
   fo.speed = 10e-3;

@@ -121,5 +121,49 @@ TEST(Robot, HoldsOnAnUnsafeOrderAndRefusesAnUnsafeStart) {
   EXPECT_EQ(held, 1);
 }
 
+// An order across +-pi (the same tube turned 0.1 rad, written on the other side of the wrap) is
+// a small turn: every configuration on the way stays within 0.1 rad of both ends, and the robot
+// arrives (before, it turned the long way, through 0).
+TEST(Robot, AnOrderAcrossPiTurnsTheShortWay) {
+  auto problem = makeSphereProblem();
+  const unsigned seed = ik::testing::testSeed(13);
+  std::mt19937 rng(seed);
+  ik::CostData data(*problem);
+  const int ns = problem->robot->numSections(), nt = problem->robot->numTubes();
+  // A safe configuration with tube i's tip angle just below pi and one just across it.
+  Eigen::VectorXd a, b;
+  int tube = -1;
+  for (int t = 0; t < 400 && tube < 0; ++t) {
+    Eigen::VectorXd c = randomSafeQ(*problem, rng, data);
+    if (c.size() == 0) continue;
+    const int i = t % nt;
+    c[ns + i] = ik::kPi - 0.05;
+    Eigen::VectorXd d = c;
+    d[ns + i] = -ik::kPi + 0.05;  // 0.1 rad further on
+    if (!ik::evaluateReference(*problem, Eigen::Vector3d::Zero(), c, data).safe) continue;
+    if (!ik::evaluateReference(*problem, Eigen::Vector3d::Zero(), d, data).safe) continue;
+    a = c, b = d, tube = i;
+  }
+  ASSERT_GE(tube, 0) << "seed " << seed << ": no safe pair across pi";
+  RateLimits lim;
+  lim.translation = 20e-3;
+  lim.rotation = 0.5;  // 0.1 rad of alpha^T takes several ticks
+  Robot robot(problem, a, lim);
+  double worst = 0;
+  int steps = 0;
+  for (; steps < 5000; ++steps) {
+    const RobotStep st = robot.step(b, true, 1e-3);
+    const double q = robot.q()[ns + tube];
+    worst = std::max(worst,
+                     std::min(std::abs(wrap(q - a[ns + tube])), std::abs(wrap(q - b[ns + tube]))));
+    EXPECT_LE(std::abs(q), ik::kPi + 1e-12);  // alpha^T stays in (-pi, pi]
+    if (st == RobotStep::kArrived) break;
+    ASSERT_NE(st, RobotStep::kHeldUnsafe) << "step " << steps;
+  }
+  EXPECT_LT(steps, 5000);
+  EXPECT_LE(worst, 0.1 + 1e-9) << "seed " << seed;
+  EXPECT_LT(std::abs(wrap(robot.q()[ns + tube] - b[ns + tube])), 1e-9);
+}
+
 }  // namespace
 }  // namespace ctr::session

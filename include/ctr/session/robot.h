@@ -67,7 +67,7 @@ class Robot {
   RobotStep stepTowards(const Eigen::Ref<const Eigen::VectorXd>& q_target,
                         const Eigen::Ref<const Eigen::VectorXd>& alpha_base_target,
                         const ik::Evaluation* target_eval, bool target_safe, double dt);
-  Eigen::VectorXd q_, q_try_, alpha_base_, alpha_base_target_;
+  Eigen::VectorXd q_, q_try_, dq_, alpha_base_, alpha_base_target_;
   ik::Evaluation eval_;
 };
 
