@@ -40,6 +40,7 @@ struct PlanOptions {
   bool follow = false;
   double speed_mm_s = 5.0;
   std::string csv;
+  std::string follow_csv;
   bool json = false;
   bool post_process = false;  // explicit --post-process (the default; kept for scripts)
   bool raw = false;           // --raw: A*'s path as found, without the post-processing
@@ -92,6 +93,7 @@ void runPlan(const PlanOptions& o) {
   if (!(o.weight >= 1.0) || !std::isfinite(o.weight)) throw UsageError{"--weight: must be >= 1"};
   if (!(o.target_radius_mm > 0 && o.target_radius_mm <= 10))
     throw UsageError{"--target-radius-mm: must lie in (0, 10]"};
+  if (!o.follow_csv.empty() && !o.follow) throw UsageError{"--follow-csv: needs --follow"};
   if (!(o.speed_mm_s > 0 && o.speed_mm_s <= 100))
     throw UsageError{"--speed-mm-s: must lie in (0, 100]"};
   const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
@@ -176,6 +178,7 @@ void runPlan(const PlanOptions& o) {
     route.q_warm.push_back(route.q_warm.back());
     session::FollowOptions fo;
     fo.speed = o.speed_mm_s * 1e-3;
+    fo.record_trace = !o.follow_csv.empty();
     auto problem = ik::makeSceneProblem(s);
     try {
       f = session::followRoute(problem, route, q0, fo);
@@ -183,6 +186,12 @@ void runPlan(const PlanOptions& o) {
       throw UsageError{std::string("--follow: ") + e.what()};
     }
     followed = true;
+    if (!o.follow_csv.empty()) {
+      std::ofstream out(o.follow_csv);
+      if (!out) throw std::runtime_error(o.follow_csv + ": cannot write");
+      session::writeFollowCsv(out, f, ns, 10);
+      if (!out.flush()) throw std::runtime_error(o.follow_csv + ": write failed");
+    }
   }
 
   if (o.json) {
@@ -293,6 +302,9 @@ const CommandRegistrar kRegisterPlan("plan", [](CLI::App& root) {
                 "configuration checked by (7), then smooth it (issue 20; docs/planner.md)");
   sub->add_flag("--raw", opts->raw, "A*'s path as found, without the post-processing");
   sub->add_option("--csv", opts->csv, "write the path's samples with their joint values");
+  sub->add_option("--follow-csv", opts->follow_csv,
+                  "with --follow: write the follow's trace (every 10 ms: set-point, tip, d_col, "
+                  "d_sta, the robot's joints)");
   sub->add_flag("--json", opts->json,
                 "print JSON: status, source_vertex, target_vertex, path_vertices, path_tip_mm, "
                 "path_length_mm, cost, query_ms, improved, raw_path_length_mm (not with --raw), "

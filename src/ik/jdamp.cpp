@@ -61,7 +61,8 @@ void refresh(const IkProblem& problem, const OptimizerConfig& c,
 }  // namespace
 
 double jdampStep(const IkProblem& problem, const OptimizerConfig& config,
-                 const Eigen::Vector3d& p_WD, Eigen::Ref<Eigen::VectorXd> q, JdampData& data) {
+                 const Eigen::Vector3d& p_WD, Eigen::Ref<Eigen::VectorXd> q, JdampData& data,
+                 const Eigen::VectorXd* q_ref) {
   const kin::RobotModel& model = *problem.robot;
   const int ns = model.numSections(), nt = model.numTubes();
   for (int k = 0; k < ns; ++k) q[k] = std::clamp(q[k], 0.0, model.section(k).phi_max);
@@ -87,6 +88,11 @@ double jdampStep(const IkProblem& problem, const OptimizerConfig& config,
     const double rel = kin::wrapPi(q[ns + i] - q[ns + i + 1]);
     g[ns + i] -= config.jdamp_align_gain * rel;
     g[ns + i + 1] += config.jdamp_align_gain * rel;
+  }
+  if (q_ref != nullptr && q_ref->size() == ns + nt && config.jdamp_reference_gain > 0) {
+    const double k = config.jdamp_reference_gain;
+    for (int j = 0; j < ns; ++j) g[j] += k * ((*q_ref)[j] - q[j]) / kPhiScale;
+    for (int i = 0; i < nt; ++i) g[ns + i] += k * kin::wrapPi((*q_ref)[ns + i] - q[ns + i]);
   }
   for (int pass = 0; pass < 2; ++pass) {
     Eigen::Matrix3d A = Jw * Jw.transpose();

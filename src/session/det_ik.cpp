@@ -15,6 +15,7 @@ DeterministicIk::DeterministicIk(std::shared_ptr<const ik::IkProblem> problem,
       alpha_base_opt_(problem_->robot->numTubes()) {
   if (options_.nlopt_period < 1) options_.nlopt_period = 1;
   jcfg_.algorithm = ik::Algorithm::kJdamp;
+  jcfg_.jdamp_reference_gain = options_.reference_gain;
   bcfg_.algorithm = ik::Algorithm::kBobyqa;
   bcfg_.time_limit_s = 1e9;  // bounded by evaluations only: deterministic
   bcfg_.max_evaluations = options_.nlopt_evaluations;
@@ -40,7 +41,8 @@ bool DeterministicIk::offer(const Eigen::VectorXd& q, const Eigen::Vector3d& p_W
   return true;
 }
 
-int DeterministicIk::step(long tick, const Eigen::Vector3d& p_WD, const Eigen::VectorXd* q_warm) {
+int DeterministicIk::step(long tick, const Eigen::Vector3d& p_WD, const Eigen::VectorXd* q_warm,
+                          const Eigen::VectorXd* q_ref) {
   const ik::IkProblem& pb = *problem_;
   // q_opt's cost against the moved set-point: only the position term changes.
   const double rest = e_opt_.cost - e_opt_.cost_pos;
@@ -49,7 +51,7 @@ int DeterministicIk::step(long tick, const Eigen::Vector3d& p_WD, const Eigen::V
   e_opt_.cost = rest + e_opt_.cost_pos;
   int improved = 0;
   q_try_ = q_opt_;
-  ik::jdampStep(pb, jcfg_, p_WD, q_try_, jd_);
+  ik::jdampStep(pb, jcfg_, p_WD, q_try_, jd_, q_ref);
   if (offer(q_try_, p_WD)) {
     ++improved;
   } else {

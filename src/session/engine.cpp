@@ -131,7 +131,7 @@ void SessionEngine::requestPlan() {
       path_W_.push_back(s.p_W);
       path_q_.push_back(std::move(q));
     }
-    warm_seg_ = 0;
+    warm_.reset();
     path_target_ = current_;
     for (int i = 0; i < path_->n; ++i) {
       const auto& p = path_->p_W[static_cast<std::size_t>(i)];
@@ -245,17 +245,16 @@ void SessionEngine::step(const DeviceInput& in, const std::vector<ActionRequest>
   }
 
   // 2. IK towards the set-point, warm-started from the guidance path on its schedule.
+  // J_damp is pulled towards the same sample's joint values every tick (det_ik.h).
   const Eigen::VectorXd* q_warm = nullptr;
-  if (ik_.scheduled(tick_) && !path_q_.empty()) {
-    const Eigen::Vector3d& tip = robot_.tipW();
-    double best = (path_W_[warm_seg_] - tip).squaredNorm();
-    for (std::size_t i = warm_seg_ + 1; i < path_W_.size(); ++i) {
-      const double d = (path_W_[i] - tip).squaredNorm();
-      if (d < best) best = d, warm_seg_ = i;
-    }
-    q_warm = &path_q_[warm_seg_];
+  const Eigen::VectorXd* q_ref = nullptr;
+  const bool pull = options_.ik.reference_gain > 0;
+  if ((ik_.scheduled(tick_) || pull) && !path_q_.empty()) {
+    const std::size_t i = warm_.advance(path_W_, robot_.tipW());
+    if (ik_.scheduled(tick_)) q_warm = &path_q_[i];
+    if (pull) q_ref = &path_q_[i];
   }
-  ik_.step(tick_, out_.p_W, q_warm);
+  ik_.step(tick_, out_.p_W, q_warm, q_ref);
   const ik::Evaluation& ie = ik_.evaluation();
   IkView& v = ikv_;  // reused: no allocation per tick once sized
   v.q = ik_.qOpt();

@@ -89,6 +89,7 @@ expect2 "plan --roadmap $tmp/missing.rmap --target-index 99 --csv $tmp/out.csv" 
 expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --weight 0.5"
 expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --heuristic magic"
 expect2 "plan --roadmap $src/tests/data/default-core.rmap --target-index 1 --raw --post-process"
+expect2 "plan --roadmap $src/tests/data/default-core.rmap --target-index 1 --follow-csv x.csv"
 expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --from-phi-mm 1,2,3"
 expect2 "plan --roadmap $tmp/missing.rmap --target-index 1 --speed-mm-s 0 --follow"
 # --- ik

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `plan` publishes what a session publishes: the post-processed path by default (JSON keys
 # improved, raw_path_length_mm), A*'s path with --raw (neither key, and its length is the
-# default's raw_path_length_mm); the post-processed path is never longer than A*'s.
+# default's raw_path_length_mm); the post-processed path is never longer than A*'s; --follow
+# with --follow-csv writes the follow's trace.
 # Usage: plan_default_test.sh CTRGUIDE FIXTURE_ROADMAP
 set -u
 # shellcheck source=check_lib.sh
@@ -21,4 +22,17 @@ for i in 1 7; do
   awk -v d="$d" -v r="$r" -v a="$a" 'BEGIN { exit !(d <= r + 1e-9 && (r - a < 1e-6 && a - r < 1e-6)) }' ||
     fail "target $i: lengths $d / $r / $a"
 done
+# --follow --follow-csv: the follow's trace, one row per 10 ms plus the last, ending at the
+# target within the follow's 0.1 mm when the follow says reached.
+"$bin" plan --roadmap "$rmap" --target-index 1 --follow --speed-mm-s 10 --json \
+  --follow-csv "$tmp/follow.csv" >"$tmp/follow.json" 2>"$tmp/err" ||
+  fail "--follow: exit $?: $(head -2 "$tmp/err")"
+grep -q '"follow_status": "reached"' "$tmp/follow.json" || fail "--follow: not reached"
+head -1 "$tmp/follow.csv" | grep -q '^t_s,setpoint_x_mm,.*,d_col_mm,d_sta_deg,safe,warm_index,phi1_mm' ||
+  fail "--follow-csv: header $(head -1 "$tmp/follow.csv")"
+fs=$(num follow_s "$tmp/follow.json")
+awk -F, -v fs="$fs" 'NR > 1 { n++; t = $1; e = $8; if ($11 != 1) bad = 1 }
+  END { exit !(n >= fs * 100 - 1 && n <= fs * 100 + 2 && e <= 0.1 && !bad) }' "$tmp/follow.csv" ||
+  fail "--follow-csv: rows or last error do not match follow_s $fs"
+echo "--follow-csv: $(($(wc -l <"$tmp/follow.csv") - 1)) rows for $fs s"
 finish "plan default"

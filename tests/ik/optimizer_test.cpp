@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "ctr/ik/optimizer.h"
+#include "ctr/kinematics/tip_to_base.h"
 #include "test_problem.h"
 
 namespace ctr::ik {
@@ -158,6 +159,57 @@ TEST(IkOptimizer, JdampConvergesToReachableTargets) {
   }
   std::printf("J_damp converged (< 10 um) on %d of %d nearby starts\n", converged, n);
   EXPECT_GE(converged, n - 1);
+}
+
+// The pull toward a reference (the guidance path's joints): with the set-point held at the
+// reference's own tip, J_damp started from another configuration with the same tip brings the
+// joints to the reference (the self-motion is in the null space) and keeps the tip there; with
+// no pull they stay where they started. Reference: the distance without the pull.
+TEST(IkOptimizer, JdampPullBringsTheJointsToTheReferenceKeepingTheTip) {
+  auto prob = testing::makeSphereProblem();
+  CostData data(*prob);
+  const unsigned seed = testing::testSeed(23);
+  std::mt19937 rng(seed);
+  std::printf("seed %u\n", seed);
+  OptimizerConfig c;
+  c.algorithm = Algorithm::kJdamp;
+  JdampData jd(*prob);
+  auto distance = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(a[k] - b[k]) / kPhiScale);
+    for (int i = 3; i < 7; ++i) d = std::max(d, std::abs(kinematics::wrapPi(a[i] - b[i])));
+    return d;
+  };
+  int pulled = 0;
+  const int n = 10;
+  for (int t = 0; t < n; ++t) {
+    const Eigen::VectorXd q_ref = testing::randomSafeQ(*prob, rng, data);
+    ASSERT_GT(q_ref.size(), 0);
+    const Eigen::Vector3d p = evaluate(*prob, Eigen::Vector3d::Zero(), q_ref, data).p_WTip;
+    // Another body with the same tip: perturb, then converge the tip without the pull.
+    Eigen::VectorXd q = q_ref;
+    std::normal_distribution<double> g(0, 1);
+    for (int k = 0; k < 3; ++k)
+      q[k] = std::clamp(q[k] + 1e-3 * g(rng), 0.0, prob->robot->section(k).phi_max);
+    for (int i = 3; i < 7; ++i) q[i] += 0.1 * g(rng);
+    jdampReset(jd);
+    for (int s = 0; s < 200; ++s) jdampStep(*prob, c, p, q, jd);
+    Eigen::VectorXd q_free = q, q_pull = q;
+    const double before = distance(q, q_ref);
+    jdampReset(jd);
+    for (int s = 0; s < 500; ++s) jdampStep(*prob, c, p, q_free, jd);
+    OptimizerConfig cp = c;
+    cp.jdamp_reference_gain = 0.02;
+    jdampReset(jd);
+    for (int s = 0; s < 500; ++s) jdampStep(*prob, cp, p, q_pull, jd, &q_ref);
+    const double free_d = distance(q_free, q_ref), pull_d = distance(q_pull, q_ref);
+    const double err = evaluate(*prob, p, q_pull, data).error;
+    std::printf("start %.4f: without the pull %.4f, with it %.4f (tip %.2g um)\n", before, free_d,
+                pull_d, err * 1e6);
+    EXPECT_LT(err, 10e-6);
+    pulled += pull_d < 0.1 * free_d;
+  }
+  EXPECT_GE(pulled, n - 2);
 }
 
 TEST(IkOptimizer, NloptOnTheCostReducesTheError) {

@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "../ik/test_problem.h"
 #include "ctr/session/robot.h"
+#include "ctr/session/warm_start.h"
 
 namespace ctr::session {
 namespace {
@@ -163,6 +165,36 @@ TEST(Robot, AnOrderAcrossPiTurnsTheShortWay) {
   EXPECT_LT(steps, 5000);
   EXPECT_LE(worst, 0.1 + 1e-9) << "seed " << seed;
   EXPECT_LT(std::abs(wrap(robot.q()[ns + tube] - b[ns + tube])), 1e-9);
+}
+
+// The guidance warm start's cursor: the nearest sample at or after the last one found (brute
+// force over that range), never going back, on a path that comes back past its own start.
+TEST(WarmStartCursor, FindsTheNearestSampleAheadAndNeverGoesBack) {
+  std::vector<Eigen::Vector3d> path;
+  for (int i = 0; i <= 100; ++i) {  // a loop: out 20 mm and back round to 1 mm from the start
+    const double a = 2.0 * ik::kPi * i / 100.0;
+    path.emplace_back(10e-3 * (1 - std::cos(a)), 10e-3 * std::sin(a), 1e-3 * i / 100.0);
+  }
+  const unsigned seed = ik::testing::testSeed(5);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 0.3e-3);
+  WarmStartCursor cursor;
+  std::size_t last = 0;
+  for (int i = 0; i <= 100; i += 2) {  // a tip moving along the loop, with noise
+    const Eigen::Vector3d tip =
+        path[static_cast<std::size_t>(i)] + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    std::size_t brute = last;
+    for (std::size_t k = last; k < path.size(); ++k)
+      if ((path[k] - tip).squaredNorm() < (path[brute] - tip).squaredNorm()) brute = k;
+    const std::size_t got = cursor.advance(path, tip);
+    EXPECT_EQ(got, brute) << "seed " << seed << ", tip at sample " << i;
+    EXPECT_GE(got, last);
+    last = got;
+  }
+  // At the loop's end the tip is back near the start: the cursor stays at the end.
+  EXPECT_GE(cursor.advance(path, path.front()), 90u);
+  cursor.reset();
+  EXPECT_EQ(cursor.advance(path, path.front()), 0u);
 }
 
 }  // namespace

@@ -55,6 +55,9 @@ struct OptimizerConfig {
   /// (micrometres), so only one default J_damp configuration uses it.
   double jdamp_limit_gain = 0.0;
   double jdamp_align_gain = 0.0;
+  /// Pull towards a reference configuration (the guidance path's, when jdampStep is given one)
+  /// in the same null space, per step: z += gain (z_ref - z), tip angles the short way.
+  double jdamp_reference_gain = 0.0;
 };
 
 /// The default pool: several parameterisations of each of the seven algorithms.
@@ -107,7 +110,8 @@ class JdampData {
 /// dz = J^T (J J^T + lambda^2 I)^-1 e, e the tip error in mm. Returns the error before the step
 /// [m]. Call jdampReset when q was changed from outside.
 double jdampStep(const IkProblem& problem, const OptimizerConfig& config,
-                 const Eigen::Vector3d& p_WD, Eigen::Ref<Eigen::VectorXd> q, JdampData& data);
+                 const Eigen::Vector3d& p_WD, Eigen::Ref<Eigen::VectorXd> q, JdampData& data,
+                 const Eigen::VectorXd* q_ref = nullptr);
 /// Forgets J and the bias (the next step refreshes them at q).
 inline void jdampReset(JdampData& data) { data.valid = false; }
 

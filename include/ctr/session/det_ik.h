@@ -16,8 +16,9 @@
 namespace ctr::session {
 
 struct DetIkOptions {
-  int nlopt_period = 50;        ///< ticks between BOBYQA runs
-  long nlopt_evaluations = 40;  ///< evaluations per BOBYQA run
+  int nlopt_period = 50;         ///< ticks between BOBYQA runs
+  long nlopt_evaluations = 40;   ///< evaluations per BOBYQA run
+  double reference_gain = 0.02;  ///< J_damp's pull towards step()'s q_ref (optimizer.h)
 };
 
 class DeterministicIk {
@@ -29,7 +30,8 @@ class DeterministicIk {
   bool scheduled(long tick) const { return tick % options_.nlopt_period == 0; }
   /// One tick towards the set-point p_WD; q_warm (may be null) is used on scheduled ticks.
   /// Returns the cost improvements of this tick.
-  int step(long tick, const Eigen::Vector3d& p_WD, const Eigen::VectorXd* q_warm);
+  int step(long tick, const Eigen::Vector3d& p_WD, const Eigen::VectorXd* q_warm,
+           const Eigen::VectorXd* q_ref = nullptr);
   /// Re-centres on a configuration (e.g. the robot's, after a hold): q_opt := q.
   void reset(const Eigen::VectorXd& q, const Eigen::Vector3d& p_WD);
 

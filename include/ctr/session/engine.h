@@ -28,6 +28,7 @@
 #include "ctr/session/det_ik.h"
 #include "ctr/session/robot.h"
 #include "ctr/session/session_log.h"
+#include "ctr/session/warm_start.h"
 
 namespace ctr::planner {
 class Planner;
@@ -162,7 +163,7 @@ class SessionEngine {
   std::unique_ptr<haptics::GuidancePath> path_;
   std::vector<Eigen::VectorXd> path_q_;  ///< warm start per path sample
   std::vector<Eigen::Vector3d> path_W_;  ///< its samples
-  std::size_t warm_seg_ = 0;
+  WarmStartCursor warm_;                 ///< the warm start's sample on path_W_
   int path_target_ = -1;
   double first_path_length_ = -1;
   std::uint64_t path_id_ = 0;

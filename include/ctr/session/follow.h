@@ -10,6 +10,7 @@
 // give the same trajectory on any machine and under sanitizers; it runs faster than real time
 // on this machine (docs/benchmarks.md). The real-time pool (ik::IkPool) is the session's.
 
+#include <iosfwd>
 #include <memory>
 #include <vector>
 
@@ -28,13 +29,14 @@ struct GuidanceRoute {
 };
 
 struct FollowOptions {
-  double speed = 5e-3;          ///< set-point speed along the route [m/s]
-  double dt = 1e-3;             ///< tick [s] (1 kHz)
-  double reach_error = 0.1e-3;  ///< tip within this of the target ... [m]
-  double settle_s = 0.3;        ///< ... for this long: reached
-  double hold_max_s = 5.0;      ///< give up this long after the set-point reached the end [s]
-  int nlopt_period = 50;        ///< ticks between BOBYQA runs
-  long nlopt_evaluations = 40;  ///< evaluations per BOBYQA run
+  double speed = 5e-3;           ///< set-point speed along the route [m/s]
+  double dt = 1e-3;              ///< tick [s] (1 kHz)
+  double reach_error = 0.1e-3;   ///< tip within this of the target ... [m]
+  double settle_s = 0.3;         ///< ... for this long: reached
+  double hold_max_s = 5.0;       ///< give up this long after the set-point reached the end [s]
+  int nlopt_period = 50;         ///< ticks between BOBYQA runs
+  long nlopt_evaluations = 40;   ///< evaluations per BOBYQA run
+  double reference_gain = 0.02;  ///< J_damp's pull towards the nearest route configuration
   RateLimits limits;
   bool record_trace = false;  ///< fill FollowResult::trace (one entry per tick)
 };
@@ -45,6 +47,8 @@ struct FollowTick {
   Eigen::Vector3d p_WTip = Eigen::Vector3d::Zero();  ///< robot tip
   double d_col = 0, d_sta = 0;                       ///< robot configuration [m], [rad]
   bool safe = false;
+  std::size_t warm_index = 0;  ///< route point whose warm start the IK was last offered
+  Eigen::VectorXd q;           ///< robot configuration [phi, alpha^T]
 };
 
 struct FollowResult {
@@ -62,5 +66,10 @@ struct FollowResult {
 /// Follows `route` (the last point is the target) from the robot configuration q_start.
 FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const GuidanceRoute& route,
                          const Eigen::VectorXd& q_start, const FollowOptions& options = {});
+
+/// A follow's trace as CSV (`plan --follow --follow-csv`), one row per `every` ticks and the
+/// last: t_s, set-point and tip [mm], error_mm, d_col_mm, d_sta_deg, safe, warm_index, then the
+/// robot's phi [mm] per section and alpha^T [deg] per tube. Needs options.record_trace.
+void writeFollowCsv(std::ostream& out, const FollowResult& result, int num_sections, int every);
 
 }  // namespace ctr::session
