@@ -3,7 +3,7 @@
 # of seeds 1-5 (the demo's size), then which targets are covered (>= 20 vertices within 1 mm)
 # and which the start reaches (`plan --target-index I` from the retracted start).
 # Usage: bench/seed_table.sh SCENE|default OUTDIR [seeds...]   (ctrguide from build/release, or
-# $CTRGUIDE; more `roadmap build` flags in $CTR_BUILD_FLAGS, e.g. --bridges). A roadmap already
+# $CTRGUIDE; more `roadmap build` flags in $CTR_BUILD_FLAGS, e.g. --no-bridges). A roadmap already
 # in OUTDIR is reused (the build column then times the check).
 set -euo pipefail
 scene=$1 out=$2

@@ -90,10 +90,10 @@ const ctr::app::CommandRegistrar kRoadmap("roadmap", [](CLI::App& root) {
                     "which octant selections become edges: mutual (both ends selected each "
                     "other) or union (either did); default: the scene's roadmap.edges, else "
                     "mutual");
-  build->add_flag("--bridges", o->bridges,
+  build->add_flag("--bridges,!--no-bridges", o->bridges,
                   "where no goal-stage walk joins a target to the start, explore (RRT-Connect, "
                   "then a goal-biased RRT) and keep the path as linked vertices (docs/roadmap.md, "
-                  "Bridges; off by default)");
+                  "Bridges; the default: --no-bridges builds without them)");
   build->add_option("--eps-cl-mm", o->eps_cl_mm, "h_cl threshold of (8) [mm]")
       ->capture_default_str();
   build

@@ -395,8 +395,8 @@ int main(int argc, char** argv) {
   app.add_option("--d-sta-deg", o.d_sta_deg, "d_sta threshold [deg]");
   app.add_option("--k-e", o.k_e, "Edges kept per octant");
   app.add_option("--eps-cl-mm", o.eps_cl_mm, "h_cl threshold [mm]");
-  app.add_flag("--bridges", o.bridges,
-               "the goal stage's bridges (docs/roadmap.md; off by default)");
+  app.add_flag("--bridges,!--no-bridges", o.bridges,
+               "the goal stage's bridges (docs/roadmap.md; the default, --no-bridges: without)");
   std::string edges_text;
   app.add_option("--edges", edges_text, "which selections become edges: mutual or union");
   app.add_option("--max-candidates", o.max_candidates, "Nearest tips per vertex (0: all)");

@@ -410,20 +410,20 @@ TEST(GoalStage, ExplorationReachesATargetNoWalkGetsTo) {
                           [](const VertexRecord& v) { return v.tip[1] > 0.04; }));
 }
 
-TEST(GoalStage, BridgesOnlyWhenAsked) {
-  // `roadmap build` without --bridges builds what it built before them (the goal hash names no
-  // exploration); with it, the exploration's budget and its vertices' share.
+TEST(GoalStage, BridgesUnlessTurnedOff) {
+  // `roadmap build` builds the bridges (the exploration's budget and its vertices' share);
+  // with --no-bridges it builds what it built before them (the goal hash names no exploration).
   SceneBuildDefaults scene;
   scene.num_targets = 13;
   BuildCliOptions o;
   o.out = "unused.rmap";
   o.vertices = 200000;
   o.seed = 1;
+  const BuildRequest bridged = makeBuildRequest(o, scene);
+  o.bridges = false;
   const BuildRequest plain = makeBuildRequest(o, scene);
   EXPECT_EQ(plain.goal.explore_evaluations, 0u);
   EXPECT_EQ(plain.goal.bridge_budget, 0u);
-  o.bridges = true;
-  const BuildRequest bridged = makeBuildRequest(o, scene);
   EXPECT_EQ(bridged.goal.explore_evaluations, kExploreEvaluations);
   EXPECT_EQ(bridged.goal.bridge_budget, bridged.goal.budget);
   EXPECT_EQ(bridged.goal.budget, plain.goal.budget);

@@ -2,9 +2,9 @@
 // there, never copied; the test skips, saying so, without it), a 200k roadmap built from it
 // at test time and cached in the build tree (derived from GPL data: never stored in the
 // project), then for each target in their order, from the scene's start, plan and follow with
-// the IK and the rate-limited robot: at least 4 targets reached, every followed path safe at
-// every tick (d_col > 0, d_sta >= 0), every path vertex passing (7) again. Targets the roadmap
-// does not join to the start are skipped and counted. Release suite only.
+// the IK and the rate-limited robot: at least 4 targets reached and every found path followed
+// to its target, safe at every tick (d_col > 0, d_sta >= 0), every path vertex passing (7)
+// again. Targets the roadmap does not reach are skipped and counted. Release suite only.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -55,9 +55,9 @@ TEST(AuthorsTask, PlanThenFollowReachesAtLeastFourTargetsSafely) {
   po.post_process = true;  // as in sessions
   const planner::Planner planner(rm, roadmap::sceneProblem(s), s.X_WB, po);
   auto ik_problem = ik::makeSceneProblem(s);
-  // Each target from the scene's start (measured 2026-12-22: 1, 2, 4, 5 and 8 reached; 3 stops
-  // 2.4 mm short against the wall; 10-12 are not connected without `roadmap build --bridges`;
-  // docs/roadmap.md, the authors' task).
+  // Each target from the scene's start (measured 2026-12-22: 9 found, 1-5, 8 and 10-12, every
+  // one reached; 6, 7, 9 and 13 have no vertex within d^T,thres: docs/roadmap.md, the authors'
+  // task). A path the planner returns is one the follower can follow: each is reached.
   const Eigen::VectorXd q = test::startConfiguration(s);
   FollowOptions fo;
   fo.speed = 10e-3;
@@ -80,6 +80,7 @@ TEST(AuthorsTask, PlanThenFollowReachesAtLeastFourTargetsSafely) {
     EXPECT_TRUE(f.safe_every_tick);
     EXPECT_GT(f.min_d_col, 0.0);
     EXPECT_GE(f.min_d_sta, 0.0);
+    EXPECT_TRUE(f.reached) << "error " << f.final_error * 1e3 << " mm";
     if (f.reached) ++reached;
   }
   std::printf("%d of %zu targets reached, %d without a path\n", reached, s.targets_W.size(),

@@ -29,9 +29,9 @@ struct BuildCliOptions {
   int max_candidates = 0;
   std::uint32_t block_size = 4096;
   bool force = false;
-  /// The goal stage's bridges (goal.h; docs/roadmap.md, "Bridges"): off by default, measured
-  /// to route guidance through chains the headless follower cannot track (docs/roadmap.md).
-  bool bridges = false;
+  /// The goal stage's bridges (goal.h; docs/roadmap.md, "Bridges"): on unless --no-bridges
+  /// (which builds what the builder built before them, byte for byte).
+  bool bridges = true;
   bool quiet = false;  ///< the program prints no progress (makeBuildRequest sets no callbacks)
 };
 
@@ -49,12 +49,12 @@ EdgeRule defaultEdgeRule();
 /// authors' targets lie 43-81 mm from the base, the first walk starts at the retracted start).
 constexpr std::uint64_t kGoalVerticesPerTarget = 150;
 
-/// Evaluator calls per target of each of the bridges' two searches with --bridges (~2 s).
+/// Evaluator calls per target of each of the bridges' two searches (~2 s).
 constexpr std::uint32_t kExploreEvaluations = 100000;
 
 /// The builder's goal stage for a scene with `num_targets` targets (docs/roadmap.md,
 /// "Goal-biased stage"): budget min(1 % of the total, 150 per target) out of the total; none
-/// without targets. The bridges (off unless BuildCliOptions::bridges) get as many again, used
+/// without targets. The bridges (unless BuildCliOptions::bridges is false) get as many again, used
 /// only where no walk joins a target to the start (so such a build may hold up to 1 % more
 /// vertices than asked).
 GoalSpec defaultGoal(std::uint64_t total, std::size_t num_targets,
