@@ -162,20 +162,10 @@ void runPlan(const PlanOptions& o) {
   session::FollowResult f;
   bool followed = false;
   if (o.follow && r.status == planner::PlanStatus::found) {
-    session::GuidanceRoute route;
-    route.p_W.push_back(start.p_WTip);  // from the robot's tip onto the path ...
     Eigen::VectorXd q0(ns + nt);
     q0 << start.phi, start.alpha_tip;
-    route.q_warm.push_back(q0);
-    for (const auto& p : r.samples) {
-      Eigen::VectorXd q(ns + nt);
-      for (int k = 0; k < ns; ++k) q[k] = p.phi[k];
-      for (int i = 0; i < nt; ++i) q[ns + i] = p.alpha_tip[i];
-      route.p_W.push_back(p.p_W);
-      route.q_warm.push_back(q);
-    }
-    route.p_W.push_back(p_WT);  // ... and from its end to the target itself
-    route.q_warm.push_back(route.q_warm.back());
+    const session::GuidanceRoute route =
+        session::followRouteFromPlan(r, ns, q0, start.p_WTip, p_WT);
     session::FollowOptions fo;
     fo.speed = o.speed_mm_s * 1e-3;
     fo.record_trace = !o.follow_csv.empty();

@@ -66,8 +66,8 @@ void SessionEngine::clearGuidance() {
   if (path_->n == 0 && path_target_ < 0) return;
   path_->n = 0;
   path_->id = 0;
-  path_q_.clear();
-  path_W_.clear();
+  route_.p_W.clear();
+  route_.q_warm.clear();
   path_target_ = -1;
 }
 
@@ -121,16 +121,8 @@ void SessionEngine::requestPlan() {
   if (r.status == planner::PlanStatus::found && r.samples.size() >= 2) {
     if (first_path_length_ < 0) first_path_length_ = r.path_length;
     hapticsGuidance(r, ++path_id_, time(), true, *path_);
-    // The IK's warm starts: the joint values of each sample's nearest path vertex; the route
-    // ends at the target itself (the path ends within d^T,thres of it).
-    path_W_.reserve(r.samples.size() + 1);
-    for (const planner::PathSample& s : r.samples) {
-      Eigen::VectorXd q(ns + nt);
-      for (int k = 0; k < ns; ++k) q[k] = s.phi[static_cast<std::size_t>(k)];
-      for (int i = 0; i < nt; ++i) q[ns + i] = s.alpha_tip[static_cast<std::size_t>(i)];
-      path_W_.push_back(s.p_W);
-      path_q_.push_back(std::move(q));
-    }
+    // The IK's warm starts and J_damp's reference: each sample's joint values (guidance.h).
+    route_ = routeFromPlan(r, ns, nt);
     warm_.reset();
     path_target_ = current_;
     for (int i = 0; i < path_->n; ++i) {
@@ -249,10 +241,10 @@ void SessionEngine::step(const DeviceInput& in, const std::vector<ActionRequest>
   const Eigen::VectorXd* q_warm = nullptr;
   const Eigen::VectorXd* q_ref = nullptr;
   const bool pull = options_.ik.reference_gain > 0;
-  if ((ik_.scheduled(tick_) || pull) && !path_q_.empty()) {
-    const std::size_t i = warm_.advance(path_W_, robot_.tipW());
-    if (ik_.scheduled(tick_)) q_warm = &path_q_[i];
-    if (pull) q_ref = &path_q_[i];
+  if ((ik_.scheduled(tick_) || pull) && !route_.q_warm.empty()) {
+    const std::size_t i = warm_.advance(route_.p_W, robot_.tipW());
+    if (ik_.scheduled(tick_)) q_warm = &route_.q_warm[i];
+    if (pull) q_ref = &route_.q_warm[i];
   }
   ik_.step(tick_, out_.p_W, q_warm, q_ref);
   const ik::Evaluation& ie = ik_.evaluation();
@@ -305,8 +297,8 @@ void SessionEngine::finish(const DeviceInput& in, bool device_ok, const IkView& 
   if (rs == RobotStep::kHeldOrder || rs == RobotStep::kHeldUnsafe) sup |= kSupRobotHeld;
   const Eigen::Vector3d& tip = robot_.tipW();
   if (path_->n >= 2) {
-    double d2 = (path_W_.front() - tip).squaredNorm();
-    for (const Eigen::Vector3d& p : path_W_) d2 = std::min(d2, (p - tip).squaredNorm());
+    double d2 = (route_.p_W.front() - tip).squaredNorm();
+    for (const Eigen::Vector3d& p : route_.p_W) d2 = std::min(d2, (p - tip).squaredNorm());
     if (std::sqrt(d2) > options_.off_path_limit) {
       sup |= kSupOffPath;
       note(EventKind::kSupervisor, current_, static_cast<int>(kSupOffPath),

@@ -360,23 +360,8 @@ class Runner {
       pool_->setGuidance(nullptr);
       return;
     }
-    const auto& w = engine_->pathSamplesW();
-    const auto& q = engine_->pathSamplesQ();
-    auto g = std::make_shared<core::GuidancePath>();
-    g->id = id;
-    g->t_s = core::monotonicSeconds();
-    g->follow = p.follow;
-    g->approaching = p.approaching;
-    const std::size_t m = std::min(w.size(), q.size());
-    const std::size_t n = std::min<std::size_t>(m, core::kMaxPathSamples);
-    const int nq = m > 0 ? static_cast<int>(q[0].size()) : 0;
-    for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t i = n == m ? j : (j * (m - 1)) / (n - 1);
-      g->p_W[j] = {w[i].x(), w[i].y(), w[i].z()};
-      for (int k = 0; k < nq && k < core::kMaxJoints; ++k) g->q[j][k] = q[i][k];
-    }
-    g->n = static_cast<std::int32_t>(n);
-    g->n_q = nq;
+    auto g = ikGuidance(engine_->route(), id, core::monotonicSeconds(), p.follow != 0,
+                        p.approaching != 0);
     pool_->setGuidance(std::move(g));
   }
 

@@ -63,24 +63,13 @@ inline PlanFollow planAndFollow(const planner::Planner& planner,
                                 const std::shared_ptr<const ik::IkProblem>& problem,
                                 const Eigen::Vector3d& target, const Eigen::VectorXd& q,
                                 const FollowOptions& options) {
-  const int ns = problem->robot->numSections(), nt = problem->robot->numTubes();
+  const int ns = problem->robot->numSections();
   ik::CostData cost_data(*problem);
   Eigen::Vector3d tip;
   PlanFollow out;
   out.plan = planner.plan(robotConfiguration(*problem, target, q, cost_data, &tip), target);
   if (out.plan.status != planner::PlanStatus::found) return out;
-  GuidanceRoute route;
-  route.p_W.push_back(tip);
-  route.q_warm.push_back(q);
-  for (const auto& p : out.plan.samples) {
-    Eigen::VectorXd qv(ns + nt);
-    for (int i = 0; i < ns; ++i) qv[i] = p.phi[static_cast<std::size_t>(i)];
-    for (int i = 0; i < nt; ++i) qv[ns + i] = p.alpha_tip[static_cast<std::size_t>(i)];
-    route.p_W.push_back(p.p_W);
-    route.q_warm.push_back(qv);
-  }
-  route.p_W.push_back(target);
-  route.q_warm.push_back(route.q_warm.back());
+  const GuidanceRoute route = followRouteFromPlan(out.plan, ns, q, tip, target);
   out.follow = followRoute(problem, route, q, options);
   return out;
 }

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "ctr/core/units.h"
+#include "ctr/haptics/channels.h"
 #include "ctr/ik/scene_collision.h"
 #include "ctr/planner/planner.h"
 #include "ctr/roadmap/feasibility.h"
@@ -85,12 +86,17 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
     // Every path vertex passes (7) when re-evaluated.
     ASSERT_TRUE(test::pathVerticesPass7(s, *rm, plan));
     // The same plan as the IK pool's guidance and the loop's snapshot.
-    const auto ikg = ikGuidance(plan, planner);
+    const GuidanceRoute route = routeFromPlan(plan, ns, nt);
+    ASSERT_EQ(route.p_W.size(), plan.samples.size());
+    const auto ikg = ikGuidance(route, k + 1, 0.0, true, true);
     ASSERT_TRUE(ikg);
-    ASSERT_EQ(ikg->n, static_cast<int>(plan.path_vertices.size()));
+    ASSERT_EQ(ikg->n,
+              static_cast<int>(std::min<std::size_t>(plan.samples.size(), core::kMaxPathSamples)));
     ASSERT_EQ(ikg->n_q, ns + nt);
     const core::Vec3& last = ikg->p_W[ikg->n - 1];
     EXPECT_LT((Eigen::Vector3d(last[0], last[1], last[2]) - plan.samples.back().p_W).norm(), 1e-9);
+    for (int i = 0; i < nt; ++i)
+      EXPECT_EQ(ikg->q[ikg->n - 1][ns + i], plan.samples.back().alpha_tip[i]);
     auto hg = std::make_unique<haptics::GuidancePath>();
     hapticsGuidance(plan, k + 1, 0.0, true, *hg);
     ASSERT_EQ(hg->n, static_cast<int>(

@@ -26,6 +26,7 @@
 #include "ctr/haptics/tick.h"
 #include "ctr/ik/cost.h"
 #include "ctr/session/det_ik.h"
+#include "ctr/session/guidance.h"
 #include "ctr/session/robot.h"
 #include "ctr/session/session_log.h"
 #include "ctr/session/warm_start.h"
@@ -127,8 +128,8 @@ class SessionEngine {
   double firstPathLength() const { return first_path_length_; }
   /// The published path's plan samples [m] and the joint values [phi, alpha^T] of each one's
   /// nearest path vertex (empty: none): the real-time session's IK pool warm-starts from them.
-  const std::vector<Eigen::Vector3d>& pathSamplesW() const { return path_W_; }
-  const std::vector<Eigen::VectorXd>& pathSamplesQ() const { return path_q_; }
+  /// The published path's guidance route (guidance.h; empty without one).
+  const GuidanceRoute& route() const { return route_; }
   const haptics::MappingParams& mapping() const { return options_.tick.mapping; }
   const std::vector<Eigen::Vector3d>& targets() const { return models_.targets_W; }
   const Robot& robot() const { return robot_; }
@@ -161,9 +162,8 @@ class SessionEngine {
   haptics::HapticTick haptic_;
   DeterministicIk ik_;
   std::unique_ptr<haptics::GuidancePath> path_;
-  std::vector<Eigen::VectorXd> path_q_;  ///< warm start per path sample
-  std::vector<Eigen::Vector3d> path_W_;  ///< its samples
-  WarmStartCursor warm_;                 ///< the warm start's sample on path_W_
+  GuidanceRoute route_;   ///< the published path's samples and joint values
+  WarmStartCursor warm_;  ///< the warm start's sample on route_
   int path_target_ = -1;
   double first_path_length_ = -1;
   std::uint64_t path_id_ = 0;

@@ -17,16 +17,10 @@
 #include <Eigen/Core>
 
 #include "ctr/ik/cost.h"
+#include "ctr/session/guidance.h"
 #include "ctr/session/robot.h"
 
 namespace ctr::session {
-
-/// The route: set-point positions (world [m]) in order, and per position the guidance warm
-/// start (joint values [phi, alpha^T] of the nearest path vertex; may be empty: no guidance).
-struct GuidanceRoute {
-  std::vector<Eigen::Vector3d> p_W;
-  std::vector<Eigen::VectorXd> q_warm;
-};
 
 struct FollowOptions {
   double speed = 5e-3;           ///< set-point speed along the route [m/s]
