@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <stdexcept>
 
 namespace ctr::anatomy::test {
 
@@ -53,13 +55,27 @@ TriangleMesh cube(double s) {
   return m;
 }
 
+namespace {
+// One directory per test process under $TMPDIR (or /tmp), removed with everything in it when
+// the process ends (each ctest test is a process of its own).
+struct ProcessTempDir {
+  std::string path;
+  ProcessTempDir() {
+    std::string tmpl =
+        (std::filesystem::temp_directory_path() / "ctr_anatomy_test_XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp " + tmpl + " failed");
+    path = tmpl;
+  }
+  ~ProcessTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+}  // namespace
+
 std::string tempDir() {
-  static std::string dir = [] {
-    char tmpl[] = "/tmp/ctr_anatomy_test_XXXXXX";
-    const char* d = ::mkdtemp(tmpl);
-    return std::string(d != nullptr ? d : "/tmp");
-  }();
-  return dir;
+  static const ProcessTempDir dir;
+  return dir.path;
 }
 
 namespace {
