@@ -159,20 +159,7 @@ class TargetWalker {
     // linked to the start and those within the radius with the chain that reached them, so
     // that the target joins the start's chain where a greedy walk cannot get round an obstacle;
     // when no walk got there at all, a goal-biased RRT from the start's side.
-    if (!from_start && pool.empty() && !rooted.empty() && g_.explore_evaluations > 0) {
-      std::vector<Indexed> joined = rooted;
-      for (std::size_t i = 0; i < out.vertices.size(); ++i) {
-        const Indexed c{out.vertices[i], first_ + static_cast<std::uint32_t>(i)};
-        if (joinedToStart(c.index)) joined.push_back(c);
-      }
-      Indexed e;
-      if (explorer(out).reach(joined, t_, g_.radius, g_.explore_evaluations,
-                              bridgeSink(out, pool, e))) {
-        o.explore_reached = true;
-        end = e;
-        end_distance = tipDistance(e.v, t_);
-      }
-    } else if (!from_start && !rooted.empty() && g_.explore_evaluations > 0) {
+    if (!from_start && !rooted.empty() && g_.explore_evaluations > 0) {
       // The start's side: every vertex links join to it. The target's: the vertices linked to
       // where the walks ended (the next target's walks begin there), earlier ones within the
       // radius included.
@@ -188,9 +175,15 @@ class TargetWalker {
           side.push_back(c);
         }
       }
-      if (joinedToStart(end.index)) side.clear();
-      if (!side.empty()) {
-        Indexed e;
+      Indexed e;
+      if (pool.empty()) {
+        if (explorer(out).reach(joined, t_, g_.radius, g_.explore_evaluations,
+                                bridgeSink(out, pool, e))) {
+          o.explore_reached = true;
+          end = e;
+          end_distance = tipDistance(e.v, t_);
+        }
+      } else if (!joinedToStart(end.index) && !side.empty()) {
         o.explore_reached = explorer(out).connect(joined, side, t_, g_.radius,
                                                   g_.explore_evaluations, bridgeSink(out, pool, e));
         // A new end within the radius (the goal-biased search's): the next target starts there.

@@ -134,6 +134,10 @@ bool Explorer::stepFrom(const VertexRecord& a, const std::array<double, kMaxSect
         std::clamp(a.phi[k] + fraction * dphi[k], 0.0, p_.phi_max[static_cast<std::size_t>(k)]);
   for (int i = 0; i < p_.dims.num_tubes; ++i)
     c.alpha_tip[i] = wrapAngle(a.alpha_tip[i] + fraction * dalpha[i]);
+  return accept(c, prev);
+}
+
+bool Explorer::accept(VertexRecord& c, const VertexRecord& prev) {
   ++evaluated_;
   c.stage = static_cast<std::uint8_t>(stage_);
   return ev_.evaluate(c.phi.data(), c.alpha_tip.data(), thresholds_, c) &&
@@ -274,10 +278,7 @@ bool Explorer::reachFrom(Tree& a, const std::array<double, 3>& target, double ra
       const double f = std::max(kMinFactor, std::pow(0.5, failures[id] / kFailuresToShrink));
       const double scale = std::clamp(dist / kScaleDistance, 1.0 / 20, 1.0) * f;
       VertexRecord c = rules_.perturb(eng_, a.nodes[id].v, kSigmaPhi * scale, kSigmaAlpha * scale);
-      ++evaluated_;
-      c.stage = static_cast<std::uint8_t>(stage_);
-      if (ev_.evaluate(c.phi.data(), c.alpha_tip.data(), thresholds_, c) &&
-          !rules_.stepTooLong(c, a.nodes[id].v) && tipDistance(c, target) < dist) {
+      if (accept(c, a.nodes[id].v) && tipDistance(c, target) < dist) {
         fresh = a.add(c, id);
       } else {
         ++failures[id];

@@ -64,6 +64,8 @@ class Explorer {
   double difference(const VertexRecord& a, const VertexRecord& b,
                     std::array<double, kMaxSections>& dphi,
                     std::array<double, kMaxTubes>& dalpha) const;
+  /// (7) with the build's thresholds for c (counted), and c within a walk step of prev.
+  bool accept(VertexRecord& c, const VertexRecord& prev);
   bool straight(const VertexRecord& a, const VertexRecord& b, std::vector<VertexRecord>& line,
                 std::uint64_t limit);
   void shortcut(std::vector<VertexRecord>& path, std::uint64_t limit);

@@ -87,9 +87,7 @@ class StepRules {
   /// Whether c has moved at least (tip, phi, alpha) from `from` in the tip or in any joint.
   bool movedFrom(const VertexRecord& c, const VertexRecord& from, double tip, double phi,
                  double alpha) const {
-    double tip2 = 0;
-    for (int k = 0; k < 3; ++k) tip2 += (c.tip[k] - from.tip[k]) * (c.tip[k] - from.tip[k]);
-    if (tip2 >= tip * tip) return true;
+    if (tipApart(c, from, tip)) return true;
     for (int k = 0; k < p_.dims.num_sections; ++k) {
       if (std::abs(c.phi[k] - from.phi[k]) >= phi) return true;
     }
