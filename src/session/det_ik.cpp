@@ -69,4 +69,17 @@ int DeterministicIk::step(long tick, const Eigen::Vector3d& p_WD, const Eigen::V
   return improved;
 }
 
+int DeterministicIk::stepGuided(long tick, const Eigen::Vector3d& p_WD, const GuidanceRoute& route,
+                                WarmStartCursor& cursor, const Eigen::Vector3d& tip_W) {
+  const bool pull = options_.reference_gain > 0;
+  const Eigen::VectorXd* q_warm = nullptr;
+  const Eigen::VectorXd* q_ref = nullptr;
+  if ((scheduled(tick) || pull) && !route.q_warm.empty()) {
+    const std::size_t i = cursor.advance(route.p_W, tip_W);
+    if (scheduled(tick)) q_warm = &route.q_warm[i];
+    if (pull) q_ref = &route.q_warm[i];
+  }
+  return step(tick, p_WD, q_warm, q_ref);
+}
+
 }  // namespace ctr::session

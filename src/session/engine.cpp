@@ -236,17 +236,8 @@ void SessionEngine::step(const DeviceInput& in, const std::vector<ActionRequest>
     out_.f_frvf_D.setZero();
   }
 
-  // 2. IK towards the set-point, warm-started from the guidance path on its schedule.
-  // J_damp is pulled towards the same sample's joint values every tick (det_ik.h).
-  const Eigen::VectorXd* q_warm = nullptr;
-  const Eigen::VectorXd* q_ref = nullptr;
-  const bool pull = options_.ik.reference_gain > 0;
-  if ((ik_.scheduled(tick_) || pull) && !route_.q_warm.empty()) {
-    const std::size_t i = warm_.advance(route_.p_W, robot_.tipW());
-    if (ik_.scheduled(tick_)) q_warm = &route_.q_warm[i];
-    if (pull) q_ref = &route_.q_warm[i];
-  }
-  ik_.step(tick_, out_.p_W, q_warm, q_ref);
+  // 2. IK towards the set-point, guided by the published path (det_ik.h).
+  ik_.stepGuided(tick_, out_.p_W, route_, warm_, robot_.tipW());
   const ik::Evaluation& ie = ik_.evaluation();
   IkView& v = ikv_;  // reused: no allocation per tick once sized
   v.q = ik_.qOpt();

@@ -34,8 +34,7 @@ FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const Gui
   }
   if (!(o.speed > 0) || !(o.dt > 0)) throw std::invalid_argument("followRoute: speed, dt > 0");
   Robot robot(problem, q_start, o.limits);
-  DeterministicIk ik(problem, q_start, route.p_W.front(),
-                     DetIkOptions{o.nlopt_period, o.nlopt_evaluations, o.reference_gain});
+  DeterministicIk ik(problem, q_start, route.p_W.front(), o.ik);
 
   std::vector<double> cum(route.p_W.size(), 0.0);
   for (std::size_t i = 1; i < route.p_W.size(); ++i) {
@@ -54,16 +53,7 @@ FollowResult followRoute(std::shared_ptr<const ik::IkProblem> problem, const Gui
   for (long tick = 0;; ++tick) {
     t = tick * o.dt;
     const Eigen::Vector3d p_WD = along(route.p_W, cum, std::min(o.speed * t, length), seg);
-    // The guidance warm start (BOBYQA's, on its schedule) and J_damp's pull (every tick): the
-    // route point nearest the robot's tip (warm_start.h).
-    const Eigen::VectorXd* q_warm = nullptr;
-    const Eigen::VectorXd* q_ref = nullptr;
-    if ((ik.scheduled(tick) || o.reference_gain > 0) && !route.q_warm.empty()) {
-      const std::size_t i = warm.advance(route.p_W, robot.tipW());
-      if (ik.scheduled(tick)) q_warm = &route.q_warm[i];
-      if (o.reference_gain > 0) q_ref = &route.q_warm[i];
-    }
-    r.improvements += ik.step(tick, p_WD, q_warm, q_ref);
+    r.improvements += ik.stepGuided(tick, p_WD, route, warm, robot.tipW());
     const RobotStep step =
         robot.step(ik.qOpt(), ik.alphaBaseOpt(), ik.evaluation(), ik.evaluation().safe, o.dt);
     if (step == RobotStep::kHeldUnsafe || step == RobotStep::kHeldOrder) ++r.held_ticks;

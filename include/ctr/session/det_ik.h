@@ -12,6 +12,8 @@
 
 #include "ctr/ik/cost.h"
 #include "ctr/ik/optimizer.h"
+#include "ctr/session/guidance.h"
+#include "ctr/session/warm_start.h"
 
 namespace ctr::session {
 
@@ -32,6 +34,12 @@ class DeterministicIk {
   /// Returns the cost improvements of this tick.
   int step(long tick, const Eigen::Vector3d& p_WD, const Eigen::VectorXd* q_warm,
            const Eigen::VectorXd* q_ref = nullptr);
+  /// step() guided by `route` (paper IV-B): the warm start on scheduled ticks and, with a
+  /// reference gain, J_damp's reference every tick are the joint values of the route sample
+  /// nearest the robot's tip tip_W (found by `cursor`, forward from its last). A route without
+  /// joint values guides nothing.
+  int stepGuided(long tick, const Eigen::Vector3d& p_WD, const GuidanceRoute& route,
+                 WarmStartCursor& cursor, const Eigen::Vector3d& tip_W);
   /// Re-centres on a configuration (e.g. the robot's, after a hold): q_opt := q.
   void reset(const Eigen::VectorXd& q, const Eigen::Vector3d& p_WD);
 

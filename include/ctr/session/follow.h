@@ -17,20 +17,19 @@
 #include <Eigen/Core>
 
 #include "ctr/ik/cost.h"
+#include "ctr/session/det_ik.h"
 #include "ctr/session/guidance.h"
 #include "ctr/session/robot.h"
 
 namespace ctr::session {
 
 struct FollowOptions {
-  double speed = 5e-3;           ///< set-point speed along the route [m/s]
-  double dt = 1e-3;              ///< tick [s] (1 kHz)
-  double reach_error = 0.1e-3;   ///< tip within this of the target ... [m]
-  double settle_s = 0.3;         ///< ... for this long: reached
-  double hold_max_s = 5.0;       ///< give up this long after the set-point reached the end [s]
-  int nlopt_period = 50;         ///< ticks between BOBYQA runs
-  long nlopt_evaluations = 40;   ///< evaluations per BOBYQA run
-  double reference_gain = 0.02;  ///< J_damp's pull towards the nearest route configuration
+  double speed = 5e-3;          ///< set-point speed along the route [m/s]
+  double dt = 1e-3;             ///< tick [s] (1 kHz)
+  double reach_error = 0.1e-3;  ///< tip within this of the target ... [m]
+  double settle_s = 0.3;        ///< ... for this long: reached
+  double hold_max_s = 5.0;      ///< give up this long after the set-point reached the end [s]
+  DetIkOptions ik;              ///< the IK's schedule and J_damp's pull toward the route (det_ik.h)
   RateLimits limits;
   bool record_trace = false;  ///< fill FollowResult::trace (one entry per tick)
 };
