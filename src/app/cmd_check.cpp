@@ -43,9 +43,6 @@ void runCheck(const CheckOptions& o) {
   scene::AcceptanceCheck c;
   c.d_col = c.d_sta = std::nan("");
   if (r.bvp.converged) c = scene::checkAcceptance(s, req.s_end, r, data);
-  const double d_col = c.d_col, d_sta = c.d_sta;
-  const bool inside = c.inside, accepted = c.accepted;
-  const int outside_points = c.outside_points;
   const Eigen::Vector3d tip_W = s.X_WB * data.p_BTip;
   if (o.json) {
     std::printf("{\n  \"scene\": %s,\n  \"source\": %s,\n", jsonString(s.name).c_str(),
@@ -53,12 +50,12 @@ void runCheck(const CheckOptions& o) {
     std::printf("  \"converged\": %s,\n", r.bvp.converged ? "true" : "false");
     std::printf("  \"tip_W_mm\": %s,\n", r.bvp.converged ? jsonArray(tip_W * 1e3).c_str() : "null");
     std::printf("  \"d_col_mm\": %s,\n  \"d_col_threshold_mm\": %s,\n",
-                jsonNumber(d_col * 1e3).c_str(), jsonNumber(t.d_col * 1e3).c_str());
+                jsonNumber(c.d_col * 1e3).c_str(), jsonNumber(t.d_col * 1e3).c_str());
     std::printf("  \"d_sta_deg\": %s,\n  \"d_sta_threshold_deg\": %s,\n",
-                jsonNumber(d_sta / kDeg).c_str(), jsonNumber(t.d_sta / kDeg).c_str());
+                jsonNumber(c.d_sta / kDeg).c_str(), jsonNumber(t.d_sta / kDeg).c_str());
     std::printf("  \"inside\": %s,\n  \"outside_points\": %d,\n  \"centre_line_points\": %d,\n",
-                inside ? "true" : "false", outside_points, data.num_points);
-    std::printf("  \"accepted\": %s\n}\n", accepted ? "true" : "false");
+                c.inside ? "true" : "false", c.outside_points, data.num_points);
+    std::printf("  \"accepted\": %s\n}\n", c.accepted ? "true" : "false");
   } else {
     std::printf("scene       %s (%s)\n", s.name.c_str(), s.source.c_str());
     if (!r.bvp.converged) {
@@ -66,12 +63,12 @@ void runCheck(const CheckOptions& o) {
     } else {
       std::printf("tip (world) %.3f, %.3f, %.3f mm\n", tip_W.x() * 1e3, tip_W.y() * 1e3,
                   tip_W.z() * 1e3);
-      std::printf("d_col       %.3f mm (threshold %.3g mm)\n", d_col * 1e3, t.d_col * 1e3);
-      std::printf("d_sta       %.3f deg (threshold %.3g deg)\n", d_sta / kDeg, t.d_sta / kDeg);
+      std::printf("d_col       %.3f mm (threshold %.3g mm)\n", c.d_col * 1e3, t.d_col * 1e3);
+      std::printf("d_sta       %.3f deg (threshold %.3g deg)\n", c.d_sta / kDeg, t.d_sta / kDeg);
       std::printf("inside      %s (%d of %d centre-line points outside the free space)\n",
-                  inside ? "yes" : "no", outside_points, data.num_points);
+                  c.inside ? "yes" : "no", c.outside_points, data.num_points);
       std::printf("accepted    %s (7: d_col >= threshold and d_sta >= threshold)\n",
-                  accepted ? "yes" : "no");
+                  c.accepted ? "yes" : "no");
     }
   }
   std::fflush(stdout);
