@@ -1,8 +1,9 @@
 #pragma once
 // The guidance warm start (paper IV-B): the joint values of the path sample nearest the robot's
-// tip. One cursor for the deterministic IK's users (session::Engine, followRoute): the tip
-// advances along the path, so the search runs forward from the last sample found and never
-// goes back (a path that passes near itself would otherwise pull the robot back to its start).
+// tip. One cursor per guided deterministic IK (DeterministicIk::stepGuided; the SessionEngine
+// and followRoute each own one): the tip advances along the path, so the search runs forward
+// from the last sample found and never goes back (a path that passes near itself would
+// otherwise pull the robot back to its start).
 #include <cstddef>
 #include <vector>
 
