@@ -42,6 +42,9 @@ struct Context {
   ShortcutStats& st;
   roadmap::Dims dims;
   double cl_step;
+  /// The probes of the segment being checked (their centre lines' storage reused).
+  std::vector<ChainPoint> probes;
+  std::vector<double> probe_t;
 };
 
 /// Evaluates (7) at (phi, alpha_tip); fills p with the record and its centre line.
@@ -100,17 +103,9 @@ bool checkSegment(Context& c, const ChainPoint& a, const ChainPoint& b,
   double dt = 1.0;
   if (max_phi > 0) dt = std::min(dt, c.o.first_phi_step / max_phi);
   if (max_alpha > 0) dt = std::min(dt, c.o.first_alpha_step / max_alpha);
-  double t = 0;
-  const ChainPoint* cur = &a;
-  ChainPoint next;
   std::array<double, roadmap::kMaxSections> phi{};
   std::array<double, roadmap::kMaxTubes> alpha{};
-  while (t < 1.0) {
-    if (c.st.evaluations >= c.o.max_evaluations) {
-      c.st.budget_exhausted = true;
-      return false;
-    }
-    const double tn = std::min(1.0, t + dt);
+  auto at = [&](double tn) {
     for (int k = 0; k < ns; ++k) {
       phi[static_cast<std::size_t>(k)] =
           a.phi[static_cast<std::size_t>(k)] + tn * dphi[static_cast<std::size_t>(k)];
@@ -119,26 +114,82 @@ bool checkSegment(Context& c, const ChainPoint& a, const ChainPoint& b,
       alpha[static_cast<std::size_t>(i)] = wrapAngle(a.alpha_tip[static_cast<std::size_t>(i)] +
                                                      tn * dalpha[static_cast<std::size_t>(i)]);
     }
-    if (tn == 1.0) {  // b itself: its own joint values (no rounding), already checked
+  };
+  auto outOfBudget = [&] {
+    if (c.st.evaluations < c.o.max_evaluations) return false;
+    c.st.budget_exhausted = true;
+    return true;
+  };
+  // Coarse to fine first (as OMPL's DiscreteMotionValidator orders its checks): the midpoint,
+  // then the quarters, ... down to probe_levels or to the first step's size. A segment through a
+  // forbidden region is given up after a few evaluations instead of after walking up to the
+  // region; the probes that pass are points the walk below lands on (not evaluated twice).
+  std::size_t np = 0;
+  for (int level = 1; level <= std::min(c.o.probe_levels, 6); ++level) {
+    const double h = std::ldexp(1.0, -level);
+    if (h <= dt) break;
+    for (double tp = h; tp < 1.0; tp += 2 * h) {
+      if (outOfBudget()) return false;
+      if (c.probes.size() <= np) {
+        c.probes.resize(np + 1);
+        c.probe_t.resize(np + 1);
+      }
+      at(tp);
+      if (!evaluate(c, phi.data(), alpha.data(), c.probes[np])) return false;
+      c.probe_t[np++] = tp;
+    }
+  }
+  std::array<std::size_t, 64> order{};  // probe indices by t (at most 2^6 - 1 probes)
+  for (std::size_t k = 0; k < np; ++k) order[k] = k;
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(np),
+            [&](std::size_t x, std::size_t y) { return c.probe_t[x] < c.probe_t[y]; });
+  std::size_t pk = 0;  // the next probe ahead of t
+  double t = 0;
+  const ChainPoint* cur = &a;
+  ChainPoint next;
+  while (t < 1.0) {
+    double tn = std::min(1.0, t + dt);
+    const bool on_probe = pk < np && tn >= c.probe_t[order[pk]];
+    if (on_probe) {
+      tn = c.probe_t[order[pk]];
+      next = c.probes[order[pk]];
+    } else if (tn == 1.0) {  // b itself: its own joint values (no rounding), already checked
       next = b;
-    } else if (!evaluate(c, phi.data(), alpha.data(), next)) {
-      return false;  // a configuration on the segment fails (7): no shortcut
+    } else {
+      if (outOfBudget()) return false;
+      at(tn);
+      if (!evaluate(c, phi.data(), alpha.data(), next)) {
+        return false;  // a configuration on the segment fails (7): no shortcut
+      }
     }
     const double moved = centrelineDisplacement(cur->centreline, next.centreline);
     const double sta_moved = std::abs(next.d_sta - cur->d_sta);
+    // The step rule, and the next step's size from it: the body's displacement and d_sta's
+    // change taken as proportional to the step (a step controller as an adaptive ODE solver's),
+    // aiming at 0.9 of what the rule allows; a rejected step is re-tried smaller.
+    const double h = tn - t;
+    auto room = [&](const ChainPoint& from) {  // allowed / used, over both rules
+      double q = 1e9;
+      if (moved > 0) q = std::min(q, c.o.slack_fraction * (from.d_col - c.thr.d_col) / moved);
+      if (sta_moved > 0) {
+        q = std::min(q, c.o.slack_fraction * (from.d_sta - c.thr.d_sta) / sta_moved);
+      }
+      return q;
+    };
     const bool small = moved <= c.o.slack_fraction * (cur->d_col - c.thr.d_col) &&
                        sta_moved <= c.o.slack_fraction * (cur->d_sta - c.thr.d_sta);
     if (!small) {
-      dt *= 0.5;
+      dt = h * std::clamp(0.9 * room(*cur), 0.1, 0.5);
       if (dt < c.o.min_step) return false;
       continue;
     }
+    if (on_probe) ++pk;
     next.vertex = tn == 1.0 ? b.vertex : 0xffffffffu;
     next.path_index = a.path_index;
     out.push_back(next);
     cur = &out.back();
     t = tn;
-    dt *= 1.5;
+    dt = h * std::clamp(0.9 * room(*cur), 0.2, 2.0);
   }
   return true;
 }
@@ -156,7 +207,8 @@ std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleE
                                      const std::vector<std::uint32_t>& path,
                                      const ShortcutOptions& o, ShortcutStats* stats_out) {
   ShortcutStats st;
-  Context c{r, ev, thr, o, st, r.dims(), r.centrelineStep() > 0 ? r.centrelineStep() : 1e-3};
+  Context c{r,  ev, thr, o, st, r.dims(), r.centrelineStep() > 0 ? r.centrelineStep() : 1e-3,
+            {}, {}};
   // The path's vertices as chain points: their stored joints, tips and (7) values, centre
   // lines recomputed (one shape pass each).
   std::vector<ChainPoint> verts(path.size());

@@ -72,6 +72,15 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
                         chain[c - 1].vertex != 0xffffffffu &&
                         chain[c].path_index == chain[c - 1].path_index + 1;
       if (c == 0 || edge) continue;  // an A* edge kept as it is: not a shortcut's claim
+      // The step rule between two checks, as the controller claims it: the centre line moved by
+      // at most slack_fraction of the earlier point's d_col slack, d_sta by as much of its own.
+      const ChainPoint& prev = chain[c - 1];
+      EXPECT_LE(centrelineDisplacement(prev.centreline, chain[c].centreline),
+                o.shortcut.slack_fraction * (prev.d_col - thr.d_col) * (1 + 1e-9))
+          << "query " << k << " point " << c;
+      EXPECT_LE(std::abs(chain[c].d_sta - prev.d_sta),
+                o.shortcut.slack_fraction * (prev.d_sta - thr.d_sta) * (1 + 1e-9))
+          << "query " << k << " point " << c;
       for (int m = 1; m < 8; ++m) {
         const double t = m / 8.0;
         std::array<double, roadmap::kMaxSections> phi{};
@@ -101,6 +110,50 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
               improved, between);
   EXPECT_GT(found, 10);
   EXPECT_GT(improved, 0);
+}
+
+// The coarse-to-fine probes give a segment through a forbidden region up after a few
+// evaluations: over the same queries the post-processing evaluates (7) less often with them
+// than walking every segment from its start (probe_levels 0), and every chain it returns still
+// passes (7) point by point (counts, not timings).
+TEST(PlannerPostProcess, ProbesSpareEvaluations) {
+  const auto seed = test::testSeed();
+  roadmap::SamplingProblem problem = roadmap::syntheticProblem();
+  const roadmap::BuildRequest q = test::syntheticBuildRequest("probe", seed);
+  ASSERT_TRUE(roadmap::buildRoadmap(problem, q).complete);
+  const auto r = roadmap::Roadmap::open(q.out_path);
+  PlannerOptions o;
+  o.threads = 1;
+  o.target_radius = 6e-3;
+  Planner raw(r, problem, Eigen::Isometry3d::Identity(), o);
+  auto ev = problem.make_evaluator();
+  const roadmap::AcceptThresholds thr = strictestThresholds(*r);
+  ShortcutOptions probed = o.shortcut, walked = o.shortcut;
+  walked.probe_levels = 0;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::uint32_t> pick(
+      0, static_cast<std::uint32_t>(r->numVertices() - 1));
+  long ev_probed = 0, ev_walked = 0, failed_probed = 0, failed_walked = 0;
+  for (int k = 0; k < 25; ++k) {
+    const std::uint32_t a = pick(rng), b = pick(rng);
+    const PlanResult p = raw.plan(raw.vertexConfiguration(a), Eigen::Vector3d(r->tip(b)));
+    if (p.status != PlanStatus::found || p.path_vertices.size() < 3) continue;
+    ShortcutStats sp, sw;
+    const auto chain = shortcutPath(*r, *ev, thr, p.path_vertices, probed, &sp);
+    shortcutPath(*r, *ev, thr, p.path_vertices, walked, &sw);
+    ev_probed += sp.evaluations;
+    ev_walked += sw.evaluations;
+    failed_probed += sp.tried - sp.taken;
+    failed_walked += sw.tried - sw.taken;
+    for (const ChainPoint& cp : chain) {
+      roadmap::VertexRecord rec;
+      ASSERT_TRUE(ev->evaluate(cp.phi.data(), cp.alpha_tip.data(), thr, rec)) << "query " << k;
+    }
+  }
+  std::printf("evaluations of (7): %ld with probes, %ld walking (%ld / %ld shortcuts not taken)\n",
+              ev_probed, ev_walked, failed_probed, failed_walked);
+  ASSERT_GT(ev_walked, 0);
+  EXPECT_LT(ev_probed, ev_walked);
 }
 
 }  // namespace

@@ -31,6 +31,10 @@ struct ShortcutOptions {
   /// First step: at most this change of any phi [m] and of any alpha^T [rad].
   double first_phi_step = 0.5e-3;
   double first_alpha_step = 2.0 * core::kPi / 180.0;
+  /// Before walking a segment, (7) is checked at its midpoint, then its quarters, ... down to
+  /// this many levels (2^levels - 1 points; at most 6) or the first step's size, whichever is
+  /// coarser: a segment through a forbidden region fails after a few evaluations.
+  int probe_levels = 3;
   /// Evaluations of (7) allowed per path (the improvement stops, keeping what it has).
   int max_evaluations = 4000;
 };
