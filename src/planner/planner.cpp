@@ -243,7 +243,68 @@ Configuration Planner::vertexConfiguration(std::uint32_t i) const {
   return c;
 }
 
+namespace {
+
+/// One control point of the guidance curve: a tip and the joints its samples take.
+struct Control {
+  Eigen::Vector3d p_W;
+  std::uint32_t vertex, path_index;
+  const double *phi, *alpha_tip, *alpha_base;
+};
+
+/// Centripetal Catmull-Rom through the control points' tips; each sample takes the joints of
+/// the nearer of its segment's two points.
+void smoothControls(const PlannerOptions& options, const roadmap::Dims& dims,
+                    const std::vector<Control>& ctl, std::vector<PathSample>& out, double& len) {
+  std::vector<Eigen::Vector3d> tips_W;
+  tips_W.reserve(ctl.size());
+  for (const Control& c : ctl) tips_W.push_back(c.p_W);
+  std::vector<int> kept;
+  const std::vector<Eigen::Vector3d> pts = dedupe(tips_W, options.duplicate_tolerance, &kept);
+  const std::vector<SplinePoint> spline = sampleCatmullRom(pts, options.sample_step, 0.5);
+  out.resize(spline.size());
+  len = 0;
+  for (std::size_t i = 0; i < spline.size(); ++i) {
+    const SplinePoint& sp = spline[i];
+    PathSample& s = out[i];
+    s.p_W = sp.p;
+    const auto seg = static_cast<std::size_t>(sp.segment);
+    std::size_t k = static_cast<std::size_t>(kept[seg]);
+    if (seg + 1 < kept.size()) {
+      const auto k1 = static_cast<std::size_t>(kept[seg + 1]);
+      if ((sp.p - tips_W[k1]).norm() < (sp.p - tips_W[k]).norm()) k = k1;
+    }
+    const Control& c = ctl[k];
+    s.vertex = c.vertex;
+    s.path_index = c.path_index;
+    for (int j = 0; j < dims.num_sections; ++j) s.phi[static_cast<std::size_t>(j)] = c.phi[j];
+    for (int j = 0; j < dims.num_tubes; ++j) {
+      s.alpha_tip[static_cast<std::size_t>(j)] = c.alpha_tip[j];
+      s.alpha_base[static_cast<std::size_t>(j)] = c.alpha_base[j];
+    }
+    if (i > 0) len += (s.p_W - out[i - 1].p_W).norm();
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<roadmap::SampleEvaluator> Planner::makeEvaluator() const {
+  if (!impl_->problem.make_evaluator) return nullptr;
+  return impl_->problem.make_evaluator();
+}
+
+bool Planner::hasEvaluator() const { return impl_->evaluator != nullptr; }
+
 PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTarget) const {
+  PlanResult res = planRaw(cur, p_WTarget);
+  if (options_.post_process && impl_->evaluator) {
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    improve(res, *impl_->evaluator);
+  }
+  return res;
+}
+
+PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_WTarget) const {
   const auto t_start = Clock::now();
   const roadmap::Roadmap& r = *roadmap_;
   const roadmap::Dims dims = r.dims();
@@ -440,45 +501,9 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
   res.path_vertices = std::move(results[win].path);
   for (std::uint32_t& v : res.path_vertices) v = im.graph->roadmapId(v);
 
-  // --- Smoothing: centripetal Catmull-Rom through the world-frame tips of the control points
-  // (the path's vertices, or after post-processing the checked chain thinned to one point per
-  // control_spacing); each sample takes the joints of the nearer of its segment's two points.
+  // --- Smoothing: centripetal Catmull-Rom through the world-frame tips of the path's vertices
+  // (smoothControls).
   const auto t_smooth = Clock::now();
-  struct Control {
-    Eigen::Vector3d p_W;
-    std::uint32_t vertex, path_index;
-    const double *phi, *alpha_tip, *alpha_base;
-  };
-  auto smooth = [&](const std::vector<Control>& ctl, std::vector<PathSample>& out, double& len) {
-    std::vector<Eigen::Vector3d> tips_W;
-    tips_W.reserve(ctl.size());
-    for (const Control& c : ctl) tips_W.push_back(c.p_W);
-    std::vector<int> kept;
-    const std::vector<Eigen::Vector3d> pts = dedupe(tips_W, options_.duplicate_tolerance, &kept);
-    const std::vector<SplinePoint> spline = sampleCatmullRom(pts, options_.sample_step, 0.5);
-    out.resize(spline.size());
-    len = 0;
-    for (std::size_t i = 0; i < spline.size(); ++i) {
-      const SplinePoint& sp = spline[i];
-      PathSample& s = out[i];
-      s.p_W = sp.p;
-      const auto seg = static_cast<std::size_t>(sp.segment);
-      std::size_t k = static_cast<std::size_t>(kept[seg]);
-      if (seg + 1 < kept.size()) {
-        const auto k1 = static_cast<std::size_t>(kept[seg + 1]);
-        if ((sp.p - tips_W[k1]).norm() < (sp.p - tips_W[k]).norm()) k = k1;
-      }
-      const Control& c = ctl[k];
-      s.vertex = c.vertex;
-      s.path_index = c.path_index;
-      for (int j = 0; j < dims.num_sections; ++j) s.phi[static_cast<std::size_t>(j)] = c.phi[j];
-      for (int j = 0; j < dims.num_tubes; ++j) {
-        s.alpha_tip[static_cast<std::size_t>(j)] = c.alpha_tip[j];
-        s.alpha_base[static_cast<std::size_t>(j)] = c.alpha_base[j];
-      }
-      if (i > 0) len += (s.p_W - out[i - 1].p_W).norm();
-    }
-  };
   std::vector<Control> ctl;
   ctl.reserve(res.path_vertices.size());
   for (std::size_t k = 0; k < res.path_vertices.size(); ++k) {
@@ -486,48 +511,51 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
     ctl.push_back({X_WB_ * Eigen::Vector3d(r.tip(v)), v, static_cast<std::uint32_t>(k),
                    r.phi(v).data(), r.alphaTip(v).data(), r.alphaBase(v).data()});
   }
-  smooth(ctl, res.samples, res.path_length);
+  smoothControls(options_, dims, ctl, res.samples, res.path_length);
   res.times.smooth_s = core::secondsSince(t_smooth);
-  if (options_.post_process && im.evaluator && res.path_vertices.size() >= 3) {
-    const auto t_improve = Clock::now();
-    const std::vector<ChainPoint> chain =
-        shortcutPath(r, *im.evaluator, strictestThresholds(r), res.path_vertices, options_.shortcut,
-                     &res.shortcut);
-    if (res.shortcut.improved) {
-      res.raw_samples = std::move(res.samples);
-      res.raw_path_length = res.path_length;
-      ctl.clear();
-      // Vertex reduction: a control point where the tip has travelled control_spacing since
-      // the last one, and at every roadmap vertex kept; the last point always.
-      double travelled = 0;
-      for (std::size_t k = 0; k < chain.size(); ++k) {
-        if (k > 0) travelled += (chain[k].p_BTip - chain[k - 1].p_BTip).norm();
-        const bool keep = k == 0 || k + 1 == chain.size() || chain[k].vertex != kNoVertex ||
-                          travelled >= options_.control_spacing;
-        if (!keep) continue;
-        travelled = 0;
-        const ChainPoint& c = chain[k];
-        ctl.push_back({X_WB_ * c.p_BTip, c.vertex, c.path_index, c.phi.data(), c.alpha_tip.data(),
-                       c.alpha_base.data()});
-      }
-      std::vector<PathSample> improved;
-      double improved_length = 0;
-      smooth(ctl, improved, improved_length);
-      // Never longer than the raw guidance curve: otherwise the A* path stays.
-      if (improved_length < res.raw_path_length) {
-        res.samples = std::move(improved);
-        res.path_length = improved_length;
-        res.improved = true;
-      } else {
-        res.samples = res.raw_samples;
-      }
-    } else {
-      res.raw_path_length = res.path_length;
-    }
-    res.times.improve_s = core::secondsSince(t_improve);
-  }
   res.query_time_s = core::secondsSince(t_start);
   return res;
+}
+
+void Planner::improve(PlanResult& res, roadmap::SampleEvaluator& evaluator) const {
+  if (res.status != PlanStatus::found || res.path_vertices.size() < 3) return;
+  const auto t_improve = Clock::now();
+  const roadmap::Roadmap& r = *roadmap_;
+  const std::vector<ChainPoint> chain = shortcutPath(
+      r, evaluator, strictestThresholds(r), res.path_vertices, options_.shortcut, &res.shortcut);
+  if (res.shortcut.improved) {
+    res.raw_samples = std::move(res.samples);
+    res.raw_path_length = res.path_length;
+    // Vertex reduction: a control point where the tip has travelled control_spacing since
+    // the last one, and at every roadmap vertex kept; the last point always.
+    std::vector<Control> ctl;
+    double travelled = 0;
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      if (k > 0) travelled += (chain[k].p_BTip - chain[k - 1].p_BTip).norm();
+      const bool keep = k == 0 || k + 1 == chain.size() || chain[k].vertex != kNoVertex ||
+                        travelled >= options_.control_spacing;
+      if (!keep) continue;
+      travelled = 0;
+      const ChainPoint& c = chain[k];
+      ctl.push_back({X_WB_ * c.p_BTip, c.vertex, c.path_index, c.phi.data(), c.alpha_tip.data(),
+                     c.alpha_base.data()});
+    }
+    std::vector<PathSample> improved;
+    double improved_length = 0;
+    smoothControls(options_, r.dims(), ctl, improved, improved_length);
+    // Never longer than the raw guidance curve: otherwise the A* path stays.
+    if (improved_length < res.raw_path_length) {
+      res.samples = std::move(improved);
+      res.path_length = improved_length;
+      res.improved = true;
+    } else {
+      res.samples = res.raw_samples;
+    }
+  } else {
+    res.raw_path_length = res.path_length;
+  }
+  res.times.improve_s = core::secondsSince(t_improve);
+  res.query_time_s += res.times.improve_s;
 }
 
 }  // namespace ctr::planner

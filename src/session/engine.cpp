@@ -7,6 +7,7 @@
 #include "ctr/planner/planner.h"
 #include "ctr/roadmap/local_planner.h"
 #include "ctr/session/guidance.h"
+#include "ctr/session/plan_improver.h"
 
 namespace ctr::session {
 namespace {
@@ -111,25 +112,51 @@ void SessionEngine::requestPlan() {
   c.alpha_base = robot_.alphaBase();
   c.p_WTip = robot_.tipW();
   const Eigen::Vector3d& target = models_.targets_W[static_cast<std::size_t>(current_)];
-  const planner::PlanResult r = models_.planner->plan(c, target);
+  planner::PlanResult r =
+      improver_ ? models_.planner->planRaw(c, target) : models_.planner->plan(c, target);
   e.code = static_cast<int>(r.status);
   e.text = std::string("status=") + planner::toString(r.status) +
            " source=" + planner::toString(r.source_method) +
            " vertices=" + std::to_string(r.path_vertices.size()) +
            " length_mm=" + std::to_string(r.path_length * 1e3);
+  if (improver_) e.text += " stage=raw";
   clearGuidance();
-  if (r.status == planner::PlanStatus::found && r.samples.size() >= 2) {
+  const bool found = r.status == planner::PlanStatus::found && r.samples.size() >= 2;
+  if (found) {
     if (first_path_length_ < 0) first_path_length_ = r.path_length;
-    hapticsGuidance(r, ++path_id_, time(), true, *path_);
-    // The IK's warm starts and J_damp's reference: each sample's joint values (guidance.h).
-    route_ = routeFromPlan(r, ns, nt);
-    warm_.reset();
+    publishPlan(r, e);
     path_target_ = current_;
-    for (int i = 0; i < path_->n; ++i) {
-      const auto& p = path_->p_W[static_cast<std::size_t>(i)];
-      e.path.push_back({p[0], p[1], p[2]});
-    }
   }
+  emit(std::move(e));
+  if (found && improver_) improver_->submit(path_id_, std::move(r));
+}
+
+void SessionEngine::publishPlan(const planner::PlanResult& r, Event& e) {
+  const int ns = models_.problem->robot->numSections();
+  const int nt = models_.problem->robot->numTubes();
+  hapticsGuidance(r, ++path_id_, time(), true, *path_);
+  // The IK's warm starts and J_damp's reference: each sample's joint values (guidance.h).
+  route_ = routeFromPlan(r, ns, nt);
+  warm_.reset();
+  for (int i = 0; i < path_->n; ++i) {
+    const auto& p = path_->p_W[static_cast<std::size_t>(i)];
+    e.path.push_back({p[0], p[1], p[2]});
+  }
+}
+
+void SessionEngine::pollImprover() {
+  if (!improver_ || path_->n == 0) return;
+  std::optional<planner::PlanResult> r = improver_->take(path_id_);
+  if (!r || !r->improved || r->samples.size() < 2) return;  // the first stage's path stays
+  Event e;
+  e.kind = EventKind::kPlan;
+  e.target = path_target_;
+  e.code = static_cast<int>(r->status);
+  e.text = std::string("status=") + planner::toString(r->status) + " stage=improved" +
+           " length_mm=" + std::to_string(r->path_length * 1e3) +
+           " raw_length_mm=" + std::to_string(r->raw_path_length * 1e3) +
+           " improve_ms=" + std::to_string(r->times.improve_s * 1e3);
+  publishPlan(*r, e);
   emit(std::move(e));
 }
 
@@ -201,6 +228,7 @@ void SessionEngine::apply(const ActionRequest& a) {
 }
 
 bool SessionEngine::begin(const DeviceInput& in, const std::vector<ActionRequest>& actions) {
+  pollImprover();
   for (const ActionRequest& a : actions) apply(a);
   // Device buttons act on their press.
   const std::uint32_t pressed = in.buttons & ~prev_buttons_;

@@ -25,6 +25,7 @@
 #include "ctr/haptics/sim_device.h"
 #include "ctr/haptics/tick.h"
 #include "ctr/ik/pool.h"
+#include "ctr/session/plan_improver.h"
 #include "run_summary.h"
 
 namespace ctr::session {
@@ -116,6 +117,13 @@ class Runner {
     }
     engine_ =
         std::make_unique<SessionEngine>(setup.models, setup.q_start, setup.options, log_.get());
+    // Issue 20: A*'s path is published as soon as the query's first stage returns; the
+    // post-processing runs on the improver's thread and its path replaces it when ready.
+    if (setup.models.planner && setup.models.planner->options().post_process &&
+        setup.models.planner->hasEvaluator()) {
+      improver_ = std::make_unique<AsyncPlanImprover>(setup.models.planner);
+      engine_->setPlanImprover(improver_.get());
+    }
     ik::PoolOptions po;
     po.num_threads = core::resolveThreads(opt_.ik_threads, 1);  // one core kept for the loop
     pool_ = std::make_unique<ik::IkPool>(setup.models.problem, setup.q_start, po);
@@ -579,6 +587,7 @@ class Runner {
   std::vector<haptics::FaultSpec> fault_specs_;
   Operator op_;
   std::unique_ptr<SessionLogWriter> log_;
+  std::unique_ptr<AsyncPlanImprover> improver_;  ///< outlives engine_ (its pointer to it)
   std::unique_ptr<SessionEngine> engine_;
   DeviceRig rig_;
   std::unique_ptr<ik::IkPool> pool_;

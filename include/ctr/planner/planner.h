@@ -173,7 +173,26 @@ class Planner {
 
   /// Plans from `current` to target p_WTarget (world frame [m]). Never throws for expected
   /// outcomes (see PlanStatus); std::invalid_argument for a configuration of the wrong size.
+  /// With PlannerOptions::post_process, the result is improve()'s (the two stages below, one
+  /// after the other, on this planner's evaluator).
   PlanResult plan(const Configuration& current, const Eigen::Vector3d& p_WTarget) const;
+
+  /// The first stage alone: source, V^T, A*, A*'s path smoothed (never post-processed), what a
+  /// session can publish first (issue 20).
+  PlanResult planRaw(const Configuration& current, const Eigen::Vector3d& p_WTarget) const;
+
+  /// The second stage: post-processes a found first-stage result in place (shortcut chain,
+  /// smoothed again; `improved`, `raw_samples`, `shortcut`, times.improve_s and query_time_s
+  /// updated), checking (7) with `evaluator` (the roadmap's problem's, one per thread: the
+  /// planner's own is not used, so this may run on another thread while plan() runs). A result
+  /// without a path, or one of fewer than 3 vertices, is left as it is.
+  void improve(PlanResult& raw, roadmap::SampleEvaluator& evaluator) const;
+
+  /// A new evaluator of the roadmap's problem (for improve() on another thread); null when the
+  /// problem has none (then nothing can be post-processed).
+  std::unique_ptr<roadmap::SampleEvaluator> makeEvaluator() const;
+  /// Whether the roadmap's problem has an evaluator (centre lines, post-processing).
+  bool hasEvaluator() const;
 
   /// The configuration of vertex i (p_WTip in world): a start that coincides with a vertex.
   Configuration vertexConfiguration(std::uint32_t i) const;

@@ -33,12 +33,15 @@
 
 namespace ctr::planner {
 class Planner;
-}
+struct PlanResult;
+}  // namespace ctr::planner
 namespace ctr::roadmap {
 class TipIndex;
 }
 
 namespace ctr::session {
+
+class PlanImprover;
 
 enum class Mode : std::uint8_t { kFree = 0, kGuided = 1 };
 const char* toString(Mode m);
@@ -136,6 +139,13 @@ class SessionEngine {
   const SessionOptions& options() const { return options_; }
   /// Writes an event into the log (operators' notes, faults found by the caller).
   void note(EventKind kind, int target, int code, const std::string& text);
+  /// With an improver (plan_improver.h; it must outlive the engine, null: none, the default)
+  /// a plan request publishes the planner's first stage at once (its kPlan event says
+  /// "stage=raw") and hands it to the improver; the improved path replaces it on the first
+  /// tick after it is ready (a kPlan event "stage=improved"), unless the path was replaced or
+  /// cleared meanwhile. Without one both stages run inline (Planner::plan), as deterministic
+  /// sessions and replay do.
+  void setPlanImprover(PlanImprover* improver) { improver_ = improver; }
 
  private:
   /// The IK output a tick uses (this thread's schedule, or the pool's snapshot).
@@ -151,6 +161,10 @@ class SessionEngine {
   void finish(const DeviceInput& in, bool device_ok, const IkView& v);
   void apply(const ActionRequest& a);
   void requestPlan();
+  /// Publishes a found plan (the haptic loop's path, the IK's route) as path ++path_id_.
+  void publishPlan(const planner::PlanResult& r, Event& e);
+  /// Publishes the improver's result for the published path, when it is ready.
+  void pollImprover();
   void clearGuidance();
   void advanceTarget(int from);
   void emit(Event e);
@@ -164,6 +178,7 @@ class SessionEngine {
   std::unique_ptr<haptics::GuidancePath> path_;
   GuidanceRoute route_;   ///< the published path's samples and joint values
   WarmStartCursor warm_;  ///< the warm start's sample on route_
+  PlanImprover* improver_ = nullptr;
   int path_target_ = -1;
   double first_path_length_ = -1;
   std::uint64_t path_id_ = 0;
