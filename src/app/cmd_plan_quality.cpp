@@ -36,6 +36,9 @@ struct QualityOptions {
 struct Row {
   double raw_ratio = NAN, post_ratio = NAN, raw_self = NAN, post_self = NAN;
   double raw_len = 0, post_len = 0, raw_ms = 0, total_ms = 0;
+  double source_ms = 0, targets_ms = 0, search_ms = 0, expanded = 0;  // the first stage's parts
+  double route_len = NAN, straight = 0;  // tip route and straight distance between the ends [m]
+  int target = -1;                       // a task leg's target (1-based), -1: a random query
   bool improved = false;
 };
 
@@ -85,13 +88,20 @@ void printSet(const char* name, const std::vector<Row>& rows, bool last) {
   const auto total_ms = col([](const Row& r) { return r.total_ms; });
   // The post-processing stage alone (what a session would run after publishing the raw path).
   const auto improve_ms = col([](const Row& r) { return r.total_ms - r.raw_ms; });
+  const auto source_ms = col([](const Row& r) { return r.source_ms; });
+  const auto targets_ms = col([](const Row& r) { return r.targets_ms; });
+  const auto search_ms = col([](const Row& r) { return r.search_ms; });
+  const auto expanded = col([](const Row& r) { return r.expanded; });
+  auto q = [](const std::vector<double>& v, double p) { return jsonNumber(quantile(v, p)); };
   std::printf(
       "  \"%s\": {\"paths\": %zu, \"improved\": %d, \"route_ratio_raw_p50\": %s, "
       "\"route_ratio_raw_p95\": %s, \"route_ratio_p50\": %s, \"route_ratio_p95\": %s, "
       "\"min_self_approach_mm_raw\": %s, \"min_self_approach_mm\": %s, \"paths_over_10mm\": %d, "
       "\"self_approach_below_2mm\": %d, \"raw_query_ms_p50\": %s, \"raw_query_ms_p95\": %s, "
       "\"query_ms_p50\": %s, \"query_ms_p95\": %s, \"improve_ms_p50\": %s, "
-      "\"improve_ms_p95\": %s}%s\n",
+      "\"improve_ms_p95\": %s, \"source_ms_p50\": %s, \"source_ms_p95\": %s, "
+      "\"targets_ms_p50\": %s, \"targets_ms_p95\": %s, \"search_ms_p50\": %s, "
+      "\"search_ms_p95\": %s, \"expanded_p50\": %s, \"expanded_p95\": %s}%s\n",
       name, rows.size(), improved, jsonNumber(quantile(raw, 0.5)).c_str(),
       jsonNumber(quantile(raw, 0.95)).c_str(), jsonNumber(quantile(post, 0.5)).c_str(),
       jsonNumber(quantile(post, 0.95)).c_str(), jsonNumber(minLong(false) * 1e3).c_str(),
@@ -99,7 +109,26 @@ void printSet(const char* name, const std::vector<Row>& rows, bool last) {
       jsonNumber(quantile(raw_ms, 0.5)).c_str(), jsonNumber(quantile(raw_ms, 0.95)).c_str(),
       jsonNumber(quantile(total_ms, 0.5)).c_str(), jsonNumber(quantile(total_ms, 0.95)).c_str(),
       jsonNumber(quantile(improve_ms, 0.5)).c_str(), jsonNumber(quantile(improve_ms, 0.95)).c_str(),
-      last ? "" : ",");
+      q(source_ms, 0.5).c_str(), q(source_ms, 0.95).c_str(), q(targets_ms, 0.5).c_str(),
+      q(targets_ms, 0.95).c_str(), q(search_ms, 0.5).c_str(), q(search_ms, 0.95).c_str(),
+      q(expanded, 0.5).c_str(), q(expanded, 0.95).c_str(), last ? "" : ",");
+}
+
+/// Each task leg's figures (the legs are few: which one holds the p95 matters).
+void printLegs(const std::vector<Row>& rows) {
+  std::printf("  \"legs_detail\": [");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    std::printf(
+        "%s\n    {\"target\": %d, \"path_mm\": %s, \"raw_path_mm\": %s, \"tip_route_mm\": %s, "
+        "\"straight_mm\": %s, \"route_ratio\": %s, \"route_ratio_raw\": %s, "
+        "\"self_approach_mm\": %s}",
+        i ? "," : "", r.target, jsonNumber(r.post_len * 1e3).c_str(),
+        jsonNumber(r.raw_len * 1e3).c_str(), jsonNumber(r.route_len * 1e3).c_str(),
+        jsonNumber(r.straight * 1e3).c_str(), jsonNumber(r.post_ratio).c_str(),
+        jsonNumber(r.raw_ratio).c_str(), jsonNumber(r.post_self * 1e3).c_str());
+  }
+  std::printf("\n  ],\n");
 }
 
 void runQuality(const QualityOptions& o) {
@@ -129,8 +158,14 @@ void runQuality(const QualityOptions& o) {
     row.raw_self = planner::selfApproach(raw, 5e-3);
     row.total_ms = r.query_time_s * 1e3;
     row.raw_ms = (r.query_time_s - r.times.improve_s) * 1e3;
+    row.source_ms = r.times.source_s * 1e3;
+    row.targets_ms = r.times.targets_s * 1e3;
+    row.search_ms = r.times.search_s * 1e3;
+    row.expanded = static_cast<double>(r.expanded);
     const anatomy::TipRoute route = router.route(post.front(), post.back());
+    row.straight = (post.back() - post.front()).norm();
     if (route.status == anatomy::TipRouteStatus::found && route.length > 0) {
+      row.route_len = route.length;
       row.raw_ratio = row.raw_len / route.length;
       row.post_ratio = row.post_len / route.length;
     }
@@ -160,6 +195,7 @@ void runQuality(const QualityOptions& o) {
       }
       Row row;
       const planner::PlanResult r = pl->plan(c, s.targets_W[t]);
+      row.target = static_cast<int>(t) + 1;
       if (measure(c, s.targets_W[t], row)) legs.push_back(row);
       if (r.status == planner::PlanStatus::found) c = pl->vertexConfiguration(r.target_vertex);
     }
@@ -189,6 +225,7 @@ void runQuality(const QualityOptions& o) {
               jsonString(o.roadmap).c_str(), rm->numVertices(), members.size());
   std::printf("  \"seed\": %d,\n", o.seed);
   printSet("legs", legs, false);
+  printLegs(legs);
   printSet("random", random, true);
   std::printf("}\n");
   std::fflush(stdout);

@@ -21,6 +21,10 @@ ctr_add_test(session_log_test
 ctr_add_test(session_plan_improver_test
   SOURCES plan_improver_test.cpp
   DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik ctr_haptics)
+ctr_add_test(session_plan_improver_threads_test
+  SOURCES plan_improver_threads_test.cpp
+  DEPS ctr_session ctr_planner ctr_roadmap
+  LABELS "sanitize;threads")
 ctr_add_test(session_e2e_test
   SOURCES session_e2e_test.cpp
   DEPS ctr_session ctr_planner ctr_roadmap ctr_scene ctr_ik ctr_haptics)
