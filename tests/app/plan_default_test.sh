@@ -35,4 +35,21 @@ awk -F, -v fs="$fs" 'NR > 1 { n++; t = $1; e = $8; if ($11 != 1) bad = 1 }
   END { exit !(n >= fs * 100 - 1 && n <= fs * 100 + 2 && e <= 0.1 && !bad) }' "$tmp/follow.csv" ||
   fail "--follow-csv: rows or last error do not match follow_s $fs"
 echo "--follow-csv: $(($(wc -l <"$tmp/follow.csv") - 1)) rows for $fs s"
+# plan-quality: both stages' times and the first stage's parts are reported; every task leg's
+# line says which target it is, and its figures agree with each other: route_ratio is
+# path_mm / tip_route_mm, the tip route is never shorter than the straight line between the
+# path's ends, and no path beats the tip route (its lower bound, within F's 1 % slack).
+"$bin" plan-quality --roadmap "$rmap" --queries 20 --seed 11 >"$tmp/pq.json" 2>"$tmp/err" ||
+  fail "plan-quality: exit $?: $(head -2 "$tmp/err")"
+for k in raw_query_ms_p95 improve_ms_p95 source_ms_p95 targets_ms_p95 search_ms_p95 expanded_p95; do
+  grep -q "\"$k\": [0-9]" "$tmp/pq.json" || fail "plan-quality: no $k"
+done
+legs=$(grep -o '"legs": {"paths": [0-9]*' "$tmp/pq.json" | awk '{print $3}')
+awk -v want="$legs" '
+  function val(k,   m) { if (match($0, "\"" k "\": [-0-9.e+]*")) { m = substr($0, RSTART, RLENGTH); sub(/.*: /, "", m); return m + 0 } return -1 }
+  /"target": / { n++; p = val("path_mm"); r = val("tip_route_mm"); s = val("straight_mm"); q = val("route_ratio")
+    if (val("target") < 1 || r <= 0 || s > r * (1 + 1e-9) + 1e-9 || p < 0.99 * r || (q - p / r)^2 > 1e-12) { bad = 1; print "bad leg: " $0 } }
+  END { exit !(n == want && n > 0 && !bad) }' "$tmp/pq.json" ||
+  fail "plan-quality: legs_detail does not hold $legs consistent legs"
+echo "plan-quality: $legs legs consistent"
 finish "plan default"
