@@ -20,6 +20,7 @@
 #include "ctr/scene/scene.h"
 #include "ctr/scene/tip_route_options.h"
 #include "ctr/session/follow.h"
+#include "ctr/session/guidance.h"
 #include "scene_roadmap.h"
 #include "task_target.h"
 
@@ -66,22 +67,13 @@ planner::Configuration startConfiguration(const scene::Scene& s, const PlanOptio
     req.alpha = alpha;
     req.tip_angles = o.from_tip_angles;
     req.arc_step = s.thresholds.arc_step_fk;
+    req.stability = false;  // only the equilibrium's tip angles are needed here
     kinematics::KinematicsData data(model, req.arc_step);
     const kinematics::ConfigurationSolution r = kinematics::solveConfiguration(model, req, data);
     if (!r.bvp.converged) throw UsageError{"--from-alpha-deg: no equilibrium for these angles"};
     alpha_tip = data.alpha_tip;
   }
-  kinematics::KinematicsData data(model, s.thresholds.arc_step_fk);
-  kinematics::PassOptions po;
-  po.arc_step = s.thresholds.arc_step_fk;
-  po.shape = true;
-  kinematics::solveTipToBase(model, model.tubeEndsFromPhi(phi), alpha_tip, po, data);
-  planner::Configuration c;
-  c.phi = phi;
-  c.alpha_tip = alpha_tip;
-  c.alpha_base = data.alpha_base;
-  c.p_WTip = s.X_WB * data.p_BTip;
-  return c;
+  return session::plannerConfiguration(model, s.X_WB, phi, alpha_tip, s.thresholds.arc_step_fk);
 }
 
 void runPlan(const PlanOptions& o) {

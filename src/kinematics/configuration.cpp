@@ -27,7 +27,7 @@ ConfigurationSolution solveConfiguration(const RobotModel& model,
     bvp.explore_all_roots = true;
     r.bvp = solveBaseToTip(model, request.s_end, request.alpha, Eigen::VectorXd(), bvp, data);
   }
-  if (r.bvp.converged) {
+  if (r.bvp.converged && request.stability) {
     StabilityData sdata(model);
     r.stability =
         stabilityReference(model, request.s_end, data.alpha_tip, StabilityOptions{}, sdata);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "ctr/kinematics/tip_to_base.h"
+
 namespace ctr::session {
 namespace {
 
@@ -11,6 +13,23 @@ std::size_t spread(std::size_t j, std::size_t n, std::size_t m) {
 }
 
 }  // namespace
+
+planner::Configuration plannerConfiguration(const kinematics::RobotModel& robot,
+                                            const Eigen::Isometry3d& X_WB,
+                                            const Eigen::VectorXd& phi,
+                                            const Eigen::VectorXd& alpha_tip, double arc_step) {
+  kinematics::KinematicsData data(robot, arc_step);
+  kinematics::PassOptions po;
+  po.arc_step = arc_step;
+  po.shape = true;
+  kinematics::solveTipToBase(robot, robot.tubeEndsFromPhi(phi), alpha_tip, po, data);
+  planner::Configuration c;
+  c.phi = phi;
+  c.alpha_tip = alpha_tip;
+  c.alpha_base = data.alpha_base;
+  c.p_WTip = X_WB * data.p_BTip;
+  return c;
+}
 
 GuidanceRoute routeFromPlan(const planner::PlanResult& plan, int ns, int nt) {
   GuidanceRoute r;

@@ -12,6 +12,7 @@
 #include "ctr/roadmap/scene_evaluator.h"
 #include "ctr/scene/scene.h"
 #include "ctr/session/follow.h"
+#include "ctr/session/guidance.h"
 
 namespace ctr::session::test {
 
@@ -44,30 +45,17 @@ struct PlanFollow {
   FollowResult follow;  ///< empty unless the plan was found
 };
 
-inline planner::Configuration robotConfiguration(const ik::IkProblem& problem,
-                                                 const Eigen::Vector3d& target,
-                                                 const Eigen::VectorXd& q, ik::CostData& cost_data,
-                                                 Eigen::Vector3d* tip) {
-  const int ns = problem.robot->numSections(), nt = problem.robot->numTubes();
-  const ik::Evaluation e = ik::evaluate(problem, target, q, cost_data);
-  planner::Configuration c;
-  c.phi = q.head(ns);
-  c.alpha_tip = q.tail(nt);
-  c.alpha_base = cost_data.kin.alpha_base;
-  c.p_WTip = e.p_WTip;
-  if (tip) *tip = e.p_WTip;
-  return c;
-}
-
 inline PlanFollow planAndFollow(const planner::Planner& planner,
                                 const std::shared_ptr<const ik::IkProblem>& problem,
                                 const Eigen::Vector3d& target, const Eigen::VectorXd& q,
                                 const FollowOptions& options) {
-  const int ns = problem->robot->numSections();
-  ik::CostData cost_data(*problem);
-  Eigen::Vector3d tip;
+  const int ns = problem->robot->numSections(), nt = problem->robot->numTubes();
+  // The start as the planner takes it, at the IK's shape step (eps_Arc,FK).
+  const planner::Configuration start = plannerConfiguration(
+      *problem->robot, problem->X_WB, q.head(ns), q.tail(nt), problem->params.arc_step_fk);
+  const Eigen::Vector3d tip = start.p_WTip;
   PlanFollow out;
-  out.plan = planner.plan(robotConfiguration(*problem, target, q, cost_data, &tip), target);
+  out.plan = planner.plan(start, target);
   if (out.plan.status != planner::PlanStatus::found) return out;
   const GuidanceRoute route = followRouteFromPlan(out.plan, ns, q, tip, target);
   out.follow = followRoute(problem, route, q, options);

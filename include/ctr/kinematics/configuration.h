@@ -19,6 +19,7 @@ struct ConfigurationRequest {
   Eigen::VectorXd alpha;    ///< base angles alpha^B, or tip angles alpha^T with tip_angles [rad]
   bool tip_angles = false;  ///< alpha are tip angles: one tip-to-base pass instead of the BVP
   double arc_step = 1e-3;   ///< eps_Arc of the solve and the shape [m]
+  bool stability = true;    ///< the reference stability sweep (false: skipped, left default)
 };
 
 /// The outcome; the KinematicsData passed to solveConfiguration holds angles, S, tip and the
@@ -34,8 +35,9 @@ struct ConfigurationSolution {
 std::string placementError(const RobotModel& model, const Eigen::VectorXd& s_end);
 
 /// Solves the configuration (BVP with explore_all_roots from a cold start, or one tip-to-base
-/// pass), then the reference stability sweep (default StabilityOptions). data must have been
-/// made for model with min_arc_step <= request.arc_step. Precondition: placementError is empty.
+/// pass), then (request.stability) the reference stability sweep (default StabilityOptions). data
+/// must have been made for model with min_arc_step <= request.arc_step. Precondition:
+/// placementError is empty.
 ConfigurationSolution solveConfiguration(const RobotModel& model,
                                          const ConfigurationRequest& request, KinematicsData& data);
 

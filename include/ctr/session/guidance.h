@@ -11,11 +11,21 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "ctr/core/snapshots.h"
+#include "ctr/kinematics/robot_model.h"
 #include "ctr/planner/planner.h"
 
 namespace ctr::session {
+
+/// A robot configuration as the planner takes it (a query's start): phi and alpha^T as given,
+/// alpha^B and the tip (world, through X_WB) from one tip-to-base shape pass at arc_step.
+/// `plan`'s start, the task tests' legs; the engine's robot of record has these already.
+planner::Configuration plannerConfiguration(const kinematics::RobotModel& robot,
+                                            const Eigen::Isometry3d& X_WB,
+                                            const Eigen::VectorXd& phi,
+                                            const Eigen::VectorXd& alpha_tip, double arc_step);
 
 /// A guidance route: set-point positions (world [m]) in order, and per position the joint
 /// values [phi, alpha^T] of the path there (may be empty: no guidance warm starts).
