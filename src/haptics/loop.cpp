@@ -13,6 +13,7 @@
 #include <boost/lockfree/spsc_queue.hpp>
 
 #include "ctr/core/clock.h"
+#include "ctr/core/realtime.h"
 #include "ctr/core/worker_error.h"
 
 namespace ctr::haptics {
@@ -56,18 +57,13 @@ RealtimeGrant applyRealtime(const RealtimeRequest& req) {
     }
   }
   if (req.fifo) {
-    sched_param sp{};
-    sp.sched_priority = req.priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    int policy = 0;
-    sched_param got{};
-    pthread_getschedparam(pthread_self(), &policy, &got);
-    if (rc == 0 && policy == SCHED_FIFO) {
+    const core::FifoGrant f = core::requestFifo(req.priority);
+    if (f.granted) {
       g.fifo = true;
-      g.priority = got.sched_priority;
-      d << "SCHED_FIFO: granted, priority " << got.sched_priority << "\n";
+      g.priority = f.priority;
+      d << "SCHED_FIFO: granted, priority " << f.priority << "\n";
     } else {
-      d << "SCHED_FIFO: refused (" << std::strerror(rc) << "), running SCHED_OTHER\n";
+      d << "SCHED_FIFO: refused (" << std::strerror(f.error) << "), running SCHED_OTHER\n";
     }
   }
   g.detail = d.str();

@@ -22,11 +22,12 @@
 #include <boost/asio/serial_port.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "ctr/core/realtime.h"
 #include "ctr/core/worker_error.h"
-#include "ctr/haptics/device.h"
-#include "ctr/haptics/protocol.h"
-#include "ctr/haptics/handover.h"
 #include "ctr/haptics/channels.h"
+#include "ctr/haptics/device.h"
+#include "ctr/haptics/handover.h"
+#include "ctr/haptics/protocol.h"
 
 namespace ctr::haptics {
 
@@ -80,9 +81,7 @@ class SerialDevice final : public HapticDevice {
     nonce_ = rd();
     io_thread_ = std::thread([this] {
       if (opt_.io_priority > 0) {  // best effort; the loop reports what it was granted
-        sched_param sp{};
-        sp.sched_priority = opt_.io_priority;
-        pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+        core::requestFifo(opt_.io_priority);
       }
       // A handler that throws must not end the process: forces off, DISARM sent, the fault
       // latched for the owner (status().fault == kHostFailure), and the context runs on so that

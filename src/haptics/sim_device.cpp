@@ -1,6 +1,7 @@
 #include "ctr/haptics/sim_device.h"
 
 #include "ctr/core/clock.h"
+#include "ctr/core/realtime.h"
 #include "ctr/core/seqlock.h"
 #include "ctr/core/units.h"
 #include "ctr/core/worker_error.h"
@@ -538,11 +539,7 @@ struct SimulatedDevice::Impl {
   }
 
   void run() {
-    if (opt.realtime) {
-      sched_param sp{};
-      sp.sched_priority = 70;
-      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    }
+    if (opt.realtime) core::requestFifo(70);  // best effort, as the serial driver's I/O thread
     const auto period_ns = static_cast<std::int64_t>(1e9 / opt.rate_hz);
     std::int64_t next = core::monotonicNs();
     while (running.load()) {
