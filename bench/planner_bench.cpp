@@ -168,8 +168,8 @@ const std::vector<Query>& queries() {
 // CTR_PLANNER_BENCH_ORDER=roadmap: search in the roadmap's ids (the default: bfs).
 planner::VertexOrder vertexOrder() {
   const char* e = std::getenv("CTR_PLANNER_BENCH_ORDER");
-  return e && std::string(e) == "roadmap" ? planner::VertexOrder::roadmap
-                                          : planner::VertexOrder::bfs;
+  return e && std::string(e) == "roadmap" ? planner::VertexOrder::kRoadmap
+                                          : planner::VertexOrder::kBfs;
 }
 
 double threadCpu() {
@@ -198,12 +198,12 @@ void report(benchmark::State& state, const std::vector<double>& t_s, const char*
 void BM_PlannerQuery(benchmark::State& state) {
   Setup& s = setup();
   planner::PlannerOptions o;
-  o.mode = state.range(0) ? planner::SearchMode::multi_target : planner::SearchMode::per_target;
+  o.mode = state.range(0) ? planner::SearchMode::kMultiTarget : planner::SearchMode::kPerTarget;
   o.threads = static_cast<int>(state.range(1));
   o.heuristic_weight = static_cast<double>(state.range(2)) / 10.0;
-  const planner::Heuristic heuristics[] = {planner::Heuristic::tip_distance,
-                                           planner::Heuristic::joint_lower_bound,
-                                           planner::Heuristic::landmarks};
+  const planner::Heuristic heuristics[] = {planner::Heuristic::kTipDistance,
+                                           planner::Heuristic::kJointLowerBound,
+                                           planner::Heuristic::kLandmarks};
   o.heuristic = heuristics[state.range(3)];
   o.vertex_order = vertexOrder();
   if (const char* nl = std::getenv("CTR_PLANNER_BENCH_LANDMARKS")) o.num_landmarks = std::atoi(nl);
@@ -215,9 +215,9 @@ void BM_PlannerQuery(benchmark::State& state) {
   std::unique_ptr<planner::Planner> exact;
   if (o.heuristic_weight > 1.0) {
     planner::PlannerOptions e;
-    e.mode = planner::SearchMode::multi_target;
+    e.mode = planner::SearchMode::kMultiTarget;
     e.threads = 1;
-    e.heuristic = planner::Heuristic::landmarks;
+    e.heuristic = planner::Heuristic::kLandmarks;
     exact = std::make_unique<planner::Planner>(s.r, s.problem, s.X_WB, e);
   }
   const auto& qs = queries();
@@ -238,7 +238,7 @@ void BM_PlannerQuery(benchmark::State& state) {
       source.push_back(res.times.source_s);
       targets.push_back(res.times.targets_s);
       smooth.push_back(res.times.smooth_s);
-      if (res.status == planner::PlanStatus::found) {
+      if (res.status == planner::PlanStatus::kFound) {
         ++found;
         expanded.push_back(static_cast<double>(res.expanded));
         nt += res.targets.size();
@@ -250,7 +250,7 @@ void BM_PlannerQuery(benchmark::State& state) {
           if (opt.cost > 0) over.push_back(res.cost / opt.cost);
         }
       }
-      if (res.source_method == planner::SourceMethod::nearest_fallback) ++fallback;
+      if (res.source_method == planner::SourceMethod::kNearestFallback) ++fallback;
     }
   }
   report(state, total);
@@ -349,9 +349,9 @@ void BM_BglAstar(benchmark::State& state) {
   const bool joint = state.range(0) == 1, alt = state.range(0) == 2;
   planner::PlannerOptions o;
   o.threads = 1;
-  o.heuristic = alt     ? planner::Heuristic::landmarks
-                : joint ? planner::Heuristic::joint_lower_bound
-                        : planner::Heuristic::tip_distance;
+  o.heuristic = alt     ? planner::Heuristic::kLandmarks
+                : joint ? planner::Heuristic::kJointLowerBound
+                        : planner::Heuristic::kTipDistance;
   o.vertex_order = vertexOrder();
   if (const char* nl = std::getenv("CTR_PLANNER_BENCH_LANDMARKS")) o.num_landmarks = std::atoi(nl);
   const planner::Planner p(s.r, s.problem, s.X_WB, o);
@@ -378,7 +378,7 @@ void BM_BglAstar(benchmark::State& state) {
   std::vector<Job> jobs;
   for (const Query& q : queries()) {
     const auto res = p.plan(p.vertexConfiguration(q.start), q.target_W);
-    if (res.status == planner::PlanStatus::found) {
+    if (res.status == planner::PlanStatus::kFound) {
       std::vector<std::uint32_t> targets;
       for (const auto t : res.targets) targets.push_back(p.searchId(t));
       jobs.push_back({p.searchId(res.source_vertex), targets, res.cost, res.times.search_s});

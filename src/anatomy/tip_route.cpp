@@ -12,11 +12,11 @@ namespace ctr::anatomy {
 
 const char* toString(TipRouteStatus s) {
   switch (s) {
-    case TipRouteStatus::found:
+    case TipRouteStatus::kFound:
       return "found";
-    case TipRouteStatus::end_blocked:
+    case TipRouteStatus::kEndBlocked:
       return "end_blocked";
-    case TipRouteStatus::no_route:
+    case TipRouteStatus::kNoRoute:
       return "no_route";
   }
   return "?";
@@ -96,7 +96,7 @@ TipRoute TipRouter::route(const Eigen::Vector3d& a, const Eigen::Vector3d& b) co
   std::lock_guard<std::mutex> lock(impl_->mu);
   Impl& im = *impl_;
   if (options_.any_angle && segmentFree(a, b)) {
-    out.status = TipRouteStatus::found;
+    out.status = TipRouteStatus::kFound;
     out.straight = true;
     out.length = (b - a).norm();
     out.points_W = {a, b};
@@ -150,7 +150,7 @@ TipRoute TipRouter::route(const Eigen::Vector3d& a, const Eigen::Vector3d& b) co
   };
   std::uint32_t sa = 0, sb = 0;
   if (!snap(a, sa) || !snap(b, sb)) {
-    out.status = TipRouteStatus::end_blocked;
+    out.status = TipRouteStatus::kEndBlocked;
     return out;
   }
   if (++im.generation == 0) {
@@ -206,7 +206,7 @@ TipRoute TipRouter::route(const Eigen::Vector3d& a, const Eigen::Vector3d& b) co
     }
   }
   if (!reached) {
-    out.status = TipRouteStatus::no_route;
+    out.status = TipRouteStatus::kNoRoute;
     return out;
   }
   std::vector<Eigen::Vector3d> grid_path;
@@ -216,7 +216,7 @@ TipRoute TipRouter::route(const Eigen::Vector3d& a, const Eigen::Vector3d& b) co
     if (v == sa) break;
   }
   std::reverse(grid_path.begin(), grid_path.end());
-  out.status = TipRouteStatus::found;
+  out.status = TipRouteStatus::kFound;
   if (!options_.any_angle) {
     out.points_W = std::move(grid_path);
     out.length = im.g[sb];

@@ -103,11 +103,11 @@ void runPlan(const PlanOptions& o) {
   po.max_targets = o.targets_max;
   po.heuristic_weight = o.weight;
   if (o.heuristic == "tip") {
-    po.heuristic = planner::Heuristic::tip_distance;
+    po.heuristic = planner::Heuristic::kTipDistance;
   } else if (o.heuristic == "joint") {
-    po.heuristic = planner::Heuristic::joint_lower_bound;
+    po.heuristic = planner::Heuristic::kJointLowerBound;
   } else if (o.heuristic == "landmarks") {
-    po.heuristic = planner::Heuristic::landmarks;
+    po.heuristic = planner::Heuristic::kLandmarks;
   } else {
     throw UsageError{"--heuristic: expected tip, joint or landmarks, got '" + o.heuristic + "'"};
   }
@@ -127,7 +127,7 @@ void runPlan(const PlanOptions& o) {
   // guidance curve's self-approach (samples more than 5 mm apart along it).
   double route_mm = 0, ratio = 0, self_mm = 0;
   bool have_route = false, have_self = false;
-  if (r.status == planner::PlanStatus::found && r.samples.size() >= 2) {
+  if (r.status == planner::PlanStatus::kFound && r.samples.size() >= 2) {
     std::vector<Eigen::Vector3d> curve;
     curve.reserve(r.samples.size());
     for (const auto& p : r.samples) curve.push_back(p.p_W);
@@ -136,7 +136,7 @@ void runPlan(const PlanOptions& o) {
     self_mm = sa * 1e3;
     const anatomy::TipRouter router(s.anatomy, scene::tipRouteOptions(s));
     const anatomy::TipRoute route = router.route(curve.front(), curve.back());
-    if (route.status == anatomy::TipRouteStatus::found && route.length > 0) {
+    if (route.status == anatomy::TipRouteStatus::kFound && route.length > 0) {
       have_route = true;
       route_mm = route.length * 1e3;
       ratio = r.path_length / route.length;
@@ -153,7 +153,7 @@ void runPlan(const PlanOptions& o) {
 
   session::FollowResult f;
   bool followed = false;
-  if (o.follow && r.status == planner::PlanStatus::found) {
+  if (o.follow && r.status == planner::PlanStatus::kFound) {
     Eigen::VectorXd q0(ns + nt);
     q0 << start.phi, start.alpha_tip;
     const session::GuidanceRoute route =
@@ -230,7 +230,7 @@ void runPlan(const PlanOptions& o) {
                 start.p_WTip.y() * 1e3, start.p_WTip.z() * 1e3);
     std::printf("target        %.2f, %.2f, %.2f mm (%zu vertices within %.2g mm)\n", p_WT.x() * 1e3,
                 p_WT.y() * 1e3, p_WT.z() * 1e3, r.candidates, o.target_radius_mm);
-    if (r.status == planner::PlanStatus::found) {
+    if (r.status == planner::PlanStatus::kFound) {
       std::printf("source        vertex %u (%s)\n", r.source_vertex,
                   planner::toString(r.source_method));
       std::printf("path          %zu vertices, %.2f mm smoothed (%zu samples), cost %.4f\n",
@@ -251,7 +251,7 @@ void runPlan(const PlanOptions& o) {
     }
   }
   std::fflush(stdout);
-  exitCode() = r.status == planner::PlanStatus::found && (!o.follow || f.reached) ? 0 : 1;
+  exitCode() = r.status == planner::PlanStatus::kFound && (!o.follow || f.reached) ? 0 : 1;
 }
 
 const CommandRegistrar kRegisterPlan("plan", [](CLI::App& root) {

@@ -148,7 +148,7 @@ void runQuality(const QualityOptions& o) {
   const anatomy::TipRouter router(s.anatomy, scene::tipRouteOptions(s));
   auto measure = [&](const planner::Configuration& c, const Eigen::Vector3d& target, Row& row) {
     const planner::PlanResult r = pl->plan(c, target);
-    if (r.status != planner::PlanStatus::found || r.samples.size() < 2) return false;
+    if (r.status != planner::PlanStatus::kFound || r.samples.size() < 2) return false;
     const auto post = curve(r.samples);
     const auto raw = r.improved ? curve(r.raw_samples) : post;
     row.improved = r.improved;
@@ -164,7 +164,7 @@ void runQuality(const QualityOptions& o) {
     row.expanded = static_cast<double>(r.expanded);
     const anatomy::TipRoute route = router.route(post.front(), post.back());
     row.straight = (post.back() - post.front()).norm();
-    if (route.status == anatomy::TipRouteStatus::found && route.length > 0) {
+    if (route.status == anatomy::TipRouteStatus::kFound && route.length > 0) {
       row.route_len = route.length;
       row.raw_ratio = row.raw_len / route.length;
       row.post_ratio = row.post_len / route.length;
@@ -197,7 +197,7 @@ void runQuality(const QualityOptions& o) {
       const planner::PlanResult r = pl->plan(c, s.targets_W[t]);
       row.target = static_cast<int>(t) + 1;
       if (measure(c, s.targets_W[t], row)) legs.push_back(row);
-      if (r.status == planner::PlanStatus::found) c = pl->vertexConfiguration(r.target_vertex);
+      if (r.status == planner::PlanStatus::kFound) c = pl->vertexConfiguration(r.target_vertex);
     }
   }
   // Random queries between vertices of the largest component (seeded).

@@ -103,13 +103,13 @@ int poolSize(int threads) { return core::resolveThreads(threads, 0, 8); }
 
 const char* toString(PlanStatus s) {
   switch (s) {
-    case PlanStatus::found:
+    case PlanStatus::kFound:
       return "found";
-    case PlanStatus::no_candidates:
+    case PlanStatus::kNoCandidates:
       return "no_candidates";
-    case PlanStatus::not_connected:
+    case PlanStatus::kNotConnected:
       return "not_connected";
-    case PlanStatus::no_source:
+    case PlanStatus::kNoSource:
       return "no_source";
   }
   return "?";
@@ -117,13 +117,13 @@ const char* toString(PlanStatus s) {
 
 const char* toString(SourceMethod m) {
   switch (m) {
-    case SourceMethod::none:
+    case SourceMethod::kNone:
       return "none";
-    case SourceMethod::criteria8:
+    case SourceMethod::kCriteria8:
       return "criteria8";
-    case SourceMethod::coincident:
+    case SourceMethod::kCoincident:
       return "coincident";
-    case SourceMethod::nearest_fallback:
+    case SourceMethod::kNearestFallback:
       return "nearest_fallback";
   }
   return "?";
@@ -140,7 +140,7 @@ struct Planner::Impl {
   std::vector<std::uint32_t> found;
   std::vector<std::vector<Eigen::Vector3d>> cl;  // centre-line slots
   std::vector<Eigen::Vector3d> cl_current;
-  // The graph in search order, with the landmark distances (Heuristic::landmarks).
+  // The graph in search order, with the landmark distances (Heuristic::kLandmarks).
   std::unique_ptr<SearchGraph> graph;
 };
 
@@ -192,17 +192,17 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
     }
   }
   joint_bound_ok_ = joint_bad == 0;
-  if (options_.heuristic == Heuristic::joint_lower_bound && !joint_bound_ok_) {
+  if (options_.heuristic == Heuristic::kJointLowerBound && !joint_bound_ok_) {
     throw PlannerError("planner: roadmap " + r.path() +
                        " refused for the joint lower-bound heuristic: " + joint_msg.str() + " (" +
-                       std::to_string(joint_bad) + " entries; use Heuristic::tip_distance)");
+                       std::to_string(joint_bad) + " entries; use Heuristic::kTipDistance)");
   }
   std::uint32_t count = 0;
   component_ = roadmap::componentLabels(n, r.csrOffsets(), r.csrNeighbours(), &count);
   num_components_ = count;
   impl_->graph = std::make_unique<SearchGraph>(r, options_.vertex_order,
-                                               options_.heuristic == Heuristic::joint_lower_bound);
-  if (options_.heuristic == Heuristic::landmarks && n > 0 && options_.num_landmarks > 0) {
+                                               options_.heuristic == Heuristic::kJointLowerBound);
+  if (options_.heuristic == Heuristic::kLandmarks && n > 0 && options_.num_landmarks > 0) {
     // Farthest-first landmarks in the largest component, starting from its lowest id.
     std::vector<std::uint32_t> size(count, 0);
     for (auto c : component_) ++size[c];
@@ -376,7 +376,7 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   }
   if (res.source_vertex != kNoVertex) {
     res.source_method =
-        best_t.f_ee < ep.eps_min ? SourceMethod::coincident : SourceMethod::criteria8;
+        best_t.f_ee < ep.eps_min ? SourceMethod::kCoincident : SourceMethod::kCriteria8;
   } else if (options_.allow_source_fallback) {
     im.tip_index->nearest(p_BCur.data(), options_.source_fallback_radius,
                           options_.source_fallback_count, im.found);
@@ -395,11 +395,11 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
         res.source_vertex = v;
       }
     }
-    if (res.source_vertex != kNoVertex) res.source_method = SourceMethod::nearest_fallback;
+    if (res.source_vertex != kNoVertex) res.source_method = SourceMethod::kNearestFallback;
   }
   res.times.source_s = core::secondsSince(t_start);
   if (res.source_vertex == kNoVertex) {
-    res.status = PlanStatus::no_source;
+    res.status = PlanStatus::kNoSource;
     res.query_time_s = core::secondsSince(t_start);
     return res;
   }
@@ -424,7 +424,7 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   }
   res.reachable_candidates = near.size();
   if (res.candidates == 0 || near.empty()) {
-    res.status = res.candidates == 0 ? PlanStatus::no_candidates : PlanStatus::not_connected;
+    res.status = res.candidates == 0 ? PlanStatus::kNoCandidates : PlanStatus::kNotConnected;
     res.times.targets_s = core::secondsSince(t_targets);
     res.query_time_s = core::secondsSince(t_start);
     return res;
@@ -475,7 +475,7 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   for (std::size_t i = 0; i < targets_s.size(); ++i)
     targets_s[i] = im.graph->searchId(res.targets[i]);
   std::vector<SearchResult> results;
-  if (options_.mode == SearchMode::multi_target) {
+  if (options_.mode == SearchMode::kMultiTarget) {
     results.push_back(astar(g, im.pool->data(0), src_s, targets_s.data(), targets_s.size(), so));
   } else {
     results.resize(targets_s.size());
@@ -486,16 +486,16 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   std::size_t win = results.size();
   for (std::size_t i = 0; i < results.size(); ++i) {
     res.expanded += results[i].expanded;
-    if (results[i].status != SearchResult::Status::found) continue;
+    if (results[i].status != SearchResult::Status::kFound) continue;
     if (win == results.size() || results[i].cost < results[win].cost) win = i;
   }
   res.times.search_s = core::secondsSince(t_search);
   if (win == results.size()) {  // cannot happen within one component; never hang or lie
-    res.status = PlanStatus::not_connected;
+    res.status = PlanStatus::kNotConnected;
     res.query_time_s = core::secondsSince(t_start);
     return res;
   }
-  res.status = PlanStatus::found;
+  res.status = PlanStatus::kFound;
   res.cost = results[win].cost;
   res.target_vertex = im.graph->roadmapId(results[win].goal);
   res.path_vertices = std::move(results[win].path);
@@ -518,7 +518,7 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
 }
 
 void Planner::improve(PlanResult& res, roadmap::SampleEvaluator& evaluator) const {
-  if (res.status != PlanStatus::found || res.path_vertices.size() < 3) return;
+  if (res.status != PlanStatus::kFound || res.path_vertices.size() < 3) return;
   const auto t_improve = Clock::now();
   const roadmap::Roadmap& r = *roadmap_;
   const std::vector<ChainPoint> chain = shortcutPath(

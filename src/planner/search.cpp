@@ -54,7 +54,7 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
   if (few) {
     for (std::size_t i = 0; i < num_goals; ++i) goal_tip[i] = g.tips + 3 * goals[i];
   }
-  const bool joint = options.heuristic == Heuristic::joint_lower_bound && g.phi && g.alpha_base;
+  const bool joint = options.heuristic == Heuristic::kJointLowerBound && g.phi && g.alpha_base;
   const std::size_t ns = static_cast<std::size_t>(g.num_sections),
                     nt = static_cast<std::size_t>(g.num_tubes);
   auto toGoal = [&](std::uint32_t v, std::uint32_t goal, const double* goal_p) {
@@ -74,7 +74,7 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
     }
     return d;
   };
-  const bool alt = options.heuristic == Heuristic::landmarks && g.landmarks && g.num_landmarks > 0;
+  const bool alt = options.heuristic == Heuristic::kLandmarks && g.landmarks && g.num_landmarks > 0;
   const std::size_t nl = static_cast<std::size_t>(g.num_landmarks);
   // Landmarks: all of them (two rows compared whole), or per goal the active_landmarks that
   // bound the start's distance to it best, each with its distance to the goal.
@@ -157,7 +157,7 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
     node.stamp = closed;
     ++out.expanded;
     if (isGoal(e.v)) {
-      out.status = SearchResult::Status::found;
+      out.status = SearchResult::Status::kFound;
       out.goal = e.v;
       out.cost = e.g;
       for (std::uint32_t v = e.v; v != kNoVertex; v = nodes[v].parent) out.path.push_back(v);
@@ -197,7 +197,7 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
       ++out.pushed;
     }
   }
-  out.status = pruned ? SearchResult::Status::bounded_out : SearchResult::Status::exhausted;
+  out.status = pruned ? SearchResult::Status::kBoundedOut : SearchResult::Status::kExhausted;
   return out;
 }
 

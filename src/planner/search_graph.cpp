@@ -44,7 +44,7 @@ std::vector<std::uint32_t> bfsOrder(const roadmap::Roadmap& r) {
 SearchGraph::SearchGraph(const roadmap::Roadmap& r, VertexOrder order, bool with_joints) {
   const std::size_t n = r.numVertices();
   if (n >= kNoVertex) throw std::invalid_argument("search graph: too many vertices");
-  if (order == VertexOrder::bfs) {
+  if (order == VertexOrder::kBfs) {
     to_roadmap_ = bfsOrder(r);
   } else {
     to_roadmap_.resize(n);

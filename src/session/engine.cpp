@@ -121,7 +121,7 @@ void SessionEngine::requestPlan() {
            " length_mm=" + std::to_string(r.path_length * 1e3);
   if (improver_) e.text += " stage=raw";
   clearGuidance();
-  const bool found = r.status == planner::PlanStatus::found && r.samples.size() >= 2;
+  const bool found = r.status == planner::PlanStatus::kFound && r.samples.size() >= 2;
   if (found) {
     if (first_path_length_ < 0) first_path_length_ = r.path_length;
     publishPlan(r, e);

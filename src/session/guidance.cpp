@@ -33,7 +33,7 @@ planner::Configuration plannerConfiguration(const kinematics::RobotModel& robot,
 
 GuidanceRoute routeFromPlan(const planner::PlanResult& plan, int ns, int nt) {
   GuidanceRoute r;
-  if (plan.status != planner::PlanStatus::found) return r;
+  if (plan.status != planner::PlanStatus::kFound) return r;
   r.p_W.reserve(plan.samples.size());
   r.q_warm.reserve(plan.samples.size());
   for (const planner::PathSample& s : plan.samples) {
@@ -93,7 +93,7 @@ void hapticsGuidance(const planner::PlanResult& plan, std::uint64_t id, double t
   out.approaching = 1;
   out.n = 0;
   out.n_q = 0;
-  if (plan.status != planner::PlanStatus::found || plan.samples.size() < 2) return;
+  if (plan.status != planner::PlanStatus::kFound || plan.samples.size() < 2) return;
   const std::size_t m = plan.samples.size();
   const std::size_t n = std::min<std::size_t>(m, core::kMaxPathSamples);
   for (std::size_t j = 0; j < n; ++j) {

@@ -44,7 +44,7 @@ TEST(TipRoute, StraightFreeCorridorIsTheStraightDistance) {
   TipRouter router(anatomy, o);
   const Eigen::Vector3d a(5e-3, 5e-3, 5e-3), b(35e-3, 30e-3, 20e-3);
   const TipRoute r = router.route(a, b);
-  ASSERT_EQ(r.status, TipRouteStatus::found);
+  ASSERT_EQ(r.status, TipRouteStatus::kFound);
   EXPECT_TRUE(r.straight);
   EXPECT_DOUBLE_EQ(r.length, (b - a).norm());
   // The plain grid (26 directions) errs above: at most the 26-neighbour metric's worst case,
@@ -52,7 +52,7 @@ TEST(TipRoute, StraightFreeCorridorIsTheStraightDistance) {
   o.any_angle = false;
   TipRouter grid(anatomy, o);
   const TipRoute g = grid.route(a, b);
-  ASSERT_EQ(g.status, TipRouteStatus::found);
+  ASSERT_EQ(g.status, TipRouteStatus::kFound);
   EXPECT_GE(g.length, (b - a).norm() - 2 * o.grid_step);
   EXPECT_LE(g.length, 1.1284 * (b - a).norm() + 2 * o.grid_step);
   std::printf("straight %.4f mm, 26-neighbour grid %.4f mm\n", r.length * 1e3, g.length * 1e3);
@@ -68,7 +68,7 @@ TEST(TipRoute, AroundAForbiddenSphere) {
   const Eigen::Vector3d a = centre - Eigen::Vector3d(0.02, 0, 0);
   const Eigen::Vector3d b = centre + Eigen::Vector3d(0.02, 0, 0);
   const TipRoute r = router.route(a, b);
-  ASSERT_EQ(r.status, TipRouteStatus::found);
+  ASSERT_EQ(r.status, TipRouteStatus::kFound);
   EXPECT_FALSE(r.straight);
   // The free space's ball has radius R + c measured to the nearest lattice vertex, which lies
   // up to eps_Lat / sqrt(3) (0.29 mm) farther than the surface: rho in [R + c - 0.29 mm, R + c].
@@ -138,10 +138,10 @@ TEST(TipRoute, GridMatchesBruteForceDijkstra) {
         if (!std::isfinite(ref)) continue;
         const Eigen::Vector3d pb = router.nodePoint(i, j, k);
         const TipRoute r = router.route(pa, pb);
-        ASSERT_EQ(r.status, TipRouteStatus::found);
+        ASSERT_EQ(r.status, TipRouteStatus::kFound);
         ASSERT_NEAR(r.length, ref, 1e-12) << i << " " << j << " " << k;
         const TipRoute ra = any.route(pa, pb);
-        ASSERT_EQ(ra.status, TipRouteStatus::found);
+        ASSERT_EQ(ra.status, TipRouteStatus::kFound);
         ASSERT_LE(ra.length, ref + 1e-12);               // pulling never lengthens
         ASSERT_GE(ra.length, (pb - pa).norm() - 1e-12);  // never below the straight line
         ++compared;

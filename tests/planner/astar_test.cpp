@@ -29,12 +29,12 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
     Planner planner(r, {}, Eigen::Isometry3d::Identity(), {});
     EXPECT_EQ(planner.jointBoundHolds(), joint);
     PlannerOptions lo;
-    lo.heuristic = Heuristic::landmarks;
+    lo.heuristic = Heuristic::kLandmarks;
     lo.num_landmarks = 6;
     Planner landmarks(r, {}, Eigen::Isometry3d::Identity(), lo);
     SearchOptions alt;
-    alt.heuristic = Heuristic::landmarks;
-    const Heuristic heur = joint ? Heuristic::joint_lower_bound : Heuristic::tip_distance;
+    alt.heuristic = Heuristic::kLandmarks;
+    const Heuristic heur = joint ? Heuristic::kJointLowerBound : Heuristic::kTipDistance;
     const GraphView g = planner.graph();
     SearchData data;
     std::uniform_int_distribution<std::uint32_t> pick(0, 399);
@@ -57,11 +57,11 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
       base.heuristic = heur;
       const SearchResult a = inRoadmap(astar(g, data, s, &t, 1, base));
       if (!std::isfinite(d[t])) {
-        EXPECT_EQ(a.status, SearchResult::Status::exhausted) << s << " -> " << t;
+        EXPECT_EQ(a.status, SearchResult::Status::kExhausted) << s << " -> " << t;
         continue;
       }
       ++found;
-      ASSERT_EQ(a.status, SearchResult::Status::found) << s << " -> " << t;
+      ASSERT_EQ(a.status, SearchResult::Status::kFound) << s << " -> " << t;
       EXPECT_NEAR(a.cost, d[t], 1e-9 * (1 + d[t])) << s << " -> " << t;
       ASSERT_FALSE(a.path.empty());
       EXPECT_EQ(a.path.front(), s0);
@@ -71,7 +71,7 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
         SearchOptions o = base;
         o.weight = w;
         const SearchResult b = inRoadmap(astar(g, data, s, &t, 1, o));
-        ASSERT_EQ(b.status, SearchResult::Status::found);
+        ASSERT_EQ(b.status, SearchResult::Status::kFound);
         const double c = test::pathCost(*r, b.path);
         ASSERT_GE(c, 0) << "weighted path uses only edges";
         EXPECT_NEAR(c, b.cost, 1e-9 * (1 + c));
@@ -88,20 +88,20 @@ TEST(AStar, EqualsDijkstraOnRandomGraphs) {
       }
       // Landmarks (float distances shrunk by 1e-6: optimal to that tolerance).
       const SearchResult l = inRoadmap(astar(landmarks.graph(), data, s, &t, 1, alt));
-      ASSERT_EQ(l.status, SearchResult::Status::found);
+      ASSERT_EQ(l.status, SearchResult::Status::kFound);
       EXPECT_NEAR(l.cost, d[t], 1e-6 * (1 + d[t]));
       EXPECT_NEAR(test::pathCost(*r, l.path), l.cost, 1e-9 * (1 + l.cost));
       const SearchResult lm = inRoadmap(astar(landmarks.graph(), data, s, goals, 3, alt));
-      ASSERT_EQ(lm.status, SearchResult::Status::found);
+      ASSERT_EQ(lm.status, SearchResult::Status::kFound);
       EXPECT_NEAR(lm.cost, best, 1e-6 * (1 + best));
       // Two active landmarks per goal: still admissible and consistent, the same optimum.
       SearchOptions two = alt;
       two.active_landmarks = 2;
       const SearchResult la = inRoadmap(astar(landmarks.graph(), data, s, goals, 3, two));
-      ASSERT_EQ(la.status, SearchResult::Status::found);
+      ASSERT_EQ(la.status, SearchResult::Status::kFound);
       EXPECT_NEAR(la.cost, best, 1e-6 * (1 + best));
       EXPECT_NEAR(test::pathCost(*r, la.path), la.cost, 1e-9 * (1 + la.cost));
-      ASSERT_EQ(m.status, SearchResult::Status::found);
+      ASSERT_EQ(m.status, SearchResult::Status::kFound);
       EXPECT_NEAR(m.cost, best, 1e-9 * (1 + best));
     }
     EXPECT_GT(found, 10) << "the random graphs should be mostly connected";
@@ -116,7 +116,7 @@ TEST(SearchGraph, BreadthFirstRelabellingKeepsEveryEdge) {
   const auto h = test::randomGraph(rng, 500, 0.01);
   const auto r = writeAndOpen(h, "search_graph");
   const std::size_t n = r->numVertices();
-  for (const VertexOrder order : {VertexOrder::roadmap, VertexOrder::bfs}) {
+  for (const VertexOrder order : {VertexOrder::kRoadmap, VertexOrder::kBfs}) {
     const SearchGraph sg(*r, order, /*with_joints=*/true);
     const GraphView g = sg.view();
     ASSERT_EQ(g.num_vertices, n);
@@ -124,7 +124,7 @@ TEST(SearchGraph, BreadthFirstRelabellingKeepsEveryEdge) {
     for (std::uint32_t v = 0; v < n; ++v) {
       ASSERT_EQ(sg.roadmapId(sg.searchId(v)), v);
       ++hit[sg.searchId(v)];
-      if (order == VertexOrder::roadmap) {
+      if (order == VertexOrder::kRoadmap) {
         EXPECT_EQ(sg.searchId(v), v);
       }
     }
@@ -159,7 +159,7 @@ TEST(SearchGraph, BreadthFirstRelabellingKeepsEveryEdge) {
             << "vertex " << v;
       }
     }
-    if (order != VertexOrder::bfs) continue;
+    if (order != VertexOrder::kBfs) continue;
     std::vector<int> hops(n, -1);
     std::uint32_t root = 0;
     for (std::uint32_t s = 0; s < n; ++s) {
@@ -198,11 +198,11 @@ TEST(AStar, SharedBoundPrunesWithoutChangingTheAnswer) {
   SearchOptions o;
   o.bound = &bound;
   const SearchResult a = astar(planner.graph(), data, s, &t, 1, o);
-  ASSERT_EQ(a.status, SearchResult::Status::found);
+  ASSERT_EQ(a.status, SearchResult::Status::kFound);
   EXPECT_NEAR(a.cost, opt, 1e-9);
   std::atomic<double> tight{opt * 0.5};
   o.bound = &tight;
-  EXPECT_EQ(astar(planner.graph(), data, s, &t, 1, o).status, SearchResult::Status::bounded_out);
+  EXPECT_EQ(astar(planner.graph(), data, s, &t, 1, o).status, SearchResult::Status::kBoundedOut);
 }
 
 TEST(AStar, ManySearchesReuseStamps) {
@@ -243,7 +243,7 @@ TEST(Planner, RefusesTheJointHeuristicWhereAnEdgeIsBelowIt) {
   const auto h = test::randomGraph(rng, 50, 0.02);  // weights ~ f_ee: below the joint bound
   const auto r = writeAndOpen(h, "refuse_joint");
   PlannerOptions o;
-  o.heuristic = Heuristic::joint_lower_bound;
+  o.heuristic = Heuristic::kJointLowerBound;
   EXPECT_THROW(Planner(r, {}, Eigen::Isometry3d::Identity(), o), PlannerError);
   EXPECT_NO_THROW(Planner(r, {}));
 }
@@ -265,14 +265,14 @@ TEST(Planner, StatusesNoCandidatesAndNotConnected) {
   const Configuration start = planner.vertexConfiguration(0);
   // Far from every tip.
   PlanResult res = planner.plan(start, Eigen::Vector3d(5, 5, 5));
-  EXPECT_EQ(res.status, PlanStatus::no_candidates);
+  EXPECT_EQ(res.status, PlanStatus::kNoCandidates);
   EXPECT_EQ(res.source_vertex, 0u);
-  EXPECT_EQ(res.source_method, SourceMethod::coincident);
+  EXPECT_EQ(res.source_method, SourceMethod::kCoincident);
   EXPECT_TRUE(res.path_vertices.empty());
   // A tip of the other cluster.
   const Eigen::Vector3d far = r->tip(200);
   res = planner.plan(start, far);
-  EXPECT_EQ(res.status, PlanStatus::not_connected);
+  EXPECT_EQ(res.status, PlanStatus::kNotConnected);
   EXPECT_GE(res.candidates, 1u);
   EXPECT_EQ(res.reachable_candidates, 0u);
   // A tip of its own cluster, in 0's component.
@@ -282,7 +282,7 @@ TEST(Planner, StatusesNoCandidatesAndNotConnected) {
   }
   ASSERT_NE(same, kNoVertex);
   res = planner.plan(start, r->tip(same));
-  ASSERT_EQ(res.status, PlanStatus::found);
+  ASSERT_EQ(res.status, PlanStatus::kFound);
   EXPECT_EQ(res.path_vertices.front(), 0u);
   EXPECT_EQ(res.path_vertices.back(), res.target_vertex);
   EXPECT_NEAR(test::pathCost(*r, res.path_vertices), res.cost, 1e-9);
@@ -292,12 +292,12 @@ TEST(Planner, StatusesNoCandidatesAndNotConnected) {
   PlannerOptions strict;
   strict.allow_source_fallback = false;
   Planner strict_planner(r, {}, Eigen::Isometry3d::Identity(), strict);
-  EXPECT_EQ(strict_planner.plan(lost, r->tip(same)).status, PlanStatus::no_source);
+  EXPECT_EQ(strict_planner.plan(lost, r->tip(same)).status, PlanStatus::kNoSource);
   PlannerOptions wide;
   wide.source_fallback_radius = 2.0;
   Planner wide_planner(r, {}, Eigen::Isometry3d::Identity(), wide);
   res = wide_planner.plan(lost, r->tip(same));
-  EXPECT_EQ(res.source_method, SourceMethod::nearest_fallback);
+  EXPECT_EQ(res.source_method, SourceMethod::kNearestFallback);
   EXPECT_GT(res.source_f_ee, 0.1);
 }
 

@@ -59,31 +59,31 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
   Built b(seed);
   std::mt19937_64 rng(seed);
   PlannerOptions o;
-  o.heuristic = Heuristic::tip_distance;  // SPEC 4's; the others are compared against it
+  o.heuristic = Heuristic::kTipDistance;  // SPEC 4's; the others are compared against it
   o.threads = 3;           // more than the cores of the test machine: exercise the hand-over
   o.target_radius = 6e-3;  // several targets per query on this sparse roadmap
   Planner planner(b.r, b.problem, somePose(), o);
   EXPECT_EQ(planner.threads(), 3);
   PlannerOptions om = o;
-  om.mode = SearchMode::multi_target;
+  om.mode = SearchMode::kMultiTarget;
   Planner multi(b.r, b.problem, somePose(), om);
   PlannerOptions ow = o;
   ow.heuristic_weight = 2.0;
   Planner weighted(b.r, b.problem, somePose(), ow);
   PlannerOptions oj = o;
-  oj.heuristic = Heuristic::joint_lower_bound;
+  oj.heuristic = Heuristic::kJointLowerBound;
   ASSERT_NO_THROW(Planner(b.r, b.problem, somePose(), oj)) << "(9) >= the joint bound";
   Planner joint(b.r, b.problem, somePose(), oj);
-  oj.mode = SearchMode::multi_target;
+  oj.mode = SearchMode::kMultiTarget;
   Planner joint_multi(b.r, b.problem, somePose(), oj);
   PlannerOptions ol = o;
-  ol.heuristic = Heuristic::landmarks;
+  ol.heuristic = Heuristic::kLandmarks;
   Planner alt(b.r, b.problem, somePose(), ol);
-  ol.mode = SearchMode::multi_target;
+  ol.mode = SearchMode::kMultiTarget;
   Planner alt_multi(b.r, b.problem, somePose(), ol);
   // The same searches in the roadmap's own ids, and with 3 active landmarks per goal.
   PlannerOptions oro = ol;
-  oro.vertex_order = VertexOrder::roadmap;
+  oro.vertex_order = VertexOrder::kRoadmap;
   Planner alt_roadmap_order(b.r, b.problem, somePose(), oro);
   PlannerOptions oa = ol;
   oa.active_landmarks = 3;
@@ -92,10 +92,10 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
   int found = 0, several = 0;
   for (const Query& q : queries(planner, rng, 30)) {
     const PlanResult res = planner.plan(q.start, q.target);
-    ASSERT_NE(res.status, PlanStatus::no_source);
-    EXPECT_EQ(res.source_method, SourceMethod::coincident) << "starts are vertices";
+    ASSERT_NE(res.status, PlanStatus::kNoSource);
+    EXPECT_EQ(res.source_method, SourceMethod::kCoincident) << "starts are vertices";
     EXPECT_LT(res.source_weight, 1e-12);
-    if (res.status != PlanStatus::found) continue;
+    if (res.status != PlanStatus::kFound) continue;
     ++found;
     ASSERT_LE(res.targets.size(), 8u);
     several += res.targets.size() >= 3 ? 1 : 0;
@@ -126,11 +126,11 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
     }
     // The other modes.
     const PlanResult m = multi.plan(q.start, q.target);
-    ASSERT_EQ(m.status, PlanStatus::found);
+    ASSERT_EQ(m.status, PlanStatus::kFound);
     EXPECT_NEAR(m.cost, res.cost, 1e-9 * (1 + best));
     for (const Planner* jp : {&joint, &joint_multi}) {
       const PlanResult j = jp->plan(q.start, q.target);
-      ASSERT_EQ(j.status, PlanStatus::found);
+      ASSERT_EQ(j.status, PlanStatus::kFound);
       EXPECT_NEAR(j.cost, res.cost, 1e-9 * (1 + best));
       // Single searches are deterministic (the shared bound's pruning depends on timing).
       if (jp == &joint_multi) {
@@ -139,12 +139,12 @@ TEST(PlannerPool, EqualsDijkstraOnABuiltRoadmap) {
     }
     for (const Planner* lp : {&alt, &alt_multi, &alt_roadmap_order, &alt_active}) {
       const PlanResult l = lp->plan(q.start, q.target);
-      ASSERT_EQ(l.status, PlanStatus::found);
+      ASSERT_EQ(l.status, PlanStatus::kFound);
       EXPECT_NEAR(l.cost, res.cost, 1e-6 * (1 + best));
       EXPECT_NEAR(test::pathCost(*b.r, l.path_vertices), l.cost, 1e-9 * (1 + l.cost));
     }
     const PlanResult w = weighted.plan(q.start, q.target);
-    ASSERT_EQ(w.status, PlanStatus::found);
+    ASSERT_EQ(w.status, PlanStatus::kFound);
     EXPECT_LE(w.cost, 2.0 * best * (1 + 1e-9) + 1e-12);
     EXPECT_NEAR(test::pathCost(*b.r, w.path_vertices), w.cost, 1e-9 * (1 + w.cost));
     // (7) re-evaluated for every vertex of the path with its stage's thresholds.

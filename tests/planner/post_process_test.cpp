@@ -42,7 +42,7 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
     const PlanResult p0 = raw.plan(raw.vertexConfiguration(a), target);
     const PlanResult p1 = post.plan(post.vertexConfiguration(a), target);
     ASSERT_EQ(p0.status, p1.status);
-    if (p1.status != PlanStatus::found) continue;
+    if (p1.status != PlanStatus::kFound) continue;
     ++found;
     EXPECT_EQ(p0.path_vertices, p1.path_vertices);
     EXPECT_EQ(p0.cost, p1.cost);
@@ -137,7 +137,7 @@ TEST(PlannerPostProcess, ProbesSpareEvaluations) {
   for (int k = 0; k < 25; ++k) {
     const std::uint32_t a = pick(rng), b = pick(rng);
     const PlanResult p = raw.plan(raw.vertexConfiguration(a), Eigen::Vector3d(r->tip(b)));
-    if (p.status != PlanStatus::found || p.path_vertices.size() < 3) continue;
+    if (p.status != PlanStatus::kFound || p.path_vertices.size() < 3) continue;
     ShortcutStats sp, sw;
     const auto chain = shortcutPath(*r, *ev, thr, p.path_vertices, probed, &sp);
     shortcutPath(*r, *ev, thr, p.path_vertices, walked, &sw);

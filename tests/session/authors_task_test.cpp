@@ -65,7 +65,7 @@ TEST(AuthorsTask, PlanThenFollowReachesAtLeastFourTargetsSafely) {
   for (std::size_t k = 0; k < s.targets_W.size(); ++k) {
     SCOPED_TRACE("target " + std::to_string(k + 1));
     const test::PlanFollow pf = test::planAndFollow(planner, ik_problem, s.targets_W[k], q, fo);
-    if (pf.plan.status != planner::PlanStatus::found) {
+    if (pf.plan.status != planner::PlanStatus::kFound) {
       std::printf("target %2zu: %s\n", k + 1, planner::toString(pf.plan.status));
       ++skipped;
       continue;

@@ -56,7 +56,7 @@ inline PlanFollow planAndFollow(const planner::Planner& planner,
   const Eigen::Vector3d tip = start.p_WTip;
   PlanFollow out;
   out.plan = planner.plan(start, target);
-  if (out.plan.status != planner::PlanStatus::found) return out;
+  if (out.plan.status != planner::PlanStatus::kFound) return out;
   const GuidanceRoute route = followRouteFromPlan(out.plan, ns, q, tip, target);
   out.follow = followRoute(problem, route, q, options);
   return out;

@@ -68,7 +68,7 @@ TEST(PlanImprover, GivesWhatPlanGivesOnceAndForItsPathOnly) {
     const planner::PlanResult full = p.plan(cfg, s.models.targets_W[k]);
     const planner::PlanResult raw = p.planRaw(cfg, s.models.targets_W[k]);
     EXPECT_FALSE(raw.improved);
-    if (full.status != planner::PlanStatus::found) continue;
+    if (full.status != planner::PlanStatus::kFound) continue;
     ++found;
     improved += full.improved ? 1 : 0;
     const std::uint64_t id = 10 + k;
@@ -110,7 +110,7 @@ TEST(PlanImprover, TheEnginePublishesTheFirstStageAtOnceAndTheImprovedPathNext) 
     c.alpha_base = e.robot().alphaBase();
     c.p_WTip = e.robot().tipW();
     full = s.models.planner->plan(c, s.models.targets_W[0]);
-    ASSERT_EQ(full.status, planner::PlanStatus::found);
+    ASSERT_EQ(full.status, planner::PlanStatus::kFound);
     ASSERT_TRUE(full.improved) << "the first leg's path is shortcut (docs/planner.md)";
     DeviceInput in;
     e.step(in, {ActionRequest{Action::kRequestPlan, ActionSource::kKey, -1}});

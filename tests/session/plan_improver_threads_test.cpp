@@ -34,7 +34,7 @@ TEST(PlanImproverThreads, ImprovesWhileThePlannerAnswersOtherQueries) {
     const std::uint32_t a = pick(rng), b = pick(rng);
     const Eigen::Vector3d target(r->tip(b));
     const planner::PlanResult raw = p->planRaw(p->vertexConfiguration(a), target);
-    if (raw.status != planner::PlanStatus::found) continue;
+    if (raw.status != planner::PlanStatus::kFound) continue;
     improver.submit(id, raw);
     // Meanwhile the calling thread plans on: the same query (the reference) and another one.
     const planner::PlanResult full = p->plan(p->vertexConfiguration(a), target);

@@ -82,7 +82,7 @@ TEST(DefaultTask, PlanThenFollowReachesEveryTargetSafely) {
     SCOPED_TRACE("target " + std::to_string(k + 1));
     const test::PlanFollow pf = test::planAndFollow(planner, ik_problem, s.targets_W[k], q, fo);
     const planner::PlanResult& plan = pf.plan;
-    ASSERT_EQ(plan.status, planner::PlanStatus::found) << planner::toString(plan.status);
+    ASSERT_EQ(plan.status, planner::PlanStatus::kFound) << planner::toString(plan.status);
     // Every path vertex passes (7) when re-evaluated.
     ASSERT_TRUE(test::pathVerticesPass7(s, *rm, plan));
     // The same plan as the IK pool's guidance and the loop's snapshot.

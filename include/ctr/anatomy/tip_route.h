@@ -30,14 +30,14 @@ struct TipRouteOptions {
 };
 
 enum class TipRouteStatus {
-  found,        ///< a route exists
-  end_blocked,  ///< an end has no free grid node within two steps
-  no_route,     ///< the ends lie in different free regions
+  kFound,       ///< a route exists
+  kEndBlocked,  ///< an end has no free grid node within two steps
+  kNoRoute,     ///< the ends lie in different free regions
 };
 const char* toString(TipRouteStatus status);
 
 struct TipRoute {
-  TipRouteStatus status = TipRouteStatus::no_route;
+  TipRouteStatus status = TipRouteStatus::kNoRoute;
   double length = 0;                      ///< route length [m] (0 unless found)
   bool straight = false;                  ///< the straight segment is free (length = |b - a|)
   std::vector<Eigen::Vector3d> points_W;  ///< the route's polyline, world frame [m], a ... b

@@ -35,8 +35,8 @@ class PlannerError : public std::runtime_error {
 
 /// How the A* searches to the targets of V^T are run.
 enum class SearchMode {
-  per_target,   ///< one A* per target, in parallel on the pool (SPEC 4); cheapest wins
-  multi_target  ///< one A* towards all targets at once (h = min over targets); same cost
+  kPerTarget,   ///< one A* per target, in parallel on the pool (SPEC 4); cheapest wins
+  kMultiTarget  ///< one A* towards all targets at once (h = min over targets); same cost
 };
 
 struct PlannerOptions {
@@ -51,21 +51,21 @@ struct PlannerOptions {
   /// units f_ee is 1-3 % of a weight (9), so the tip bound alone leaves A* a Dijkstra that closes
   /// ~40 % of the roadmap per query; the landmark bound closes ~50x fewer, same optimal cost
   /// (docs/planner.md).
-  Heuristic heuristic = Heuristic::landmarks;
-  /// Heuristic::landmarks: landmarks chosen farthest-first in the largest component, one
+  Heuristic heuristic = Heuristic::kLandmarks;
+  /// Heuristic::kLandmarks: landmarks chosen farthest-first in the largest component, one
   /// Dijkstra over it each at construction (num_landmarks x 4 bytes per vertex). [decision] 32:
   /// on the default 1M roadmap half the expansions of 16 (p95 21k against 38k), 128 MB and
   /// ~12 s of construction there (docs/planner.md "Search order and landmarks").
   int num_landmarks = 32;
-  /// Heuristic::landmarks: landmarks used per search (SearchOptions::active_landmarks; 0: all).
+  /// Heuristic::kLandmarks: landmarks used per search (SearchOptions::active_landmarks; 0: all).
   int active_landmarks = 0;
   /// [decision] multi_target by default: one A* towards all of V^T (h = min over targets)
   /// returns the same cheapest path as SPEC 4's one search per target in parallel, and on
   /// 2 cores it is 2.3x faster at the median on the default 1M roadmap (docs/benchmarks.md).
-  SearchMode mode = SearchMode::multi_target;
+  SearchMode mode = SearchMode::kMultiTarget;
   /// How the searches number the vertices (search_graph.h). [decision] bfs: the same costs,
   /// faster on large roadmaps (docs/planner.md "Search order"); roadmap: the roadmap's ids.
-  VertexOrder vertex_order = VertexOrder::bfs;
+  VertexOrder vertex_order = VertexOrder::kBfs;
   int threads = 0;  ///< search threads incl. the caller (0: hardware_concurrency, at most 8)
   /// Share the cheapest cost found between the parallel searches (pruning; w == 1 only).
   bool share_bound = true;
@@ -73,7 +73,7 @@ struct PlannerOptions {
   double duplicate_tolerance = 1e-9;  ///< consecutive tips closer than this are one point [m]
   /// When no vertex meets (8) against the current configuration: take the vertex of least (9)
   /// weight (windows ignored) among the tips within source_fallback_radius (reported as
-  /// SourceMethod::nearest_fallback); false: status no_source.
+  /// SourceMethod::kNearestFallback); false: status no_source.
   bool allow_source_fallback = true;
   double source_fallback_radius = 10e-3;  ///< [m]
   int source_fallback_count = 64;         ///< nearest tips examined by the fallback
@@ -96,20 +96,20 @@ struct Configuration {
 };
 
 enum class PlanStatus {
-  found,          ///< a path from the source to a target of V^T
-  no_candidates,  ///< no vertex tip within target_radius of the target
-  not_connected,  ///< candidates exist but none in the source's connected component
-  no_source       ///< no source vertex (none meets (8) and the fallback is off or found none)
+  kFound,         ///< a path from the source to a target of V^T
+  kNoCandidates,  ///< no vertex tip within target_radius of the target
+  kNotConnected,  ///< candidates exist but none in the source's connected component
+  kNoSource       ///< no source vertex (none meets (8) and the fallback is off or found none)
 };
 const char* toString(PlanStatus status);
 
 /// How the source vertex was chosen (never silently: the result says which).
 enum class SourceMethod {
-  none,              ///< no source
-  criteria8,         ///< least (9) weight among the vertices meeting (8)
-  coincident,        ///< as criteria8, but its tip is within eps_min (f_ee < eps_min, which
+  kNone,             ///< no source
+  kCriteria8,        ///< least (9) weight among the vertices meeting (8)
+  kCoincident,       ///< as criteria8, but its tip is within eps_min (f_ee < eps_min, which
                      ///< (8) excludes): the current configuration is (nearly) that vertex
-  nearest_fallback,  ///< none meets (8): least (9) weight among the nearest tips (windows
+  kNearestFallback,  ///< none meets (8): least (9) weight among the nearest tips (windows
                      ///< and eps_cl ignored); check source_f_ee / source_weight
 };
 const char* toString(SourceMethod method);
@@ -130,7 +130,7 @@ struct PlanTimes {
 };
 
 struct PlanResult {
-  PlanStatus status = PlanStatus::no_source;
+  PlanStatus status = PlanStatus::kNoSource;
   std::uint32_t source_vertex = kNoVertex;
   std::uint32_t target_vertex = kNoVertex;   ///< the target of V^T the cheapest path reaches
   std::vector<std::uint32_t> path_vertices;  ///< source ... target (consecutive: edges)
@@ -139,7 +139,7 @@ struct PlanResult {
   double cost = 0;                           ///< sum of the path's edge weights (9)
   double query_time_s = 0;                   ///< whole query, wall clock
   // Diagnostics.
-  SourceMethod source_method = SourceMethod::none;
+  SourceMethod source_method = SourceMethod::kNone;
   double source_weight = 0;    ///< (9) between the current configuration and the source
   double source_f_ee = 0;      ///< their tip distance [m]
   bool source_h_cl = false;    ///< h_cl entered the source choice (centre lines available)
@@ -203,11 +203,11 @@ class Planner {
   /// Connected component of every vertex (labels 0..numComponents()-1).
   std::uint32_t component(std::uint32_t i) const { return component_[i]; }
   std::uint32_t numComponents() const { return num_components_; }
-  /// Every edge weight >= the joint lower bound (Heuristic::joint_lower_bound is admissible).
+  /// Every edge weight >= the joint lower bound (Heuristic::kJointLowerBound is admissible).
   bool jointBoundHolds() const { return joint_bound_ok_; }
   int threads() const;
   /// The graph as the searches see it (tips in the base frame), in search ids: searchId()
-  /// maps a roadmap vertex into it, roadmapId() back (the identity for VertexOrder::roadmap).
+  /// maps a roadmap vertex into it, roadmapId() back (the identity for VertexOrder::kRoadmap).
   GraphView graph() const;
   std::uint32_t searchId(std::uint32_t roadmap_vertex) const;
   std::uint32_t roadmapId(std::uint32_t search_vertex) const;

@@ -24,13 +24,13 @@ struct GraphView {
   const std::uint32_t* neighbours = nullptr;  ///< offsets[n] entries
   const float* weights = nullptr;             ///< (9) per entry
   const double* tips = nullptr;               ///< 3 per vertex, one frame [m]
-  // Joint values and (9)'s coefficients, for Heuristic::joint_lower_bound only.
+  // Joint values and (9)'s coefficients, for Heuristic::kJointLowerBound only.
   const double* phi = nullptr;         ///< num_sections per vertex [m]
   const double* alpha_base = nullptr;  ///< num_tubes per vertex [rad]
   int num_sections = 0, num_tubes = 0;
   double w_phi = 0;        ///< [1/m]
   double w_alpha_rad = 0;  ///< w_alpha [1/deg] * 180 / pi  [1/rad]
-  /// Heuristic::landmarks only: graph distances from num_landmarks landmark vertices,
+  /// Heuristic::kLandmarks only: graph distances from num_landmarks landmark vertices,
   /// num_landmarks per vertex (0 outside the landmarks' component).
   const float* landmarks = nullptr;
   int num_landmarks = 0;
@@ -40,17 +40,17 @@ struct GraphView {
 /// bound (the Planner checks this on construction).
 enum class Heuristic {
   /// kHeuristicScale |p_v - p_goal| (SPEC 4): admissible because every weight (9) >= f_ee.
-  tip_distance,
+  kTipDistance,
   /// kHeuristicScale (|p_v - p_goal| + w_phi sum_k |phi_k(v) - phi_k(goal)|
   /// + w_alpha sum_i |wrap(alpha^B_i(v) - alpha^B_i(goal))|): every term of (9) but h_cl
   /// summed along a path is at least its value between the path's ends (triangle inequality
   /// per coordinate, on the circle for the angles), so this is admissible and consistent too,
   /// and far tighter (docs/planner.md: the rotation term dominates (9) with the paper's units).
-  joint_lower_bound,
+  kJointLowerBound,
   /// max(tip distance, ALT): max over landmarks L of |d(L, goal) - d(L, v)| (Goldberg and
   /// Harrelson 2005), graph distances precomputed once; consistent by the triangle inequality
   /// of graph distances (float storage: shrunk by 1e-6 relative). The tightest here.
-  landmarks
+  kLandmarks
 };
 
 /// One thread's search scratch: per-vertex records valid only where their stamp matches the
@@ -93,11 +93,11 @@ class SearchData {
 /// Outcome of one search.
 struct SearchResult {
   enum class Status {
-    found,       ///< a goal was reached
-    exhausted,   ///< no goal reachable from the start
-    bounded_out  ///< every path to a goal costs more than the shared bound
+    kFound,      ///< a goal was reached
+    kExhausted,  ///< no goal reachable from the start
+    kBoundedOut  ///< every path to a goal costs more than the shared bound
   };
-  Status status = Status::exhausted;
+  Status status = Status::kExhausted;
   std::uint32_t goal = kNoVertex;   ///< the goal reached
   double cost = 0;                  ///< sum of the path's edge weights
   std::vector<std::uint32_t> path;  ///< start ... goal
@@ -107,11 +107,11 @@ struct SearchResult {
 
 struct SearchOptions {
   double weight = 1.0;  ///< heuristic weight w >= 1 (weighted A*: cost <= w * optimal)
-  Heuristic heuristic = Heuristic::tip_distance;
+  Heuristic heuristic = Heuristic::kTipDistance;
   /// Shared cost bound (may be null): vertices whose g + h exceeds it are pruned, and a found
   /// path lowers it. Only for weight == 1 (then pruning never changes the result).
   std::atomic<double>* bound = nullptr;
-  /// Heuristic::landmarks: per goal, use only this many landmarks, those that bound the
+  /// Heuristic::kLandmarks: per goal, use only this many landmarks, those that bound the
   /// start's distance to that goal best (Goldberg and Harrelson's active landmarks; fixed for
   /// the search, so the heuristic stays consistent); 0 or >= num_landmarks: all.
   int active_landmarks = 0;

@@ -16,17 +16,17 @@ namespace ctr::planner {
 
 /// How a SearchGraph numbers the vertices.
 enum class VertexOrder {
-  roadmap,  ///< the roadmap's ids (identity)
-  bfs       ///< breadth-first per connected component, components by their lowest roadmap id
+  kRoadmap,  ///< the roadmap's ids (identity)
+  kBfs       ///< breadth-first per connected component, components by their lowest roadmap id
 };
 
 class SearchGraph {
  public:
   /// Copies the graph of `r` in `order`. `with_joints`: also the joints that
-  /// Heuristic::joint_lower_bound reads (else GraphView::phi / alpha_base stay null).
+  /// Heuristic::kJointLowerBound reads (else GraphView::phi / alpha_base stay null).
   SearchGraph(const roadmap::Roadmap& r, VertexOrder order, bool with_joints);
 
-  /// Landmark distances for Heuristic::landmarks: `count` landmarks chosen farthest-first in
+  /// Landmark distances for Heuristic::kLandmarks: `count` landmarks chosen farthest-first in
   /// the component of roadmap vertex `first` (Goldberg and Harrelson's "farthest"), one
   /// Dijkstra each over this graph. Replaces any earlier landmarks.
   void computeLandmarks(std::uint32_t first, int count);
