@@ -311,18 +311,14 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
     r.tick = n;
     r.t_s = t_s;
     r.latency_s = latency_s;
+    r.device = state_.sample();
     for (int i = 0; i < 3; ++i) {
-      r.p_D[i] = state_.p_D[i];
-      r.v_D[i] = state_.v_D[i];
       r.p_W[i] = out_.p_W[i];
       r.f_D[i] = out_.f_D[i];
       r.f_gvf_D[i] = out_.f_gvf_D[i];
       r.f_frvf_D[i] = out_.f_frvf_D[i];
       r.ik_tip_W[i] = ik_.p_W_tip[i];
     }
-    r.buttons = state_.buttons;
-    r.device_status = state_.status;
-    r.device_seq = state_.seq;
     r.mode = out_.mode;
     r.fault = static_cast<std::uint32_t>(fault);
     r.d_path = out_.d_path;
@@ -341,11 +337,7 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
     k.t_s = t_s;
     k.t_mono_s = sp.t_s;
     k.latency_s = latency_s;
-    k.p_D = state_.p_D;
-    k.v_D = state_.v_D;
-    k.buttons = state_.buttons;
-    k.status = state_.status;
-    k.seq = state_.seq;
+    k.device = state_.sample();
     k.fault = static_cast<std::uint32_t>(fault_in);
     k.armed = in.armed;
     k.fresh = fresh;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "ctr/core/device_sample.h"
 #include "ctr/core/field_visitor.h"
 #include "ctr/core/write_all.h"
 #include "ctr/haptics/crc32c.h"
@@ -29,11 +30,7 @@ void visitRecord(R& r, F&& fn) {
   f("tick", r.tick);
   f("t_s", r.t_s);
   f("latency_s", r.latency_s);
-  f.vec("p_D", r.p_D);
-  f.vec("v_D", r.v_D);
-  f("buttons", r.buttons);
-  f("device_status", r.device_status);
-  f("device_seq", r.device_seq);
+  core::visitDeviceSample(f, r.device);
   f("mode", r.mode);
   f("fault", r.fault);
   f.vec("p_W", r.p_W);

@@ -290,7 +290,7 @@ struct SessionWindow::Impl {
                   r.fresh ? "state fresh" : "STATE STALE",
                   haptics::toString(static_cast<haptics::DeviceFault>(r.fault)));
       if (fault) ImGui::PopStyleColor();
-      ImGui::TextWrapped("status: %s", statusText(r.device_status).c_str());
+      ImGui::TextWrapped("status: %s", statusText(r.device.status).c_str());
       ImGui::TextWrapped("supervisor: %s", supervisorText(r.supervisor).c_str());
       ImGui::Text("faults %d, re-arms %d, ticks lost %llu, late %llu", snap.faults,
                   std::max(0, snap.arms - 1), static_cast<unsigned long long>(snap.ticks_lost),

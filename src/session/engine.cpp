@@ -231,8 +231,8 @@ bool SessionEngine::begin(const DeviceInput& in, const std::vector<ActionRequest
   pollImprover();
   for (const ActionRequest& a : actions) apply(a);
   // Device buttons act on their press.
-  const std::uint32_t pressed = in.buttons & ~prev_buttons_;
-  prev_buttons_ = in.buttons;
+  const std::uint32_t pressed = in.device.buttons & ~prev_buttons_;
+  prev_buttons_ = in.device.buttons;
   if (pressed & options_.plan_button) apply({Action::kRequestPlan, ActionSource::kButton});
   if (pressed & options_.next_button) apply({Action::kNextTarget, ActionSource::kButton});
   if (pressed & options_.mode_button) apply({Action::kSwitchMode, ActionSource::kButton});
@@ -251,8 +251,8 @@ void SessionEngine::step(const DeviceInput& in, const std::vector<ActionRequest>
   haptics::TickInput ti;
   ti.t_s = time();
   ti.dt = options_.dt;
-  ti.p_D = in.p_D;
-  ti.buttons = in.buttons | (clutch_ ? options_.tick.clutch_button : 0u);
+  ti.p_D = Eigen::Vector3d(in.device.p_D[0], in.device.p_D[1], in.device.p_D[2]);
+  ti.buttons = in.device.buttons | (clutch_ ? options_.tick.clutch_button : 0u);
   ti.armed = device_ok;
   ti.fresh = in.fresh;
   ti.path = path_->n >= 2 ? path_.get() : nullptr;
@@ -357,11 +357,7 @@ void SessionEngine::finish(const DeviceInput& in, bool device_ok, const IkView& 
   r.tick = static_cast<std::uint64_t>(tick_);
   r.t_s = time();
   r.latency_s = in.latency_s;
-  copy3(in.p_D, r.p_D);
-  copy3(in.v_D, r.v_D);
-  r.buttons = in.buttons;
-  r.device_status = in.status;
-  r.device_seq = in.seq;
+  r.device = in.device;
   r.fault = in.fault;
   r.armed = in.armed ? 1 : 0;
   r.fresh = in.fresh ? 1 : 0;

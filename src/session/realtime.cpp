@@ -266,11 +266,7 @@ class Runner {
           ik_published = ik.seq;
         }
         DeviceInput in;
-        in.p_D = lt.p_D;
-        in.v_D = lt.v_D;
-        in.buttons = lt.buttons;
-        in.status = lt.status;
-        in.seq = lt.seq;
+        in.device = lt.device;
         in.fault = lt.fault;
         in.armed = lt.armed;
         in.fresh = lt.fresh;
@@ -289,8 +285,8 @@ class Runner {
         if (rig_.sim) {
           // The operator's hand is the device state the set-point came from (as in the
           // deterministic session): its wish maps back through the same offset.
-          hand.x = lt.p_D;
-          hand.v = lt.v_D;
+          hand.x = Eigen::Vector3d(lt.device.p_D[0], lt.device.p_D[1], lt.device.p_D[2]);
+          hand.v = Eigen::Vector3d(lt.device.v_D[0], lt.device.v_D[1], lt.device.v_D[2]);
           op_.step(e, hand, x_i, v_i, actions);
           if (opt_.script && opt_.script(e.time(), x_i, v_i)) probeStart(lt);
           rig_.sim->setIntent(x_i, v_i);

@@ -294,9 +294,11 @@ RunResult runDeterministic(SessionSetup& setup, const std::string& log_path,
   r.log = log_path;
   DeviceInput in;
   for (long k = 0; k < max_ticks && !engine.done(); ++k) {
-    in.p_D = hand.x;
-    in.v_D = hand.v;
-    in.seq = static_cast<std::uint32_t>(k);
+    for (int i = 0; i < 3; ++i) {
+      in.device.p_D[static_cast<std::size_t>(i)] = hand.x[i];
+      in.device.v_D[static_cast<std::size_t>(i)] = hand.v[i];
+    }
+    in.device.seq = static_cast<std::uint32_t>(k);
     engine.step(in, actions);
     actions.clear();
     op.step(engine, hand, x_i, v_i, actions);
@@ -348,11 +350,7 @@ ReplayResult replayLog(const SessionLog& original, const std::string& roadmap_ov
       }
     }
     DeviceInput in;
-    in.p_D = Eigen::Vector3d(o.p_D[0], o.p_D[1], o.p_D[2]);
-    in.v_D = Eigen::Vector3d(o.v_D[0], o.v_D[1], o.v_D[2]);
-    in.buttons = o.buttons;
-    in.status = o.device_status;
-    in.seq = o.device_seq;
+    in.device = o.device;
     in.fault = o.fault;
     in.armed = o.armed != 0;
     in.fresh = o.fresh != 0;

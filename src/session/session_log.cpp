@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ctr/core/device_sample.h"
 #include "ctr/core/field_visitor.h"
 
 namespace ctr::session {
@@ -17,11 +18,7 @@ void visitRecord(R& r, F&& fn) {
   f("tick", r.tick);
   f("t_s", r.t_s);
   f("latency_s", r.latency_s);
-  f.vec("p_D", r.p_D);
-  f.vec("v_D", r.v_D);
-  f("buttons", r.buttons);
-  f("device_status", r.device_status);
-  f("device_seq", r.device_seq);
+  core::visitDeviceSample(f, r.device);
   f("fault", r.fault);
   f("armed", r.armed);
   f("fresh", r.fresh);

@@ -20,7 +20,7 @@ void writeLog(const std::string& path, int n) {
     LogRecord r;
     r.tick = i;
     r.t_s = i * 1e-3;
-    r.p_D = {i * 1e-6, -i * 1e-6, 0.5};
+    r.device.p_D = {i * 1e-6, -i * 1e-6, 0.5};
     r.f_D = {0.1, 0.2, -0.3};
     r.mode = 5;
     r.ik_n_q = 6;
@@ -39,7 +39,7 @@ TEST(SessionLog, RoundTripAndInfo) {
   int n = 0;
   while (r.next(rec)) {
     ASSERT_EQ(rec.tick, static_cast<std::uint64_t>(n));
-    ASSERT_DOUBLE_EQ(rec.p_D[0], n * 1e-6);
+    ASSERT_DOUBLE_EQ(rec.device.p_D[0], n * 1e-6);
     ASSERT_DOUBLE_EQ(rec.ik_q[5], 1.25);
     ++n;
   }

@@ -271,13 +271,13 @@ TEST(RealtimeSessionE2E, ReplayOfARealtimeLogFeedsItsInputsAndReportsTheDivergen
   // The inputs, exactly.
   for (std::size_t k = 0; k < a.records.size(); ++k) {
     const SessionRecord &x = a.records[k], &y = b.records[k];
-    ASSERT_EQ(x.p_D, y.p_D) << "tick " << k;
-    ASSERT_EQ(x.v_D, y.v_D) << "tick " << k;
-    ASSERT_EQ(x.buttons, y.buttons);
+    ASSERT_EQ(x.device.p_D, y.device.p_D) << "tick " << k;
+    ASSERT_EQ(x.device.v_D, y.device.v_D) << "tick " << k;
+    ASSERT_EQ(x.device.buttons, y.device.buttons);
     ASSERT_EQ(x.fault, y.fault);
     ASSERT_EQ(x.armed, y.armed);
     ASSERT_EQ(x.fresh, y.fresh);
-    ASSERT_EQ(x.device_seq, y.device_seq);
+    ASSERT_EQ(x.device.seq, y.device.seq);
   }
 }
 

@@ -105,7 +105,7 @@ TEST_F(SessionE2e, AChangedInputDivergesFirstAtItsTick) {
         w.event(log.events[ev++]);
       }
       SessionRecord r = log.records[i];
-      if (i == k) r.p_D[0] += 1e-3;
+      if (i == k) r.device.p_D[0] += 1e-3;
       w.append(r);
     }
   }

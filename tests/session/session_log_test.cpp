@@ -29,11 +29,11 @@ SessionRecord makeRecord(std::uint64_t k) {
   r.tick = k;
   r.t_s = static_cast<double>(k) * 1e-3;
   for (int i = 0; i < 3; ++i) {
-    r.p_D[i] = 1e-3 * (i + 1) + static_cast<double>(k) * 1e-6;
+    r.device.p_D[static_cast<std::size_t>(i)] = 1e-3 * (i + 1) + static_cast<double>(k) * 1e-6;
     r.p_W[i] = -2e-3 * (i + 1);
     r.robot_tip_W[i] = 3e-3 * i;
   }
-  r.buttons = static_cast<std::uint32_t>(k % 4);
+  r.device.buttons = static_cast<std::uint32_t>(k % 4);
   r.n_q = 7;
   for (int i = 0; i < 7; ++i) r.ik_q[static_cast<std::size_t>(i)] = 0.1 * i + k;
   r.target = static_cast<std::int32_t>(k % 13);

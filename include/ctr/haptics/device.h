@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/device_sample.h"
+
 namespace ctr::haptics {
 
 /// Why forces are off. Latched until a fresh ARM (or a reconnection followed by ARM).
@@ -53,6 +55,19 @@ struct DeviceState {
   std::uint16_t status = 0;  ///< wire::StatusBits
   std::uint16_t seq = 0;
   std::uint64_t count = 0;  ///< states received so far (changes when a new one arrives)
+
+  /// The state as the loop's ticks and the logs carry it (one type for all of them).
+  core::DeviceSample sample() const {
+    core::DeviceSample s;
+    for (int i = 0; i < 3; ++i) {
+      s.p_D[static_cast<std::size_t>(i)] = p_D[i];
+      s.v_D[static_cast<std::size_t>(i)] = v_D[i];
+    }
+    s.buttons = buttons;
+    s.status = status;
+    s.seq = seq;
+    return s;
+  }
 };
 
 /// Link counters (serial driver; zero elsewhere).

@@ -13,9 +13,10 @@
 #include <string>
 #include <thread>
 
+#include "ctr/core/device_sample.h"
+#include "ctr/haptics/channels.h"
 #include "ctr/haptics/device.h"
 #include "ctr/haptics/session_log.h"
-#include "ctr/haptics/channels.h"
 #include "ctr/haptics/tick.h"
 
 namespace ctr::haptics {
@@ -95,18 +96,16 @@ class SessionLogger;
 /// One tick as the loop saw and computed it: what it puts into its LogRecord, for a consumer
 /// on another thread (the real-time session's engine). Plain, fixed size.
 struct LoopTick {
-  std::uint64_t tick = 0;  ///< loop tick (from 0)
-  double t_s = 0;          ///< loop time since start [s]
-  double t_mono_s = 0;     ///< when the tick ran, monotonicSeconds() (the snapshots' clock)
-  double latency_s = 0;    ///< wake-up latency of this tick [s]
-  // The device state as received.
-  Eigen::Vector3d p_D = Eigen::Vector3d::Zero(), v_D = Eigen::Vector3d::Zero();  ///< [m], [m/s]
-  std::uint32_t buttons = 0, status = 0, seq = 0;
-  std::uint32_t fault = 0;   ///< DeviceFault latched when the tick began (forces were off)
-  bool armed = false;        ///< forces rendered this tick (armed and no fault)
-  bool fresh = false;        ///< a new device state arrived since the last tick
-  std::uint64_t ik_seq = 0;  ///< IkSnapshot::seq the tick used (0: none)
-  TickOutput out;            ///< set-point, forces, distances, mode
+  std::uint64_t tick = 0;     ///< loop tick (from 0)
+  double t_s = 0;             ///< loop time since start [s]
+  double t_mono_s = 0;        ///< when the tick ran, monotonicSeconds() (the snapshots' clock)
+  double latency_s = 0;       ///< wake-up latency of this tick [s]
+  core::DeviceSample device;  ///< the device state as received
+  std::uint32_t fault = 0;    ///< DeviceFault latched when the tick began (forces were off)
+  bool armed = false;         ///< forces rendered this tick (armed and no fault)
+  bool fresh = false;         ///< a new device state arrived since the last tick
+  std::uint64_t ik_seq = 0;   ///< IkSnapshot::seq the tick used (0: none)
+  TickOutput out;             ///< set-point, forces, distances, mode
 };
 
 /// Lock-free single-producer (the loop thread) single-consumer queue of LoopTicks with a fixed

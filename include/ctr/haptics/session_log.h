@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "ctr/core/device_sample.h"
 #include "ctr/haptics/channels.h"
 
 namespace ctr::haptics {
@@ -40,12 +41,9 @@ enum LogBlockType : std::uint16_t {
 /// One tick, as logged. Plain and fixed-size (it crosses the spsc queue out of the loop).
 struct LogRecord {
   std::uint64_t tick = 0;
-  double t_s = 0;        ///< loop time since start [s]
-  double latency_s = 0;  ///< wake-up latency of this tick [s]
-  Vec3 p_D{}, v_D{};     ///< device state [m], [m/s]
-  std::uint32_t buttons = 0;
-  std::uint32_t device_status = 0;  ///< wire::StatusBits
-  std::uint32_t device_seq = 0;
+  double t_s = 0;                     ///< loop time since start [s]
+  double latency_s = 0;               ///< wake-up latency of this tick [s]
+  core::DeviceSample device;          ///< the device state as received (p_D, v_D, ...)
   std::uint32_t mode = 0;             ///< SetPointMode bits
   std::uint32_t fault = 0;            ///< DeviceFault
   Vec3 p_W{};                         ///< set-point [m]

@@ -65,8 +65,8 @@ struct SessionOptions {
 
 /// What the device reported this tick (the replayed inputs).
 struct DeviceInput {
-  Eigen::Vector3d p_D = Eigen::Vector3d::Zero(), v_D = Eigen::Vector3d::Zero();
-  std::uint32_t buttons = 0, status = 0, seq = 0, fault = 0;
+  core::DeviceSample device;  ///< p_D, v_D, buttons, status, seq as the device sent them
+  std::uint32_t fault = 0;
   bool armed = true, fresh = true;
   double latency_s = 0;
 };

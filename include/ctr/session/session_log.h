@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/device_sample.h"
 #include "ctr/core/limits.h"
 #include "ctr/core/snapshots.h"
 #include "ctr/haptics/session_log.h"
@@ -46,11 +47,10 @@ enum SupervisorBits : std::uint32_t {
 /// One tick. Inputs first (what replay feeds back), then what the session computed.
 struct SessionRecord {
   std::uint64_t tick = 0;
-  double t_s = 0;        ///< session time [s] (tick * dt in deterministic sessions)
-  double latency_s = 0;  ///< wake-up latency of the haptic tick [s] (0: deterministic)
-  // inputs: the device state as received
-  Vec3 p_D{}, v_D{};  ///< [m], [m/s]
-  std::uint32_t buttons = 0, device_status = 0, device_seq = 0, fault = 0;
+  double t_s = 0;             ///< session time [s] (tick * dt in deterministic sessions)
+  double latency_s = 0;       ///< wake-up latency of the haptic tick [s] (0: deterministic)
+  core::DeviceSample device;  ///< input: the device state as received
+  std::uint32_t fault = 0;
   std::uint8_t armed = 0, fresh = 0;
   // haptic tick
   Vec3 p_W{};                         ///< set-point [m]
