@@ -23,6 +23,3 @@ ctr_add_module(config
   PUBLIC_DEPS ctr_kinematics
   PRIVATE_DEPS yaml-cpp)
 target_include_directories(ctr_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(ctr_config PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_property(SOURCE robot_file.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             CTR_DATA_FROM_BINDIR="${CTR_DATA_FROM_BINDIR}")

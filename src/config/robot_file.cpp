@@ -5,7 +5,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -501,32 +500,6 @@ std::shared_ptr<const kinematics::RobotModel> loadRobotFile(const std::string& p
   std::ostringstream text;
   text << in.rdbuf();
   return loadRobotText(text.str(), path);
-}
-
-std::string defaultRobotPath() {
-  const fs::path rel = fs::path("config") / "robots" / "paper-table2.yaml";
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("CTR_SOURCE_DIR"); env != nullptr && *env != '\0') {
-    candidates.push_back(fs::path(env) / rel);
-  }
-#ifdef CTR_SOURCE_DIR
-  candidates.push_back(fs::path(CTR_SOURCE_DIR) / rel);
-#endif
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path dir = exe.parent_path();
-    candidates.push_back((dir / CTR_DATA_FROM_BINDIR / rel).lexically_normal());  // installed
-    fs::path up = dir;
-    for (int i = 0; i < 6 && !up.empty(); ++i, up = up.parent_path()) {
-      candidates.push_back(up / rel);
-      if (up == up.parent_path()) break;
-    }
-  }
-  for (const fs::path& c : candidates) {
-    if (isFile(c)) return c.lexically_normal().string();
-  }
-  return {};
 }
 
 std::string_view defaultRobotText() { return detail::kEmbeddedRobots[0].text; }

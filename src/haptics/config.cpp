@@ -119,11 +119,6 @@ HapticsConfigError::HapticsConfigError(const std::string& file, int line, const 
       key_(key),
       line_(line) {}
 
-std::string defaultHapticsConfigPath() {
-  const char* src = std::getenv("CTR_SOURCE_DIR");
-  return std::string(src ? src : CTR_HAPTICS_SOURCE_DIR) + "/config/haptics/default.yaml";
-}
-
 HapticsConfig loadHapticsConfig(const std::string& path) {
   return loadHapticsConfigText(readHapticsConfigFile(path), path);
 }

@@ -17,8 +17,8 @@ add_library(ctr_render_opencv INTERFACE)
 target_include_directories(ctr_render_opencv SYSTEM INTERFACE ${CTR_OPENCV_INCLUDE_DIR})
 target_link_libraries(ctr_render_opencv INTERFACE ${CTR_OPENCV_LIBS})
 
-# assets/shaders/* embedded at build time: the fallback when neither an installed copy nor the
-# source tree is found at run time (src/render/assets.cpp says in which order it looks).
+# assets/shaders/* embedded at build time: the fallback when no installed copy is found at run
+# time (src/render/assets.cpp says in which order it looks).
 file(GLOB CTR_RENDER_ASSET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/shaders/*.vert
      ${PROJECT_SOURCE_DIR}/assets/shaders/*.frag)
 list(SORT CTR_RENDER_ASSET_FILES)
@@ -71,8 +71,7 @@ if(TARGET ctr_session)
     message(STATUS "ctr_render: no session window (needs libglfw3-dev and libimgui-dev)")
   endif()
 endif()
-target_compile_definitions(ctr_render PRIVATE CTR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Asset lookup (assets.cpp): the installed copy relative to the executable; the source tree only
-# for an executable inside this build tree. The install rule is in the root CMakeLists.txt.
+# Asset lookup (assets.cpp): the installed copy relative to the executable, then the embedded
+# copy; no source or build path is compiled in. The install rule is in the root CMakeLists.txt.
 set_property(SOURCE assets.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             CTR_BINARY_DIR="${PROJECT_BINARY_DIR}" CTR_DATA_FROM_BINDIR="${CTR_DATA_FROM_BINDIR}")
+             CTR_DATA_FROM_BINDIR="${CTR_DATA_FROM_BINDIR}")

@@ -1,7 +1,8 @@
 // Asset lookup, first found wins: $CTR_ASSETS_DIR ("embedded": the embedded copy only); the
-// installed copy relative to the executable (<bindir>/../share/ctrguide/assets); the source
-// tree's assets/, only for an executable inside the build tree it was built in (an installed
-// binary never reads the source tree, which may have moved on or be gone); the embedded copy.
+// installed copy relative to the executable (<bindir>/../share/ctrguide/assets); the embedded
+// copy. No path of the source or build tree is compiled in: a build-tree binary uses the copy
+// embedded when it was built (an edited shader re-embeds on the next build, or is read at once
+// with CTR_ASSETS_DIR=assets).
 #include "ctr/render/assets.h"
 
 #include <unistd.h>
@@ -52,10 +53,6 @@ AssetText loadAsset(const std::string& relative) {
   if (env && *env && !embedded_only) dirs.emplace_back(env);
   const std::string exe = executableDir();
   if (!exe.empty() && !embedded_only) dirs.push_back(exe + "/" CTR_DATA_FROM_BINDIR "/assets");
-  const std::string build_tree = CTR_BINARY_DIR "/";
-  if (!embedded_only && exe.compare(0, build_tree.size(), build_tree) == 0) {
-    dirs.emplace_back(CTR_SOURCE_DIR "/assets");
-  }
   AssetText a;
   for (const std::string& d : dirs) {
     const std::string path = d + "/" + relative;
@@ -67,8 +64,8 @@ AssetText loadAsset(const std::string& relative) {
   a = embeddedAsset(relative);
   if (a.origin.empty()) {
     throw std::runtime_error("render asset '" + relative +
-                             "' not found (CTR_ASSETS_DIR, the installed share/ctrguide/assets, "
-                             "the source tree) and not embedded");
+                             "' not found (CTR_ASSETS_DIR, the installed share/ctrguide/assets) "
+                             "and not embedded");
   }
   return a;
 }

@@ -4,7 +4,6 @@
 #include "ctr/core/units.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -172,12 +171,6 @@ TEST(ConfigRobotFile, DefaultFollowsTheAuthorsAndTheTransmissionFileKeepsThePhys
               std::string::npos)
         << e.what();
   }
-}
-
-TEST(ConfigRobotFile, DefaultRobotPathFindsTheShippedFile) {
-  const std::string path = defaultRobotPath();
-  ASSERT_FALSE(path.empty());
-  EXPECT_TRUE(std::filesystem::equivalent(path, robotPath("paper-table2.yaml"))) << path;
 }
 
 TEST(ConfigRobotFile, MissingFileNamesIt) {

@@ -319,7 +319,8 @@ TEST(DeviceSim, ParsesFaultSpecs) {
 }
 
 TEST(HapticsConfig, DefaultFileMatchesTheCodeDefaults) {
-  const HapticsConfig c = loadHapticsConfig(defaultHapticsConfigPath());
+  const HapticsConfig c =
+      loadHapticsConfig(std::string(CTR_SOURCE_DIR) + "/config/haptics/default.yaml");
   const FrictionParams g = FrictionParams::guidanceDefaults();
   const FrictionParams f = FrictionParams::forbiddenRegionDefaults();
   EXPECT_NEAR(c.tick.gvf.f_c, g.f_c, 1e-12);

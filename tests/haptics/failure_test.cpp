@@ -121,7 +121,7 @@ TEST(HapticsConfigHardening, WrongTypesAreRefusedWithFileLineAndKey) {
 }
 
 TEST(HapticsConfigHardening, TheDefaultFileIsAccepted) {
-  EXPECT_NO_THROW(loadHapticsConfig(defaultHapticsConfigPath()));
+  EXPECT_NO_THROW(loadHapticsConfig(std::string(CTR_SOURCE_DIR) + "/config/haptics/default.yaml"));
 }
 
 // An injected failure in the log-writer thread: the loop turns forces off and holds its

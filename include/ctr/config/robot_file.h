@@ -45,14 +45,6 @@ std::shared_ptr<const kinematics::RobotModel> loadRobotFile(const std::string& p
 std::shared_ptr<const kinematics::RobotModel> loadRobotText(const std::string& text,
                                                             const std::string& name_for_errors);
 
-/// Path of the project's default robot file (config/robots/paper-table2.yaml): looked for under
-/// $CTR_SOURCE_DIR, then under the source tree this library was built from, then beside the
-/// running executable (its installed copy, ../share/ctrguide/config/robots/, and config/robots/
-/// under the parents of its directory). For tests and tools: no command reads it (they use the
-/// embedded loadDefaultRobot(), so an installed ctrguide needs no file).
-/// Empty string if none of them exists (use loadDefaultRobot(), which needs no file).
-std::string defaultRobotPath();
-
 /// The text of config/robots/paper-table2.yaml as it was when this library was built.
 std::string_view defaultRobotText();
 

@@ -47,9 +47,5 @@ std::string readHapticsConfigFile(const std::string& path);
 /// ctrguide needs no source tree), and its parsed form.
 std::string_view defaultHapticsConfigText();
 HapticsConfig defaultHapticsConfig();
-/// The project's default file in the source tree, <source>/config/haptics/default.yaml
-/// ($CTR_SOURCE_DIR, else the tree this library was built from): for tests; commands use the
-/// embedded defaultHapticsConfig(), so an installed ctrguide needs no source tree.
-std::string defaultHapticsConfigPath();
 
 }  // namespace ctr::haptics

@@ -14,10 +14,8 @@ struct AssetText {
 };
 
 /// The asset at `relative` (e.g. "shaders/mesh.vert"), from the first of: $CTR_ASSETS_DIR,
-/// <executable>/../share/ctrguide/assets (installed), the source tree's assets/ (only for an
-/// executable inside the build tree it was built in, so an installed one never reads the source
-/// tree), the copy embedded at build time (CTR_ASSETS_DIR=embedded: that copy only). Throws
-/// std::runtime_error when none has it.
+/// <executable>/../share/ctrguide/assets (installed), the copy embedded at build time
+/// (CTR_ASSETS_DIR=embedded: that copy only). Throws std::runtime_error when none has it.
 AssetText loadAsset(const std::string& relative);
 /// The embedded copy only (empty origin when there is none).
 AssetText embeddedAsset(const std::string& relative);
