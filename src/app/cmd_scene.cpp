@@ -13,6 +13,7 @@
 #include "cmd_fk.h"
 #include "command_registry.h"
 #include "ctr/core/seeds.h"
+#include "ctr/core/units.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/feasibility.h"
 #include "ctr/roadmap/roadmap.h"
@@ -37,7 +38,7 @@ void printSuggestedStart(const roadmap::Roadmap& rm) {
     std::printf("%s%.6f", k ? ", " : "", rm.phi(i)[k] * 1e3);
   std::printf("]\n  alpha_tip_deg: [");
   for (int k = 0; k < rm.dims().num_tubes; ++k)
-    std::printf("%s%.6f", k ? ", " : "", rm.alphaTip(i)[k] * 180.0 / core::kPi);
+    std::printf("%s%.6f", k ? ", " : "", core::radToDeg(rm.alphaTip(i)[k]));
   std::printf("]\n");
 }
 
@@ -109,7 +110,7 @@ std::string diagMm(const roadmap::NearestConfiguration& c) {
 std::string diagnosisJson(const roadmap::TargetDiagnosis& d) {
   if (!d.diagnosed) return "null";
   const auto& s = d.safe;
-  const double deg = 180.0 / core::kPi;
+  const double deg = core::kRadToDeg;
   std::string j = "{\"nearest_reach_mm\": " + jsonNumber(d.reach.distance * 1e3);
   j += ", \"nearest_d_col_mm\": " + jsonNumber(d.d_col.distance * 1e3);
   j += ", \"nearest_d_sta_mm\": " + jsonNumber(d.d_sta.distance * 1e3);
@@ -277,7 +278,7 @@ void runSceneCheck(const SceneCheckOptions& o) {
           diagMm(d.d_col).c_str(), diagMm(d.d_sta).c_str(), diagMm(d.safe).c_str());
       if (d.safe.found) {
         std::printf(" (d_col %.2f mm, d_sta %.2f deg)", d.safe.d_col * 1e3,
-                    d.safe.d_sta * 180.0 / core::kPi);
+                    core::radToDeg(d.safe.d_sta));
       }
       std::printf(" -> %s\n", roadmap::verdictText(d.verdict));
     }

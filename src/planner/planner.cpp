@@ -13,6 +13,7 @@
 
 #include "ctr/core/clock.h"
 #include "ctr/core/threads.h"
+#include "ctr/core/units.h"
 #include "ctr/planner/catmull_rom.h"
 #include "ctr/planner/search_graph.h"
 #include "ctr/planner/weight.h"
@@ -158,7 +159,7 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
   // Admissibility of the tip-distance heuristic: every edge weight >= f_ee (float rounding
   // allowed through kHeuristicScale); and whether the joint lower bound holds as well.
   const roadmap::EdgeParams& ep = r.edgeParams();
-  const double w_alpha_rad = ep.w_alpha * 180.0 / roadmap::kPi;
+  const double w_alpha_rad = core::radToDeg(ep.w_alpha);
   const roadmap::Dims dims = r.dims();
   std::size_t joint_bad = 0;
   std::ostringstream joint_msg;

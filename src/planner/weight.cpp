@@ -1,4 +1,5 @@
 #include "ctr/planner/weight.h"
+#include "ctr/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +41,7 @@ void addCentrelines(PairTerms& t, const ConfigView& a, const ConfigView& b) {
 }
 
 double PairTerms::lowerWeight(const roadmap::EdgeParams& p) const {
-  return f_ee + p.w_phi * sum_phi + p.w_alpha * (sum_alpha * 180.0 / roadmap::kPi);
+  return f_ee + p.w_phi * sum_phi + p.w_alpha * core::radToDeg(sum_alpha);
 }
 
 double PairTerms::weight(const roadmap::EdgeParams& p) const {

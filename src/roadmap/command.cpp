@@ -5,6 +5,7 @@
 
 #include "ctr/roadmap/synthetic.h"
 #if defined(CTR_ROADMAP_WITH_SCENE) && defined(CTR_ROADMAP_WITH_KINEMATICS)
+#include "ctr/core/units.h"
 #include "ctr/roadmap/scene_evaluator.h"
 #include "ctr/scene/scene.h"
 #endif
@@ -46,7 +47,7 @@ BuildRequest makeBuildRequest(const BuildCliOptions& o, const SceneBuildDefaults
   AcceptThresholds thr = scene.thresholds;
   const std::vector<double>& scene_gammas = scene.gammas;
   if (o.d_col_mm) thr.d_col = *o.d_col_mm * 1e-3;
-  if (o.d_sta_deg) thr.d_sta = *o.d_sta_deg * kPi / 180.0;
+  if (o.d_sta_deg) thr.d_sta = core::degToRad(*o.d_sta_deg);
   const std::vector<double> gammas = !o.gammas.empty()       ? o.gammas
                                      : !scene_gammas.empty() ? scene_gammas
                                                              : defaultGammas();

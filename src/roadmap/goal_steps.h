@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <random>
 
+#include "ctr/core/units.h"
 #include "ctr/roadmap/sampler.h"
 #include "ctr/roadmap/types.h"
 
@@ -26,15 +27,15 @@ constexpr double kMinFactor = 1.0 / 16;
 // A configuration becomes a chain's next vertex when its tip has moved kChainTip from the last
 // one kept or a joint has moved kChainPhi / kChainAlpha: well inside the edge box of (8) (f_ee
 // <= 4 mm, |dphi| < 5 mm, |dalpha^B| < 40 deg), so that consecutive chain vertices can be joined.
-constexpr double kChainTip = 1e-3;                  // [m]
-constexpr double kChainPhi = 2.5e-3;                // [m]
-constexpr double kChainAlpha = 20.0 * kPi / 180.0;  // [rad]
+constexpr double kChainTip = 1e-3;                    // [m]
+constexpr double kChainPhi = 2.5e-3;                  // [m]
+constexpr double kChainAlpha = core::degToRad(20.0);  // [rad]
 // A step that moves the tip or a joint further than this from the current configuration counts
 // as a failure: with the spacing above, a link is then at most 2.5 mm of tip, 4.5 mm of phi and
 // 35 deg of alpha^B, inside (8)'s box (tests: GoalStage.LinksFormAForestAndMeetTheEdgeRule).
-constexpr double kStepTip = 1.5e-3;                // [m]
-constexpr double kStepPhi = 2e-3;                  // [m]
-constexpr double kStepAlpha = 15.0 * kPi / 180.0;  // [rad]
+constexpr double kStepTip = 1.5e-3;                  // [m]
+constexpr double kStepPhi = 2e-3;                    // [m]
+constexpr double kStepAlpha = core::degToRad(15.0);  // [rad]
 // A chain's last vertex is kept only this far (tip) from the one before: clear of (8)'s eps_min
 // = 0.2 mm.
 constexpr double kSettleTip = 0.3e-3;  // [m]

@@ -74,7 +74,7 @@ std::string describeRoadmap(const Roadmap& r, bool json) {
                     s ? "," : "", st.gamma, static_cast<unsigned long long>(per_stage[s]),
                     static_cast<unsigned long long>(st.target),
                     static_cast<unsigned long long>(st.evaluated), st.acceptance(), st.wall_s,
-                    st.cpu_s, st.thresholds.d_col * 1e3, st.thresholds.d_sta * 180 / kPi);
+                    st.cpu_s, st.thresholds.d_col * 1e3, core::radToDeg(st.thresholds.d_sta));
       os << buf;
     }
     os << "\n  ],\n  \"degree_histogram\": [";

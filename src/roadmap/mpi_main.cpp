@@ -25,6 +25,7 @@
 #include "ctr/core/clock.h"
 #include "ctr/core/stop.h"
 #include "ctr/core/threads.h"
+#include "ctr/core/units.h"
 #include "ctr/roadmap/command.h"
 #include "ctr/roadmap/terminal.h"
 
@@ -90,7 +91,7 @@ struct Control {
       const double v = std::atof(line.c_str() + eq + 1);
       if (key == "gamma" && v > 0 && v <= 1) spec.gamma = v, changed = true;
       if (key == "d_col_mm") spec.thresholds.d_col = v * 1e-3, changed = true;
-      if (key == "d_sta_deg") spec.thresholds.d_sta = v * kPi / 180, changed = true;
+      if (key == "d_sta_deg") spec.thresholds.d_sta = ctr::core::degToRad(v), changed = true;
     }
     return changed;
   }
@@ -162,7 +163,7 @@ int coordinator(const BuildCliOptions& o, int world, const std::string& control_
                      "\ncoordinator: stage %u now gamma %.3f, d_col %.2f mm, d_sta %.2f deg\n",
                      ledger.currentStage(), live[ledger.currentStage()].gamma,
                      live[ledger.currentStage()].thresholds.d_col * 1e3,
-                     live[ledger.currentStage()].thresholds.d_sta * 180 / kPi);
+                     ctr::core::radToDeg(live[ledger.currentStage()].thresholds.d_sta));
       }
       BlockLedger::Assignment a;
       if (!ctr::core::stopRequested(stop)) a = ledger.next();

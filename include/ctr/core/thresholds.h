@@ -6,7 +6,7 @@
 
 namespace ctr::core {
 
-inline constexpr double kDColThreshold = 1e-3;               ///< d_col^thres [m]
-inline constexpr double kDStaThreshold = 5.0 * kPi / 180.0;  ///< d_sta^thres, 5 deg [rad]
+inline constexpr double kDColThreshold = 1e-3;           ///< d_col^thres [m]
+inline constexpr double kDStaThreshold = degToRad(5.0);  ///< d_sta^thres, 5 deg [rad]
 
 }  // namespace ctr::core

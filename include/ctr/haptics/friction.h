@@ -48,7 +48,7 @@ struct FrictionParams {
     p.sigma0 = 2000.0;
     p.sigma1 = 10.0;
     p.sigma2 = 2.0;
-    p.theta_apex = 150.0 * core::kPi / 180.0;
+    p.theta_apex = core::degToRad(150.0);
     return p;
   }
   /// Upper bound of the energy the element can store and give back [J].

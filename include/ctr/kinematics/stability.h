@@ -5,14 +5,15 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/robot_model.h"
 #include "ctr/kinematics/tip_to_base.h"
 
 namespace ctr::kinematics {
 
 struct StabilityOptions {
-  double arc_step = 2e-3;                    ///< eps_Arc,Sta [m]
-  double angle_step = 0.017453292519943295;  ///< eps_alpha,Sta [rad] (1 degree)
+  double arc_step = 2e-3;                   ///< eps_Arc,Sta [m]
+  double angle_step = core::degToRad(1.0);  ///< eps_alpha,Sta [rad] (1 degree)
   /// stabilityFast only: analytic slopes every coarse_stride sweep points locate the minimum;
   /// refine_intervals finite differences are then taken at the steep end of a monotone sweep.
   int coarse_stride = 10;

@@ -30,7 +30,7 @@ struct ShortcutOptions {
   double min_step = 1.0 / 4096;
   /// First step: at most this change of any phi [m] and of any alpha^T [rad].
   double first_phi_step = 0.5e-3;
-  double first_alpha_step = 2.0 * core::kPi / 180.0;
+  double first_alpha_step = core::degToRad(2.0);
   /// Before walking a segment, (7) is checked at its midpoint, then its quarters, ... down to
   /// this many levels (2^levels - 1 points; at most 6) or the first step's size, whichever is
   /// coarser: a segment through a forbidden region fails after a few evaluations.

@@ -82,15 +82,15 @@ enum class EdgeRule : std::uint8_t {
 EdgeRule parseEdgeRule(const std::string& text);
 
 struct EdgeParams {
-  double eps_min = 0.2e-3;                  ///< smallest tip distance f_ee [m]
-  double eps_max = 4e-3;                    ///< largest tip distance f_ee [m]
-  double delta_phi = 5e-3;                  ///< every |dphi| below this [m]
-  double delta_alpha = 40.0 * kPi / 180.0;  ///< every |wrap(dalpha^B)| below this [rad]
-  double eps_cl = 3e-3;                     ///< h_cl below this [m] ([decision] default 3 mm)
-  double w_phi = 15.0;                      ///< [1/m]
-  double w_alpha = 0.0056;                  ///< [1/deg]
-  double w_cl = 20.0;                       ///< [1/m]
-  int k_e = 2;                              ///< cheapest edges kept per octant
+  double eps_min = 0.2e-3;                    ///< smallest tip distance f_ee [m]
+  double eps_max = 4e-3;                      ///< largest tip distance f_ee [m]
+  double delta_phi = 5e-3;                    ///< every |dphi| below this [m]
+  double delta_alpha = core::degToRad(40.0);  ///< every |wrap(dalpha^B)| below this [rad]
+  double eps_cl = 3e-3;                       ///< h_cl below this [m] ([decision] default 3 mm)
+  double w_phi = 15.0;                        ///< [1/m]
+  double w_alpha = 0.0056;                    ///< [1/deg]
+  double w_cl = 20.0;                         ///< [1/m]
+  int k_e = 2;                                ///< cheapest edges kept per octant
   /// Candidates examined per vertex: of those in the candidate box (local_planner.h), only the
   /// max_candidates with the nearest tips (0, the default: all). An approximation that bounds
   /// the cost but may lose edges (docs/benchmarks.md, local planning).

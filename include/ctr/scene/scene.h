@@ -22,12 +22,12 @@ namespace ctr::scene {
 
 /// Acceptance thresholds of (7) and discretisations (SI).
 struct Thresholds {
-  double d_col = core::kDColThreshold;        ///< d_col^thres [m]
-  double d_sta = core::kDStaThreshold;        ///< d_sta^thres [rad]
-  double arc_step_fk = 1e-3;                  ///< eps_Arc,FK [m]
-  double arc_step_sta = 2e-3;                 ///< eps_Arc,Sta [m]
-  double angle_step_sta = core::kPi / 180.0;  ///< eps_alpha,Sta [rad]
-  double lattice_step = 1e-3;                 ///< eps_Lat [m]
+  double d_col = core::kDColThreshold;          ///< d_col^thres [m]
+  double d_sta = core::kDStaThreshold;          ///< d_sta^thres [rad]
+  double arc_step_fk = 1e-3;                    ///< eps_Arc,FK [m]
+  double arc_step_sta = 2e-3;                   ///< eps_Arc,Sta [m]
+  double angle_step_sta = core::degToRad(1.0);  ///< eps_alpha,Sta [rad]
+  double lattice_step = 1e-3;                   ///< eps_Lat [m]
   /// Margin of (1) (`margin: guaranteed | paper`): SPEC 2's guaranteed eps_Arc/2 + eps_Lat/sqrt(3)
   /// by default, the paper's ||0.5 [eps_Arc, eps_Lat]|| for comparison with its figures.
   anatomy::MarginRule margin = anatomy::MarginRule::kGuaranteed;
