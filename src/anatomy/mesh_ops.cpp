@@ -1,12 +1,16 @@
-// Welding, topology report and uniform subdivision of triangle meshes.
+// Welding, topology report and uniform subdivision of triangle meshes, and their preparation for
+// the inside test (checked closed and consistent, oriented outwards, pseudo-normals, one-rings).
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 #include "ctr/anatomy/anatomy.h"
+#include "mesh_ops.h"
 
 namespace ctr::anatomy {
 
@@ -191,6 +195,86 @@ TriangleMesh subdivide(const TriangleMesh& mesh, double max_edge, std::vector<in
     }
   }
   return out;
+}
+
+MeshReport prepareForInsideTest(const std::string& name, TriangleMesh& mesh) {
+  MeshReport report = analyseMesh(mesh);
+  if (mesh.triangles.empty()) throw std::invalid_argument(name + ": empty mesh");
+  if (report.non_finite_vertices > 0) throw std::invalid_argument(name + ": non-finite vertices");
+  if (report.open_edges > 0) {
+    throw std::invalid_argument(name + ": not closed (" + std::to_string(report.open_edges) +
+                                " open edges); the inside test needs closed surfaces");
+  }
+  if (report.inconsistent_edges > 0) {
+    throw std::invalid_argument(name + ": inconsistently oriented triangles (" +
+                                std::to_string(report.inconsistent_edges) + " edges)");
+  }
+  if (report.volume < 0) {
+    for (Eigen::Vector3i& t : mesh.triangles) std::swap(t[1], t[2]);
+    report.volume = -report.volume;
+  }
+  return report;
+}
+
+PseudoNormals pseudoNormals(const TriangleMesh& mesh) {
+  PseudoNormals out;
+  const int nv = static_cast<int>(mesh.vertices.size());
+  const int nt = static_cast<int>(mesh.triangles.size());
+  out.face.assign(static_cast<std::size_t>(nt), Eigen::Vector3d::Zero());
+  out.vertex.assign(static_cast<std::size_t>(nv), Eigen::Vector3d::Zero());
+  out.edge.assign(static_cast<std::size_t>(3 * nt), Eigen::Vector3d::Zero());
+  std::unordered_map<std::uint64_t, Eigen::Vector3d> edge_sum;
+  edge_sum.reserve(static_cast<std::size_t>(3 * nt / 2 + 1));
+  auto key = [](int u, int v) {
+    return (static_cast<std::uint64_t>(std::min(u, v)) << 32) |
+           static_cast<std::uint32_t>(std::max(u, v));
+  };
+  for (int f = 0; f < nt; ++f) {
+    const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
+    const Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                                  .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const double len = n.norm();
+    const Eigen::Vector3d un = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+    out.face[static_cast<std::size_t>(f)] = un;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d e1 = mesh.vertices[t[(c + 1) % 3]] - mesh.vertices[t[c]];
+      const Eigen::Vector3d e2 = mesh.vertices[t[(c + 2) % 3]] - mesh.vertices[t[c]];
+      const double l1 = e1.norm(), l2 = e2.norm();
+      if (l1 > 0 && l2 > 0) {
+        const double ang = std::acos(std::clamp(e1.dot(e2) / (l1 * l2), -1.0, 1.0));
+        out.vertex[static_cast<std::size_t>(t[c])] += ang * un;
+      }
+      auto [it, ins] = edge_sum.emplace(key(t[c], t[(c + 1) % 3]), Eigen::Vector3d::Zero());
+      (void)ins;
+      it->second += un;
+    }
+  }
+  for (int f = 0; f < nt; ++f) {
+    const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
+    for (int c = 0; c < 3; ++c)
+      out.edge[static_cast<std::size_t>(3 * f + c)] = edge_sum[key(t[c], t[(c + 1) % 3])];
+  }
+  return out;
+}
+
+OneRings oneRings(const TriangleMesh& mesh) {
+  OneRings r;
+  const int nv = static_cast<int>(mesh.vertices.size());
+  const int nt = static_cast<int>(mesh.triangles.size());
+  r.start.assign(static_cast<std::size_t>(nv + 1), 0);
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int c = 0; c < 3; ++c) ++r.start[static_cast<std::size_t>(t[c] + 1)];
+  }
+  for (int v = 0; v < nv; ++v)
+    r.start[static_cast<std::size_t>(v + 1)] += r.start[static_cast<std::size_t>(v)];
+  r.triangles.assign(static_cast<std::size_t>(3 * nt), 0);
+  std::vector<int> fill(r.start.begin(), r.start.end() - 1);
+  for (int f = 0; f < nt; ++f) {
+    for (int c = 0; c < 3; ++c)
+      r.triangles[static_cast<std::size_t>(
+          fill[static_cast<std::size_t>(mesh.triangles[static_cast<std::size_t>(f)][c])]++)] = f;
+  }
+  return r;
 }
 
 }  // namespace ctr::anatomy
