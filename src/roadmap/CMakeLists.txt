@@ -5,7 +5,9 @@ find_path(CTR_XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(CTR_XXHASH_LIBRARY xxhash REQUIRED)
 find_path(CTR_NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
-set(CTR_ROADMAP_SOURCES types.cpp sampler.cpp builder.cpp local_planner.cpp roadmap_file.cpp
+set(CTR_ROADMAP_SOURCES types.cpp sampler.cpp block_ledger.cpp journal.cpp builder.cpp
+    progress_text.cpp local_planner.cpp tip_index.cpp candidate_index.cpp csr_graph.cpp
+    roadmap_file.cpp
     build.cpp goal.cpp goal_explore.cpp synthetic.cpp info.cpp command.cpp prune.cpp)
 set(CTR_ROADMAP_SCENE_DEPS)
 if(TARGET ctr_kinematics AND TARGET ctr_anatomy)
