@@ -13,7 +13,7 @@ configure_file(default_haptics.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_haptic
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CTR_DEFAULT_HAPTICS_YAML})
 set(CTR_HAPTICS_SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/default_haptics.cpp crc32c.cpp cobs.cpp protocol.cpp friction.cpp constraints.cpp tick.cpp
-  serial_device.cpp sim_device.cpp keyboard_device.cpp session_log.cpp loop.cpp config.cpp)
+  serial_device.cpp sim_device.cpp fault_spec.cpp keyboard_device.cpp session_log.cpp loop.cpp config.cpp)
 set(CTR_HAPTICS_PUBLIC_DEPS ctr_core Eigen3::Eigen Threads::Threads)
 if(TARGET ctr_anatomy AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anatomy_surface.cpp)
   list(APPEND CTR_HAPTICS_SOURCES anatomy_surface.cpp)
@@ -25,7 +25,6 @@ ctr_add_module(haptics
   SOURCES ${CTR_HAPTICS_SOURCES}
   PUBLIC_DEPS ${CTR_HAPTICS_PUBLIC_DEPS}
   PRIVATE_DEPS Boost::headers yaml-cpp util)
-target_compile_definitions(ctr_haptics PRIVATE CTR_HAPTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(CTR_SANITIZER STREQUAL "thread")
   # Boost.Asio's headers use std::atomic_thread_fence, which GCC flags under TSan (-Wtsan).
   set_source_files_properties(serial_device.cpp PROPERTIES COMPILE_OPTIONS -Wno-tsan)

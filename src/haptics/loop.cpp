@@ -13,6 +13,7 @@
 #include <boost/lockfree/spsc_queue.hpp>
 
 #include "ctr/core/clock.h"
+#include "ctr/core/periodic.h"
 #include "ctr/core/realtime.h"
 #include "ctr/core/worker_error.h"
 
@@ -93,15 +94,6 @@ void Histogram::reset() {
   for (auto& b : bins_) b.store(0, std::memory_order_relaxed);
   count_.store(0);
   max_.store(0);
-}
-
-std::int64_t DeadlineSchedule::advance(std::int64_t now_ns) {
-  next_ += period_;
-  if (now_ns < next_) return 0;
-  const std::int64_t skipped = (now_ns - next_) / period_ + 1;
-  next_ += skipped * period_;
-  ++overruns_;
-  return skipped;
 }
 
 std::string LoopStats::summary() const {
@@ -356,7 +348,7 @@ void HapticLoop::run() {
   grant_ready_.store(true);
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   const std::int64_t start = monotonicNs();
-  DeadlineSchedule sched(start, period_ns);
+  core::DeadlineSchedule sched(start, period_ns);
   std::int64_t prev_wake = start;
   while (running_.load(std::memory_order_relaxed)) {
     core::sleepUntilNs(sched.next());

@@ -4,6 +4,7 @@
 ctr_add_module(session
   SOURCES robot.cpp det_ik.cpp follow.cpp guidance.cpp session_log.cpp engine.cpp operator.cpp
           metrics.cpp plan_improver.cpp run_summary.cpp session.cpp realtime.cpp
+          realtime_device.cpp latency_probe.cpp live_publisher.cpp
   PUBLIC_DEPS ctr_planner ctr_haptics ctr_ik ctr_scene ctr_roadmap ctr_kinematics Eigen3::Eigen)
 # Program version and build id for session-log headers (the commit at configure time).
 find_package(Git QUIET)

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "ctr/core/clock.h"
+#include "ctr/core/periodic.h"
 #include "ctr/core/snapshots.h"
 #include "ctr/core/stop.h"
 #include "ctr/core/threads.h"
@@ -26,6 +27,9 @@
 #include "ctr/haptics/tick.h"
 #include "ctr/ik/pool.h"
 #include "ctr/session/plan_improver.h"
+#include "latency_probe.h"
+#include "live_publisher.h"
+#include "realtime_device.h"
 #include "run_summary.h"
 
 namespace ctr::session {
@@ -41,10 +45,7 @@ double RealtimeStats::quantile(std::vector<double> v, double q) {
 
 namespace {
 
-constexpr double kProbeSetpointMove = 20e-6;  // the set-point moved: a step reached the loop [m]
-constexpr double kProbeTipMove = 1e-6;        // the robot's tip moved [m]
-constexpr double kProbeTimeout = 2.0;         // a probe gives up after this long [s]
-constexpr double kLate = 5e-3;                // a session wake-up this late is counted [s]
+constexpr std::int64_t kLateNs = 5000000;  // a session wake-up this late is counted (5 ms)
 
 using core::monotonicNs;
 
@@ -54,40 +55,6 @@ std::string num(double v) {
   s << v;
   return s.str();
 }
-
-// A symlink name for the simulated device's pty, stable across a simulated disconnect (the
-// device opens a new pty when it comes back; the driver reopens the same name).
-std::string simLinkPath() {
-  static std::atomic<int> counter{0};
-  const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  return (dir / ("ctrguide-sim-" + std::to_string(::getpid()) + "-" +
-                 std::to_string(counter.fetch_add(1)) + ".pty"))
-      .string();
-}
-
-// The device of a session and, with --sim, the simulated device behind the pty.
-struct DeviceRig {
-  std::unique_ptr<haptics::SimulatedDevice> sim;
-  std::unique_ptr<haptics::HapticDevice> dev;
-  std::string name;
-  ~DeviceRig() {
-    if (dev) {
-      dev->disarm();
-      dev->close();
-    }
-    dev.reset();
-    if (sim) sim->stop();
-  }
-};
-
-// Latency probe of a scripted set-point step (session thread only).
-struct Probe {
-  enum State { kIdle, kWaitSetpoint, kMeasure } state = kIdle;
-  Eigen::Vector3d p_ref = Eigen::Vector3d::Zero(), tip_ref = Eigen::Vector3d::Zero();
-  double t_start = 0, t0 = 0;
-  std::uint64_t v0 = 0, imp0 = 0;
-  bool got_ik = false, got_robot = false;
-};
 
 class Runner {
  public:
@@ -159,44 +126,14 @@ class Runner {
 
  private:
   void openDevice() {
-    const std::string& d = setup_.config.device;
-    const haptics::HapticsConfig& hc = setup_.haptics;
-    if (d == "keyboard") {
-      rig_.dev = haptics::makeKeyboardDevice({});
-      rig_.name = "keyboard";
-    } else {
-      haptics::SerialOptions so;
-      if (d == "sim") {
-        haptics::SimDeviceOptions o;
-        o.link_path = simLinkPath();
-        o.hand = op_.hand();  // intent "operator": the session thread sets it
-        o.faults = fault_specs_;
-        o.seed = static_cast<std::uint32_t>(setup_.config.seed);
-        o.rate_hz = 1.0 / setup_.options.dt;
-        o.realtime = opt_.request_realtime && hc.loop.realtime.fifo;
-        o.trace_capacity = 0;
-        rig_.sim = std::make_unique<haptics::SimulatedDevice>(o);
-        rig_.sim->start();
-        so.port = rig_.sim->portName();
-      } else if (d.rfind("port:", 0) == 0) {
-        so.port = d.substr(5);
-      } else {
-        throw SessionConfigError("device '" + d + "': expected sim, keyboard or port:<device>");
-      }
-      so.state_timeout_s = hc.state_timeout_s;
-      so.io_priority =
-          opt_.request_realtime && hc.loop.realtime.fifo ? hc.loop.realtime.priority - 5 : 0;
-      rig_.dev = haptics::makeSerialDevice(so);
-      rig_.name = so.port;
-    }
-    if (!rig_.dev->open() || !rig_.dev->hello(2.0)) {
-      if (rig_.sim && !rig_.sim->stats().error.empty()) {
-        throw std::runtime_error(rig_.sim->stats().error);
-      }
-      const haptics::DeviceStatus s = rig_.dev->status();
-      throw std::runtime_error(std::string("device ") + rig_.name + ": " +
-                               haptics::toString(s.fault) + ": " + s.fault_detail);
-    }
+    detail::DeviceRigOptions o;
+    o.device = setup_.config.device;
+    o.hand = op_.hand();
+    o.faults = fault_specs_;
+    o.seed = static_cast<std::uint32_t>(setup_.config.seed);
+    o.rate_hz = 1.0 / setup_.options.dt;
+    o.realtime = opt_.request_realtime;
+    detail::openDeviceRig(rig_, o, setup_.haptics);
   }
 
   // --- the session thread -------------------------------------------------------------------
@@ -235,16 +172,11 @@ class Runner {
     int arms_noted = 1;
     haptics::HandState hand;
     Eigen::Vector3d x_i = Eigen::Vector3d::Zero(), v_i = Eigen::Vector3d::Zero();
-    std::int64_t next = monotonicNs();
+    core::RestartingSchedule schedule(monotonicNs(), period, kLateNs);
     while (!stop_session_.load(std::memory_order_relaxed)) {
-      next += period;
-      core::sleepUntilNs(next);
-      const std::int64_t woke = monotonicNs();
-      if (static_cast<double>(woke - next) * 1e-9 > kLate) {
-        ++session_late_;
-        next = woke;  // skip ahead, never burst
-      }
-      core::failPoint("session.realtime");  // tests: a failing session thread
+      core::sleepUntilNs(schedule.next());
+      if (schedule.wake(monotonicNs())) ++session_late_;  // restarted from now: never bursts
+      core::failPoint("session.realtime");                // tests: a failing session thread
       const int arms = arms_.load();
       if (arms != arms_noted) {
         arms_noted = arms;
@@ -280,15 +212,21 @@ class Runner {
         e.stepExternal(in, lt.out, ik, age, actions);
         actions.clear();
         publishPath();
-        publishLive(lt);
-        probeStep(lt, ik);
+        if (opt_.live) {
+          live_.publish(*opt_.live, e, lt,
+                        {arms_.load(std::memory_order_relaxed), ticks_lost_, session_late_});
+        }
+        if (probe_.active()) {
+          probe_.step(lt, ik, pool_->setpointVersion(), e.robotTipW(), core::monotonicSeconds());
+        }
         if (rig_.sim) {
           // The operator's hand is the device state the set-point came from (as in the
           // deterministic session): its wish maps back through the same offset.
           hand.x = Eigen::Vector3d(lt.device.p_D[0], lt.device.p_D[1], lt.device.p_D[2]);
           hand.v = Eigen::Vector3d(lt.device.v_D[0], lt.device.v_D[1], lt.device.v_D[2]);
           op_.step(e, hand, x_i, v_i, actions);
-          if (opt_.script && opt_.script(e.time(), x_i, v_i)) probeStart(lt);
+          if (opt_.script && opt_.script(e.time(), x_i, v_i))
+            probe_.start(e.setPointW(), lt.t_mono_s);
           rig_.sim->setIntent(x_i, v_i);
         }
         if (e.done() || e.tick() >= max_ticks) {
@@ -298,51 +236,7 @@ class Runner {
       }
     }
     if (log_) log_->flush();
-    if (opt_.live) {
-      live_.ended = 1;
-      opt_.live->state.store(live_);
-    }
-  }
-
-  // The tick's snapshot for the UI (wait free; about 700 bytes).
-  void publishLive(const haptics::LoopTick& lt) {
-    if (!opt_.live) return;
-    const SessionEngine& e = *engine_;
-    // Loop ticks per second: the loop's time stamps of the last second's ticks.
-    if (rate_t0_ < 0 || lt.t_mono_s - rate_t0_ >= 1.0) {
-      if (rate_t0_ >= 0) {
-        live_.loop_hz = static_cast<double>(lt.tick - rate_tick0_) / (lt.t_mono_s - rate_t0_);
-      }
-      rate_t0_ = lt.t_mono_s;
-      rate_tick0_ = lt.tick;
-    }
-    live_.record = e.last();
-    {  // replay's rate: records since the last one at or before t - 1 s, over their time
-      const double t = live_.record.t_s;
-      rec_t_[rec_k_ % rec_t_.size()] = t;
-      while (rec_j_ + 1 < rec_k_ && rec_k_ - rec_j_ < rec_t_.size() &&
-             rec_t_[(rec_j_ + 1) % rec_t_.size()] <= t - 1.0) {
-        ++rec_j_;
-      }
-      const double dt = t - rec_t_[rec_j_ % rec_t_.size()];
-      live_.record_hz = dt > 0 ? static_cast<double>(rec_k_ - rec_j_) / dt : std::nan("");
-      ++rec_k_;
-    }
-    live_.targets = static_cast<std::int32_t>(e.targets().size());
-    if (live_.record.targets_done != done_seen_) {  // the mask changes only when one is reached
-      done_seen_ = live_.record.targets_done;
-      live_.targets_done_mask = 0;
-      for (int i = 0; i < live_.targets && i < 64; ++i) {
-        if (e.targetDone(i)) live_.targets_done_mask |= std::uint64_t{1} << i;
-      }
-    }
-    live_.faults = e.faults();
-    live_.arms = arms_.load(std::memory_order_relaxed);
-    live_.given_up = e.targetsGivenUp();
-    live_.ticks_lost = ticks_lost_;
-    live_.session_late = session_late_;
-    live_.valid = 1;
-    opt_.live->state.store(live_);
+    if (opt_.live) live_.end(*opt_.live);
   }
 
   // engine.path() to the loop (triple buffer) and to the pool (warm starts), when it changes.
@@ -352,14 +246,7 @@ class Runner {
     if (id == path_published_) return;
     path_published_ = id;
     channels_->path.publish(p);
-    if (opt_.live) {  // the UI's copy: the samples only (what the kPlan event logs)
-      LivePath& b = opt_.live->path.back();
-      b.id = id;
-      b.n = id == 0 ? 0 : p.n;
-      for (int i = 0; i < b.n; ++i)
-        b.p_W[static_cast<std::size_t>(i)] = p.p_W[static_cast<std::size_t>(i)];
-      opt_.live->path.publish();
-    }
+    if (opt_.live) detail::LivePublisher::publishPath(*opt_.live, p, id);  // the UI's copy
     if (id == 0) {
       pool_->setGuidance(nullptr);
       return;
@@ -367,52 +254,6 @@ class Runner {
     auto g = ikGuidance(engine_->route(), id, core::monotonicSeconds(), p.follow != 0,
                         p.approaching != 0);
     pool_->setGuidance(std::move(g));
-  }
-
-  void probeStart(const haptics::LoopTick& lt) {
-    if (probe_.state != Probe::kIdle) ++probes_timed_out_;  // a new step before the last ended
-    probe_ = Probe{};
-    probe_.state = Probe::kWaitSetpoint;
-    probe_.p_ref = engine_->setPointW();
-    probe_.t_start = lt.t_mono_s;
-  }
-
-  void probeStep(const haptics::LoopTick& lt, const core::IkSnapshot& ik) {
-    Probe& p = probe_;
-    if (p.state == Probe::kIdle) return;
-    if (lt.fault != 0 || !lt.armed) {  // the robot holds for the fault: not this path's latency
-      ++probes_faulted_;
-      p.state = Probe::kIdle;
-      return;
-    }
-    if (p.state == Probe::kWaitSetpoint) {
-      if ((lt.out.p_W - p.p_ref).norm() > kProbeSetpointMove) {
-        p.state = Probe::kMeasure;
-        p.t0 = lt.t_mono_s;
-        p.v0 = pool_->setpointVersion();  // the relay of this tick's (or a newer) set-point
-        p.imp0 = ik.improvements;
-        p.tip_ref = engine_->robotTipW();
-      } else if (lt.t_mono_s - p.t_start > kProbeTimeout) {
-        ++probes_timed_out_;
-        p.state = Probe::kIdle;
-      }
-      return;
-    }
-    if (!p.got_ik && ik.setpoint_version >= p.v0 && ik.improvements > p.imp0) {
-      p.got_ik = true;
-      ik_latency_.push_back(ik.t_s - p.t0);
-    }
-    if (!p.got_robot && (engine_->robotTipW() - p.tip_ref).norm() > kProbeTipMove) {
-      p.got_robot = true;
-      robot_latency_.push_back(core::monotonicSeconds() - p.t0);
-    }
-    if (p.got_ik && p.got_robot) {
-      ++probes_;
-      p.state = Probe::kIdle;
-    } else if (lt.t_mono_s - p.t0 > kProbeTimeout) {
-      ++probes_timed_out_;
-      p.state = Probe::kIdle;
-    }
   }
 
   // --- the calling thread: supervision and re-arming ----------------------------------------
@@ -556,11 +397,12 @@ class Runner {
     s.session_late = session_late_;
     s.arms = arms_.load();
     s.rearm_attempts = rearm_attempts_;
-    s.ik_latency_s = ik_latency_;
-    s.robot_latency_s = robot_latency_;
-    s.probes = probes_;
-    s.probes_timed_out = probes_timed_out_;
-    s.probes_faulted = probes_faulted_;
+    const detail::ProbeResults& pr = probe_.results();
+    s.ik_latency_s = pr.ik_latency_s;
+    s.robot_latency_s = pr.robot_latency_s;
+    s.probes = pr.probes;
+    s.probes_timed_out = pr.probes_timed_out;
+    s.probes_faulted = pr.probes_faulted;
     s.failure = failure_;
     if (opt_.stats) *opt_.stats = s;
     if (log_) {
@@ -585,7 +427,7 @@ class Runner {
   std::unique_ptr<SessionLogWriter> log_;
   std::unique_ptr<AsyncPlanImprover> improver_;  ///< outlives engine_ (its pointer to it)
   std::unique_ptr<SessionEngine> engine_;
-  DeviceRig rig_;
+  detail::DeviceRig rig_;
   std::unique_ptr<ik::IkPool> pool_;
   std::unique_ptr<haptics::HapticChannels> channels_;
   std::unique_ptr<haptics::HapticTick> tick_;
@@ -601,15 +443,8 @@ class Runner {
   std::string failure_;
   // Session thread (read after the join).
   std::uint64_t path_published_ = 0, ticks_lost_ = 0, session_late_ = 0;
-  Probe probe_;
-  LiveSnapshot live_;
-  double rate_t0_ = -1;
-  std::uint64_t rate_tick0_ = 0;
-  std::int32_t done_seen_ = -1;
-  std::array<double, 4096> rec_t_{};  // the last records' t_s (publishLive)
-  std::size_t rec_k_ = 0, rec_j_ = 0;
-  std::vector<double> ik_latency_, robot_latency_;
-  int probes_ = 0, probes_timed_out_ = 0, probes_faulted_ = 0;
+  detail::LatencyProbe probe_;
+  detail::LivePublisher live_;
 };
 
 }  // namespace

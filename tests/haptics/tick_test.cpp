@@ -266,20 +266,6 @@ TEST(Tick, AllocatesNothing) {
   loop.stop();
 }
 
-TEST(Loop, DeadlineScheduleSkipsAheadAfterAnOverrun) {
-  const std::int64_t P = 1000000;  // 1 ms
-  DeadlineSchedule s(0, P);
-  EXPECT_EQ(s.next(), P);
-  EXPECT_EQ(s.advance(P + 100000), 0);  // on time
-  EXPECT_EQ(s.next(), 2 * P);
-  // The tick after the 2 ms deadline finishes at 5.3 ms: deadlines 3, 4, 5 ms are skipped.
-  EXPECT_EQ(s.advance(5 * P + 300000), 3);
-  EXPECT_EQ(s.next(), 6 * P);
-  EXPECT_EQ(s.overruns(), 1u);
-  EXPECT_EQ(s.advance(6 * P + 10), 0);
-  EXPECT_EQ(s.next(), 7 * P);
-}
-
 TEST(Loop, HistogramQuantiles) {
   auto h = std::make_unique<Histogram>();
   for (int i = 1; i <= 1000; ++i) h->add(i);  // 1..1000 us

@@ -57,23 +57,6 @@ class Histogram {
   std::atomic<double> max_{0};
 };
 
-/// Absolute deadlines: next += period; after an overrun (more than one period late) skip ahead
-/// to the next future deadline instead of bursting. Pure logic, tested on a simulated clock.
-class DeadlineSchedule {
- public:
-  DeadlineSchedule(std::int64_t start_ns, std::int64_t period_ns)
-      : next_(start_ns + period_ns), period_(period_ns) {}
-  std::int64_t next() const { return next_; }
-  /// Called after waking at now_ns for deadline next(): advances and returns the number of
-  /// deadlines skipped (0 normally).
-  std::int64_t advance(std::int64_t now_ns);
-  std::uint64_t overruns() const { return overruns_; }
-
- private:
-  std::int64_t next_, period_;
-  std::uint64_t overruns_ = 0;
-};
-
 struct LoopStats {
   std::uint64_t ticks = 0, overruns = 0, log_dropped = 0, stale_states = 0;
   double period_p50_us = 0, period_p99_us = 0, period_p999_us = 0, period_max_us = 0;
