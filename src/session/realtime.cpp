@@ -1,15 +1,12 @@
+// The real-time session (docs/session.md): the session thread ticking the engine on the haptic
+// loop's ticks, and the calling thread's supervision (failures, re-arming, progress, the UI's
+// frames), over the device rig (realtime_device.cpp), the latency probes (latency_probe.cpp) and
+// the UI's snapshots (live_publisher.cpp).
 #include "ctr/session/realtime.h"
 
-#include <time.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <array>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <ctime>
-#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
