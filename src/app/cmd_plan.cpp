@@ -34,7 +34,7 @@ struct PlanOptions {
   std::string from_phi_mm, from_alpha_deg;
   bool from_tip_angles = false;
   int targets_max = 8;
-  double weight = 1.0;
+  double weight = planner::kGuidanceHeuristicWeight;  // the sessions'
   std::string heuristic = "landmarks";
   double target_radius_mm = 1.0;
   int threads = 0;
@@ -270,7 +270,8 @@ const CommandRegistrar kRegisterPlan("plan", [](CLI::App& root) {
                   "start: base angle per tube [deg] (tip angles with --from-tip-angles)");
   sub->add_flag("--from-tip-angles", opts->from_tip_angles, "--from-alpha-deg gives tip angles");
   sub->add_option("--targets-max", opts->targets_max, "N_s^max of (10) (default 8)");
-  sub->add_option("--weight", opts->weight, "A* heuristic weight w >= 1 (default 1)");
+  sub->add_option("--weight", opts->weight,
+                  "A* heuristic weight w >= 1 (default 1.5, the sessions'; 1: optimal A*)");
   sub->add_option("--heuristic", opts->heuristic,
                   "A* heuristic: tip (SPEC 4's tip distance), joint (joint-space lower bound of "
                   "(9)) or landmarks (ALT, default; docs/planner.md)");

@@ -30,6 +30,7 @@ struct QualityOptions {
   std::string roadmap, scene;
   int queries = 200;
   int seed = 11;
+  double heuristic_weight = planner::kGuidanceHeuristicWeight;  // the sessions'
   bool legs = true;
 };
 
@@ -134,11 +135,15 @@ void printLegs(const std::vector<Row>& rows) {
 void runQuality(const QualityOptions& o) {
   if (o.roadmap.empty()) throw UsageError{"--roadmap: required"};
   if (o.queries < 0) throw UsageError{"--queries: must be >= 0"};
+  if (!(o.heuristic_weight >= 1.0) || !std::isfinite(o.heuristic_weight)) {
+    throw UsageError{"--heuristic-weight: expected a number >= 1"};
+  }
   const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
   const std::shared_ptr<const roadmap::Roadmap> rm = openRoadmapFor(s, o.roadmap);
   planner::PlannerOptions po;
   po.post_process = true;
   po.threads = 1;
+  po.heuristic_weight = o.heuristic_weight;
   std::unique_ptr<planner::Planner> pl;
   try {
     pl = std::make_unique<planner::Planner>(rm, roadmap::sceneProblem(s), s.X_WB, po);
@@ -224,6 +229,7 @@ void runQuality(const QualityOptions& o) {
   std::printf("{\n  \"roadmap\": %s,\n  \"vertices\": %zu,\n  \"largest_component\": %zu,\n",
               jsonString(o.roadmap).c_str(), rm->numVertices(), members.size());
   std::printf("  \"seed\": %d,\n", o.seed);
+  std::printf("  \"heuristic_weight\": %.6g,\n", o.heuristic_weight);
   printSet("legs", legs, false);
   printLegs(legs);
   printSet("random", random, true);
@@ -241,6 +247,10 @@ const CommandRegistrar kRegisterPlanQuality("plan-quality", [](CLI::App& root) {
   sub->add_option("--scene", opts->scene, "scene YAML file (default: the embedded default)");
   sub->add_option("--queries", opts->queries, "random queries (default 200)");
   sub->add_option("--seed", opts->seed, "seed of the random queries (default 11)");
+  sub->add_option(
+      "--heuristic-weight", opts->heuristic_weight,
+      "A*'s heuristic weight w >= 1 (weighted A*: cost <= w * optimal; default 1.5, the "
+      "sessions'; 1: optimal A*)");
   sub->callback([opts] { runQuality(*opts); });
 });
 

@@ -66,6 +66,9 @@ void buildModels(SessionSetup& s) {
     // Issue 20: the guidance path shortcut in joint space (every configuration checked by (7))
     // and smoothed; A*'s raw path wanders (route ratio 3.6 at the median on the fixture).
     po.post_process = true;
+    // Issue 20: weighted A* for the first stage (cost <= 1.5x optimal before post-processing),
+    // within its budget at 1M; the post-processed paths are as short (docs/planner.md).
+    po.heuristic_weight = planner::kGuidanceHeuristicWeight;
     try {
       s.models.planner = std::make_shared<const planner::Planner>(
           s.roadmap, roadmap::sceneProblem(s.scene), s.scene.X_WB, po);

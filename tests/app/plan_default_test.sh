@@ -52,4 +52,12 @@ awk -v want="$legs" '
   END { exit !(n == want && n > 0 && !bad) }' "$tmp/pq.json" ||
   fail "plan-quality: legs_detail does not hold $legs consistent legs"
 echo "plan-quality: $legs legs consistent"
+# --heuristic-weight: reported, and a weight below 1 (not weighted A*) is bad input (exit 2).
+"$bin" plan-quality --roadmap "$rmap" --queries 2 --seed 11 --heuristic-weight 1.5 >"$tmp/pqw.json" \
+  2>"$tmp/err" || fail "plan-quality --heuristic-weight 1.5: exit $?: $(head -2 "$tmp/err")"
+grep -q '"heuristic_weight": 1.5,' "$tmp/pqw.json" || fail "plan-quality: heuristic_weight not reported"
+rc=0
+"$bin" plan-quality --roadmap "$rmap" --queries 2 --heuristic-weight 0.5 >/dev/null 2>"$tmp/err" || rc=$?
+[ "$rc" = 2 ] && grep -q "heuristic-weight" "$tmp/err" ||
+  fail "plan-quality --heuristic-weight 0.5: expected exit 2 naming the flag, got $rc: $(head -1 "$tmp/err")"
 finish "plan default"

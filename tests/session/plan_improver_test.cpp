@@ -58,7 +58,9 @@ TEST(PlanImprover, GivesWhatPlanGivesOnceAndForItsPathOnly) {
   const SessionSetup& s = guidedSetup();
   ASSERT_TRUE(s.models.planner);
   const planner::Planner& p = *s.models.planner;
+  // The sessions' planner: post-processing on, weighted A* for the first stage (issue 20).
   ASSERT_TRUE(p.options().post_process);
+  EXPECT_EQ(p.options().heuristic_weight, planner::kGuidanceHeuristicWeight);
   AsyncPlanImprover async(s.models.planner);
   InlinePlanImprover inl(s.models.planner);
   int improved = 0, found = 0;

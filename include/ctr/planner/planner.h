@@ -39,6 +39,13 @@ enum class SearchMode {
   kMultiTarget  ///< one A* towards all targets at once (h = min over targets); same cost
 };
 
+/// A*'s heuristic weight for guidance (sessions, and `plan` / `plan-quality` by default; issue
+/// 20, docs/planner.md "Weighted first stage"): the raw path costs at most 1.5x the optimum in
+/// (9), and the post-processing then shortens it; measured on both 1M roadmaps, the guidance
+/// paths' route_ratio is unchanged (within 0.01) while the first stage's p95 halves.
+/// PlannerOptions' own default stays 1 (optimal A*, the paper's).
+inline constexpr double kGuidanceHeuristicWeight = 1.5;
+
 struct PlannerOptions {
   double target_radius = 1e-3;  ///< d^T,thres [m]
   int max_targets = 8;          ///< N_s^max
