@@ -9,11 +9,6 @@
 
 namespace ctr::kinematics {
 
-double wrapPi(double a) {
-  a = std::remainder(a, 2.0 * core::kPi);  // [-pi, pi]
-  return a <= -core::kPi ? a + 2.0 * core::kPi : a;
-}
-
 double wrapTwoPi(double a) {
   a = std::fmod(a, 2.0 * core::kPi);
   if (a < 0) a += 2.0 * core::kPi;

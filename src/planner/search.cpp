@@ -68,7 +68,7 @@ SearchResult astar(const GraphView& g, SearchData& data, std::uint32_t start,
       b = g.alpha_base + nt * goal;
       for (std::size_t k = 0; k < nt; ++k) {
         const double e = a[k] - b[k];
-        sa += std::abs(e - 2.0 * core::kPi * std::rint(e * (0.5 / core::kPi)));
+        sa += std::abs(core::wrapPiRound(e));
       }
       d += g.w_phi * sp + g.w_alpha_rad * sa;
     }

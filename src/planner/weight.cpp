@@ -6,7 +6,7 @@
 
 namespace ctr::planner {
 
-double wrapAngle(double a) { return a - 2.0 * roadmap::kPi * std::rint(a * (0.5 / roadmap::kPi)); }
+double wrapAngle(double a) { return core::wrapPiRound(a); }
 
 double centrelineRms(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   if (a.empty() || b.empty()) return 0.0;

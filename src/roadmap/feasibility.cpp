@@ -236,11 +236,6 @@ std::uint64_t neighbourStart(Probe& probe, const SamplingProblem& problem,
   return kNeighbourSamples;
 }
 
-double wrapPi(double a) {
-  const double w = std::remainder(a, 2.0 * core::kPi);  // [-pi, pi]
-  return w <= -core::kPi ? w + 2.0 * core::kPi : w;
-}
-
 CoverageVerdict verdictOf(const TargetDiagnosis& d, double radius) {
   auto within = [radius](const NearestConfiguration& c) { return c.found && c.distance <= radius; };
   if (!within(d.reach)) return CoverageVerdict::kOutOfReach;
@@ -406,7 +401,7 @@ std::vector<TargetDiagnosis> diagnoseTargets(const scene::Scene& scene,
     best_of[k][set] = best;
     // Report the configuration with tip angles in (-pi, pi], every value recomputed on it.
     Config q = best.q;
-    for (int i = 0; i < nt; ++i) q[ns + i] = wrapPi(q[ns + i]);
+    for (int i = 0; i < nt; ++i) q[ns + i] = core::wrapPi(q[ns + i]);
     NearestConfiguration& c = found[k][set];
     probe.report(q.data(), c);
     if (!probe.accepted(c, set)) probe.report(best.q.data(), c);  // the wrap crossed a boundary

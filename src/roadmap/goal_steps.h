@@ -40,6 +40,9 @@ constexpr double kStepAlpha = core::degToRad(15.0);  // [rad]
 // = 0.2 mm.
 constexpr double kSettleTip = 0.3e-3;  // [m]
 
+// (-pi, pi] through fmod of a + pi: the goal stage's own rule since it was written, kept because
+// its rounding differs from core::wrapPi in the last bits and the goal stage's vertices (in every
+// seeded roadmap file) were sampled with it.
 inline double wrapAngle(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a <= 0) a += 2 * kPi;

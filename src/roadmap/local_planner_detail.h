@@ -32,7 +32,8 @@ void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_
   core::runOnThreads(core::resolveThreads(threads), error, run);
 }
 
-/// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used).
-inline double wrapPi(double a) { return a - 2.0 * core::kPi * std::rint(a * (0.5 / core::kPi)); }
+/// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used): core::wrapPiRound,
+/// the bits the roadmap files were built with.
+inline double wrapPi(double a) { return core::wrapPiRound(a); }
 
 }  // namespace ctr::roadmap::detail

@@ -1,4 +1,5 @@
 #include "ctr/session/robot.h"
+#include "ctr/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,7 @@
 namespace ctr::session {
 namespace {
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * ik::kPi); }
+using core::wrapPi;
 
 }  // namespace
 
@@ -72,7 +73,7 @@ RobotStep Robot::stepTowards(const Eigen::Ref<const Eigen::VectorXd>& q_target,
     if (d > limits_.translation * dt) fraction = std::min(fraction, limits_.translation * dt / d);
   }
   for (int i = 0; i < nt; ++i) {
-    const double d = std::abs(wrapAngle(alpha_base_target[i] - alpha_base_[i]));
+    const double d = std::abs(wrapPi(alpha_base_target[i] - alpha_base_[i]));
     if (d > limits_.rotation * dt) fraction = std::min(fraction, limits_.rotation * dt / d);
   }
   // The whole step fits and q_target was evaluated already (same problem): take it.
@@ -88,15 +89,15 @@ RobotStep Robot::stepTowards(const Eigen::Ref<const Eigen::VectorXd>& q_target,
   // The way to q_target: phi straight, each tip angle the short way round (q holds alpha^T in
   // (-pi, pi]; an order across +-pi is a small turn, not a turn back through 0).
   dq_ = q_target - q_;
-  for (int i = 0; i < nt; ++i) dq_[ns + i] = wrapAngle(dq_[ns + i]);
+  for (int i = 0; i < nt; ++i) dq_[ns + i] = wrapPi(dq_[ns + i]);
   for (int attempt = 0; attempt < 5; ++attempt, fraction *= 0.5) {
     q_try_ = q_ + fraction * dq_;
-    for (int i = 0; i < nt; ++i) q_try_[ns + i] = wrapAngle(q_try_[ns + i]);
+    for (int i = 0; i < nt; ++i) q_try_[ns + i] = wrapPi(q_try_[ns + i]);
     const ik::Evaluation e = ik::evaluate(*problem_, eval_.p_WTip, q_try_, data_);
     if (!e.safe) return RobotStep::kHeldUnsafe;
     bool within = true;
     for (int i = 0; i < nt; ++i) {
-      const double d = std::abs(wrapAngle(data_.kin.alpha_base[i] - alpha_base_[i]));
+      const double d = std::abs(wrapPi(data_.kin.alpha_base[i] - alpha_base_[i]));
       within = within && d <= 1.5 * limits_.rotation * dt + 1e-9;
     }
     if (!within) continue;

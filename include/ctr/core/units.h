@@ -2,6 +2,8 @@
 // Angle constants: one pi for every module (SI inside: angles in rad; degrees only at the edges,
 // in names that say so: --d-sta-deg, d_sta_deg).
 
+#include <cmath>
+
 namespace ctr::core {
 
 inline constexpr double kPi = 3.14159265358979323846;
@@ -10,6 +12,16 @@ inline constexpr double kPi = 3.14159265358979323846;
 constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
 /// Radians to degrees, as rad * 180 / pi.
 constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
+/// a wrapped to (-pi, pi], exactly (std::remainder): the kinematics, the robot of record, the
+/// roadmap's coverage diagnosis.
+inline double wrapPi(double a) {
+  const double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
+  return w <= -kPi ? w + 2.0 * kPi : w;
+}
+/// a wrapped to [-pi, pi] by subtracting the nearest multiple of 2 pi (a multiply and a rint:
+/// within an ulp of wrapPi; either end at exactly +-pi). The metric of the roadmap's edge box (8),
+/// the weight (9) and A*'s bounds: the roadmap files' weights were computed with these bits.
+inline double wrapPiRound(double a) { return a - 2.0 * kPi * std::rint(a * (0.5 / kPi)); }
 /// Multiply degrees by this to get radians (a factor, for vectors: v * kDegToRad). Within one
 /// rounding of degToRad; a value that must match a default uses degToRad.
 inline constexpr double kDegToRad = degToRad(1.0);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "ctr/core/units.h"
 #include "ctr/kinematics/robot_model.h"
 
 namespace ctr::kinematics {
@@ -100,8 +101,8 @@ BvpResult solveBaseToTip(const RobotModel& model, const Eigen::Ref<const Eigen::
                          const Eigen::Ref<const Eigen::VectorXd>& warm_tip,
                          const BvpOptions& options, KinematicsData& data);
 
-/// Wraps an angle to (-pi, pi].
-double wrapPi(double a);
+/// Wraps an angle to (-pi, pi] (core/units.h).
+using core::wrapPi;
 /// Wraps an angle to [0, 2 pi).
 double wrapTwoPi(double a);
 
