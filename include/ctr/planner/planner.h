@@ -42,7 +42,7 @@ enum class SearchMode {
 /// A*'s heuristic weight for guidance (sessions, and `plan` / `plan-quality` by default; issue
 /// 20, docs/planner.md "Weighted first stage"): the raw path costs at most 1.5x the optimum in
 /// (9), and the post-processing then shortens it; measured on both 1M roadmaps, the guidance
-/// paths' route_ratio is unchanged (within 0.01) while the first stage's p95 halves.
+/// paths' route_ratio moves by 0.012 at most while the first stage's p95 falls 4-5x.
 /// PlannerOptions' own default stays 1 (optimal A*, the paper's).
 inline constexpr double kGuidanceHeuristicWeight = 1.5;
 
