@@ -4,11 +4,14 @@
 // and the simulated device hand their exceptions over instead of ending the process.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -164,15 +167,43 @@ TEST(LoopFailure, DiskFullEndsTheSessionWithAValidLog) {
     signal(SIGXFSZ, SIG_IGN);
     rlimit rl{limit, limit};
     if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
+    // The test's premise: this file system refuses a write past the limit (a FUSE or
+    // sandbox file system may not). Exit 20 says it does not, and the parent skips.
+    {
+      const std::string probe = log + ".probe";
+      const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+      if (fd < 0) _exit(14);
+      static char zeros[4096];
+      bool refused = false;
+      for (rlim_t done = 0; done <= limit && !refused; done += sizeof zeros)
+        refused = ::write(fd, zeros, sizeof zeros) < 0 && errno == EFBIG;
+      ::close(fd);
+      ::unlink(probe.c_str());
+      if (!refused) _exit(20);
+    }
     LoopRig rig(log);
     int t = 0;
+    // The writer thread finds the full disk when it next drains the queue. Tick in batches of
+    // 50 and give it the processor between batches until it has failed. The bound is generous
+    // (60 s of wall time), so a loaded machine (CI's ASan stage on 2 cores) cannot starve the
+    // writer past it. The test asserts the state and never the time. One CI run failed with
+    // the old bound of 200,000 ticks, about 5 s under ASan.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     bool failed = false;
-    for (int i = 0; i < 200000 && !failed; ++i) {
-      rig.loop->tickOnce(1e-3 * t++, 0);
-      failed = rig.loop->failed();
-      if (i % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (!failed && std::chrono::steady_clock::now() < give_up) {
+      for (int i = 0; i < 50 && !failed; ++i) {
+        rig.loop->tickOnce(1e-3 * t++, 0);
+        failed = rig.loop->failed();
+      }
+      if (!failed) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    if (!failed) _exit(11);
+    if (!failed) {
+      struct stat st {};
+      const long size = ::stat(log.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
+      std::fprintf(stderr, "child: no failure after %d ticks; log %ld bytes (limit %ld)\n", t, size,
+                   static_cast<long>(limit));
+      _exit(11);
+    }
     if (rig.loop->failure().find(log) == std::string::npos) _exit(12);
     for (int i = 0; i < 10; ++i) {
       rig.loop->tickOnce(1e-3 * t++, 0);
@@ -184,6 +215,8 @@ TEST(LoopFailure, DiskFullEndsTheSessionWithAValidLog) {
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "child died of signal " << WTERMSIG(status);
+  if (WEXITSTATUS(status) == 20)
+    GTEST_SKIP() << "the file system of " << log << " does not enforce RLIMIT_FSIZE";
   ASSERT_EQ(WEXITSTATUS(status), 0);
   SessionLogReader r(log);
   const LogInfo info = r.readAll();
