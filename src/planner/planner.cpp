@@ -173,7 +173,7 @@ Planner::Planner(std::shared_ptr<const roadmap::Roadmap> rm, roadmap::SamplingPr
           f + ep.w_phi * (r.phi(i) - r.phi(nb.ids[q])).cwiseAbs().sum() + w_alpha_rad * [&] {
             double sa = 0;
             for (int t = 0; t < dims.num_tubes; ++t) {
-              sa += std::abs(wrapAngle(r.alphaBase(i)[t] - r.alphaBase(nb.ids[q])[t]));
+              sa += std::abs(core::wrapPiRound(r.alphaBase(i)[t] - r.alphaBase(nb.ids[q])[t]));
             }
             return sa;
           }();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ctr/core/units.h"
 #include "ctr/planner/weight.h"
 
 namespace ctr::planner {
@@ -96,8 +97,8 @@ bool checkSegment(Context& c, const ChainPoint& a, const ChainPoint& b,
     max_phi = std::max(max_phi, std::abs(dphi[static_cast<std::size_t>(k)]));
   }
   for (int i = 0; i < nt; ++i) {
-    dalpha[static_cast<std::size_t>(i)] = wrapAngle(b.alpha_tip[static_cast<std::size_t>(i)] -
-                                                    a.alpha_tip[static_cast<std::size_t>(i)]);
+    dalpha[static_cast<std::size_t>(i)] = core::wrapPiRound(
+        b.alpha_tip[static_cast<std::size_t>(i)] - a.alpha_tip[static_cast<std::size_t>(i)]);
     max_alpha = std::max(max_alpha, std::abs(dalpha[static_cast<std::size_t>(i)]));
   }
   double dt = 1.0;
@@ -111,8 +112,8 @@ bool checkSegment(Context& c, const ChainPoint& a, const ChainPoint& b,
           a.phi[static_cast<std::size_t>(k)] + tn * dphi[static_cast<std::size_t>(k)];
     }
     for (int i = 0; i < nt; ++i) {
-      alpha[static_cast<std::size_t>(i)] = wrapAngle(a.alpha_tip[static_cast<std::size_t>(i)] +
-                                                     tn * dalpha[static_cast<std::size_t>(i)]);
+      alpha[static_cast<std::size_t>(i)] = core::wrapPiRound(
+          a.alpha_tip[static_cast<std::size_t>(i)] + tn * dalpha[static_cast<std::size_t>(i)]);
     }
   };
   auto outOfBudget = [&] {

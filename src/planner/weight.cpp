@@ -6,8 +6,6 @@
 
 namespace ctr::planner {
 
-double wrapAngle(double a) { return core::wrapPiRound(a); }
-
 double centrelineRms(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   if (a.empty() || b.empty()) return 0.0;
   const std::size_t n = std::max(a.size(), b.size());
@@ -28,7 +26,7 @@ PairTerms pairTerms(const roadmap::Dims& dims, const ConfigView& a, const Config
     t.max_phi = std::max(t.max_phi, d);
   }
   for (int i = 0; i < dims.num_tubes; ++i) {
-    const double d = std::abs(wrapAngle(a.alpha_base[i] - b.alpha_base[i]));
+    const double d = std::abs(core::wrapPiRound(a.alpha_base[i] - b.alpha_base[i]));
     t.sum_alpha += d;
     t.max_alpha = std::max(t.max_alpha, d);
   }

@@ -15,8 +15,6 @@
 
 namespace ctr::roadmap {
 
-using detail::wrapPi;
-
 // Candidate index: box queries on nanoflann's k-d tree through a "distance" that is a lower
 // bound of (9) inside the unit box and kOutside beyond it in any coordinate. nanoflann prunes a
 // subtree when the summed per-coordinate distance to its cut planes exceeds the result set's
@@ -153,7 +151,7 @@ CandidateIndex::CandidateIndex(const VertexSet& v, const EdgeParams& prm) : impl
     float* x = &c.xyz[i * stride];
     for (int d = 0; d < 3; ++d) x[d] = static_cast<float>(v.tip[3 * i + d] / prm.eps_max);
     for (int t = 0; t < np; ++t) {
-      x[3 + t] = static_cast<float>(wrapPi(v.alpha_base[i * nt + t]) / prm.delta_alpha);
+      x[3 + t] = static_cast<float>(core::wrapPiRound(v.alpha_base[i * nt + t]) / prm.delta_alpha);
     }
   }
   const double r_min = prm.eps_min / prm.eps_max;

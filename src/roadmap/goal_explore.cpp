@@ -119,7 +119,7 @@ double Explorer::difference(const VertexRecord& a, const VertexRecord& b,
     norm2 += (dphi[k] / kExplorePhi) * (dphi[k] / kExplorePhi);
   }
   for (int i = 0; i < p_.dims.num_tubes; ++i) {
-    dalpha[i] = wrapAngle(b.alpha_tip[i] - a.alpha_tip[i]);
+    dalpha[i] = wrapPiFmod(b.alpha_tip[i] - a.alpha_tip[i]);
     norm2 += (dalpha[i] / kExploreAlpha) * (dalpha[i] / kExploreAlpha);
   }
   return std::sqrt(norm2);
@@ -133,7 +133,7 @@ bool Explorer::stepFrom(const VertexRecord& a, const std::array<double, kMaxSect
     c.phi[k] =
         std::clamp(a.phi[k] + fraction * dphi[k], 0.0, p_.phi_max[static_cast<std::size_t>(k)]);
   for (int i = 0; i < p_.dims.num_tubes; ++i)
-    c.alpha_tip[i] = wrapAngle(a.alpha_tip[i] + fraction * dalpha[i]);
+    c.alpha_tip[i] = wrapPiFmod(a.alpha_tip[i] + fraction * dalpha[i]);
   return accept(c, prev);
 }
 

@@ -43,7 +43,7 @@ constexpr double kSettleTip = 0.3e-3;  // [m]
 // (-pi, pi] through fmod of a + pi: the goal stage's own rule since it was written, kept because
 // its rounding differs from core::wrapPi in the last bits and the goal stage's vertices (in every
 // seeded roadmap file) were sampled with it.
-inline double wrapAngle(double a) {
+inline double wrapPiFmod(double a) {
   a = std::fmod(a + kPi, 2 * kPi);
   if (a <= 0) a += 2 * kPi;
   return a - kPi;
@@ -83,7 +83,7 @@ class StepRules {
       c.phi[k] = std::clamp(v, 0.0, p_.phi_max[static_cast<std::size_t>(k)]);
     }
     for (int i = 0; i < p_.dims.num_tubes; ++i) {
-      c.alpha_tip[i] = wrapAngle(from.alpha_tip[i] + sigma_alpha * gaussian(engine));
+      c.alpha_tip[i] = wrapPiFmod(from.alpha_tip[i] + sigma_alpha * gaussian(engine));
     }
     return c;
   }
@@ -96,7 +96,7 @@ class StepRules {
       if (std::abs(c.phi[k] - from.phi[k]) >= phi) return true;
     }
     for (int i = 0; i < p_.dims.num_tubes; ++i) {
-      if (std::abs(wrapAngle(c.alpha_base[i] - from.alpha_base[i])) >= alpha) return true;
+      if (std::abs(wrapPiFmod(c.alpha_base[i] - from.alpha_base[i])) >= alpha) return true;
     }
     return false;
   }

@@ -31,7 +31,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using detail::parallelChunks;
-using detail::wrapPi;
 
 }  // namespace
 
@@ -136,7 +135,8 @@ inline Candidate evaluatePair(const VertexSet& v, const Centrelines& c, std::siz
     sum_phi += d;
   }
   for (int t = 0; t < nt; ++t) {
-    const double d = std::abs(wrapPi(v.alpha_base[j * nt + t] - v.alpha_base[k * nt + t]));
+    const double d =
+        std::abs(core::wrapPiRound(v.alpha_base[j * nt + t] - v.alpha_base[k * nt + t]));
     if (!(d < prm.delta_alpha)) return out;
     sum_alpha += d;
   }

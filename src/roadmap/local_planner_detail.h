@@ -32,8 +32,4 @@ void parallelChunks(std::size_t first, std::size_t last, int threads, std::size_
   core::runOnThreads(core::resolveThreads(threads), error, run);
 }
 
-/// a wrapped to [-pi, pi] (either end at exactly +-pi; only |result| is used): core::wrapPiRound,
-/// the bits the roadmap files were built with.
-inline double wrapPi(double a) { return core::wrapPiRound(a); }
-
 }  // namespace ctr::roadmap::detail

@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "ctr/core/units.h"
 #include "ctr/planner/planner.h"
 #include "ctr/planner/shortcut.h"
 #include "ctr/planner/weight.h"
@@ -92,7 +93,7 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
         for (int s = 0; s < dims.num_tubes; ++s) {
           const auto u = static_cast<std::size_t>(s);
           alpha[u] = chain[c - 1].alpha_tip[u] +
-                     t * wrapAngle(chain[c].alpha_tip[u] - chain[c - 1].alpha_tip[u]);
+                     t * ctr::core::wrapPiRound(chain[c].alpha_tip[u] - chain[c - 1].alpha_tip[u]);
         }
         ASSERT_TRUE(ev->evaluate(phi.data(), alpha.data(), thr, rec)) << "query " << k;
         ++between;

@@ -1,6 +1,8 @@
 #pragma once
-// Angle constants: one pi for every module (SI inside: angles in rad; degrees only at the edges,
-// in names that say so: --d-sta-deg, d_sta_deg).
+// Angles, one way for every module: pi, degree/radian conversions and the two wraps to
+// (-pi, pi] (SI inside: angles in rad; degrees only at the edges, in names that say so:
+// --d-sta-deg, d_sta_deg). The goal stage of the roadmap keeps a third wrap (fmod,
+// roadmap/goal_steps.h wrapPiFmod) for the bits of the seeded roadmap files.
 
 #include <cmath>
 

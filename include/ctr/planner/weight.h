@@ -41,9 +41,6 @@ struct PairTerms {
   bool meets8(const roadmap::EdgeParams& p, bool ignore_eps_min = false) const;
 };
 
-/// a wrapped to [-pi, pi]: core::wrapPiRound (the metric of the roadmap's weights (9)).
-double wrapAngle(double a);
-
 /// h_cl of two centre lines (RMS over max(n_a, n_b) points, the shorter repeating its tip).
 double centrelineRms(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b);
 
