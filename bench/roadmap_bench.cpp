@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include "ctr/roadmap/build.h"
 #include "ctr/roadmap/synthetic.h"
@@ -68,6 +70,45 @@ void BM_SceneCentreline(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_SceneCentreline);
+
+// Accepted configurations of the default scene (rejections exit early and are cheap: the
+// post-processing's walk evaluates configurations that pass).
+std::vector<VertexRecord> acceptedSamples(const SamplingProblem& p, SampleEvaluator& ev,
+                                          std::size_t want) {
+  std::mt19937 e(5);
+  const AcceptThresholds thr = sceneThresholds(ctr::scene::defaultScene());
+  std::vector<VertexRecord> out;
+  while (out.size() < want) {
+    VertexRecord r;
+    drawSample(e, p, 0.9, r.phi.data(), r.alpha_tip.data());
+    if (ev.evaluate(r.phi.data(), r.alpha_tip.data(), thr, r)) out.push_back(r);
+  }
+  return out;
+}
+
+// One accepted configuration through (7) and its centre line, as the post-processing's walk
+// evaluates it (evaluateWithCentreline, one shape pass) against evaluate() then centreline()
+// (arg 1 / 0).
+void BM_SceneAcceptedWithCentreline(benchmark::State& state) {
+  const SamplingProblem& p = sceneProblemOnce();
+  auto ev = p.make_evaluator();
+  const std::vector<VertexRecord> v = acceptedSamples(p, *ev, 200);
+  const AcceptThresholds thr = sceneThresholds(ctr::scene::defaultScene());
+  std::vector<Eigen::Vector3d> cl;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    VertexRecord r = v[i++ % v.size()];
+    if (state.range(0) == 1) {
+      benchmark::DoNotOptimize(ev->evaluateWithCentreline(r.phi.data(), r.alpha_tip.data(), thr, r,
+                                                          p.centreline_step, cl));
+    } else {
+      benchmark::DoNotOptimize(ev->evaluate(r.phi.data(), r.alpha_tip.data(), thr, r));
+      ev->centreline(r.phi.data(), r.alpha_tip.data(), p.centreline_step, cl);
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SceneAcceptedWithCentreline)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The vertices of the default-scene roadmap file CTR_ROADMAP_FILE (false, and the benchmark
 // skipped, without one).

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,11 @@ namespace ctr::app {
 namespace {
 
 struct QualityOptions {
-  std::string roadmap, scene;
+  std::string roadmap, scene, queries_csv;
   int queries = 200;
   int seed = 11;
   double heuristic_weight = planner::kGuidanceHeuristicWeight;  // the sessions'
+  int improve_evaluations = planner::ShortcutOptions{}.max_evaluations;
   bool legs = true;
 };
 
@@ -41,7 +43,29 @@ struct Row {
   double route_len = NAN, straight = 0;  // tip route and straight distance between the ends [m]
   int target = -1;                       // a task leg's target (1-based), -1: a random query
   bool improved = false;
+  std::size_t vertices = 0;  // A*'s path
+  planner::ShortcutStats shortcut;
 };
+
+/// One line per query (--queries-csv): which query holds a tail, and what its post-processing did.
+void writeQueriesCsv(const std::string& path, const std::vector<Row>& legs,
+                     const std::vector<Row>& random) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  std::fprintf(f,
+               "set,target,path_vertices,raw_ms,improve_ms,evaluations,tried,taken,"
+               "budget_exhausted,raw_path_mm,path_mm,tip_route_mm,route_ratio,self_approach_mm\n");
+  auto put = [&](const char* set, const Row& r) {
+    std::fprintf(f, "%s,%d,%zu,%.4f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.5f,%.4f\n", set, r.target,
+                 r.vertices, r.raw_ms, r.total_ms - r.raw_ms, r.shortcut.evaluations,
+                 r.shortcut.tried, r.shortcut.taken, r.shortcut.budget_exhausted ? 1 : 0,
+                 r.raw_len * 1e3, r.post_len * 1e3, r.route_len * 1e3, r.post_ratio,
+                 r.post_self * 1e3);
+  };
+  for (const Row& r : legs) put("legs", r);
+  for (const Row& r : random) put("random", r);
+  if (std::fclose(f) != 0) throw std::runtime_error("writing " + path + " failed");
+}
 
 double quantile(std::vector<double> v, double q) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
@@ -138,12 +162,14 @@ void runQuality(const QualityOptions& o) {
   if (!(o.heuristic_weight >= 1.0) || !std::isfinite(o.heuristic_weight)) {
     throw UsageError{"--heuristic-weight: expected a number >= 1"};
   }
+  if (o.improve_evaluations < 0) throw UsageError{"--improve-evaluations: must be >= 0"};
   const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
   const std::shared_ptr<const roadmap::Roadmap> rm = openRoadmapFor(s, o.roadmap);
   planner::PlannerOptions po;
   po.post_process = true;
   po.threads = 1;
   po.heuristic_weight = o.heuristic_weight;
+  po.shortcut.max_evaluations = o.improve_evaluations;
   std::unique_ptr<planner::Planner> pl;
   try {
     pl = std::make_unique<planner::Planner>(rm, roadmap::sceneProblem(s), s.X_WB, po);
@@ -151,12 +177,14 @@ void runQuality(const QualityOptions& o) {
     throw UsageError{o.roadmap + ": " + e.what()};
   }
   const anatomy::TipRouter router(s.anatomy, scene::tipRouteOptions(s));
-  auto measure = [&](const planner::Configuration& c, const Eigen::Vector3d& target, Row& row) {
-    const planner::PlanResult r = pl->plan(c, target);
+  // Measures one query's result (the plan itself is the caller's: a leg needs its end).
+  auto measure = [&](const planner::PlanResult& r, Row& row) {
     if (r.status != planner::PlanStatus::kFound || r.samples.size() < 2) return false;
     const auto post = curve(r.samples);
     const auto raw = r.improved ? curve(r.raw_samples) : post;
     row.improved = r.improved;
+    row.vertices = r.path_vertices.size();
+    row.shortcut = r.shortcut;
     row.post_len = r.path_length;
     row.raw_len = r.improved ? r.raw_path_length : r.path_length;
     row.post_self = planner::selfApproach(post, 5e-3);
@@ -201,7 +229,7 @@ void runQuality(const QualityOptions& o) {
       Row row;
       const planner::PlanResult r = pl->plan(c, s.targets_W[t]);
       row.target = static_cast<int>(t) + 1;
-      if (measure(c, s.targets_W[t], row)) legs.push_back(row);
+      if (measure(r, row)) legs.push_back(row);
       if (r.status == planner::PlanStatus::kFound) c = pl->vertexConfiguration(r.target_vertex);
     }
   }
@@ -222,7 +250,7 @@ void runQuality(const QualityOptions& o) {
   for (int q = 0; q < o.queries && !members.empty(); ++q) {
     const std::uint32_t a = members[pick(rng)], b = members[pick(rng)];
     Row row;
-    if (measure(pl->vertexConfiguration(a), s.X_WB * Eigen::Vector3d(rm->tip(b)), row)) {
+    if (measure(pl->plan(pl->vertexConfiguration(a), s.X_WB * Eigen::Vector3d(rm->tip(b))), row)) {
       random.push_back(row);
     }
   }
@@ -230,11 +258,13 @@ void runQuality(const QualityOptions& o) {
               jsonString(o.roadmap).c_str(), rm->numVertices(), members.size());
   std::printf("  \"seed\": %d,\n", o.seed);
   std::printf("  \"heuristic_weight\": %.6g,\n", o.heuristic_weight);
+  std::printf("  \"improve_evaluations\": %d,\n", o.improve_evaluations);
   printSet("legs", legs, false);
   printLegs(legs);
   printSet("random", random, true);
   std::printf("}\n");
   std::fflush(stdout);
+  if (!o.queries_csv.empty()) writeQueriesCsv(o.queries_csv, legs, random);
 }
 
 const CommandRegistrar kRegisterPlanQuality("plan-quality", [](CLI::App& root) {
@@ -251,6 +281,12 @@ const CommandRegistrar kRegisterPlanQuality("plan-quality", [](CLI::App& root) {
       "--heuristic-weight", opts->heuristic_weight,
       "A*'s heuristic weight w >= 1 (weighted A*: cost <= w * optimal; default 1.5, the "
       "sessions'; 1: optimal A*)");
+  sub->add_option("--improve-evaluations", opts->improve_evaluations,
+                  "evaluations of (7) the post-processing may spend per path (default: the "
+                  "sessions')");
+  sub->add_option("--queries-csv", opts->queries_csv,
+                  "also write one CSV line per query (times, post-processing evaluations, "
+                  "lengths, route_ratio, self_approach_mm)");
   sub->callback([opts] { runQuality(*opts); });
 });
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ctr/core/units.h"
+#include "ctr/planner/path_quality.h"
 #include "ctr/planner/weight.h"
 
 namespace ctr::planner {
@@ -56,14 +57,16 @@ bool evaluate(Context& c, const double* phi, const double* alpha_tip, ChainPoint
   for (int i = 0; i < c.dims.num_tubes; ++i) {
     rec.alpha_tip[static_cast<std::size_t>(i)] = alpha_tip[i];
   }
-  if (!c.ev.evaluate(rec.phi.data(), rec.alpha_tip.data(), c.thr, rec)) return false;
+  if (!c.ev.evaluateWithCentreline(rec.phi.data(), rec.alpha_tip.data(), c.thr, rec, c.cl_step,
+                                   p.centreline)) {
+    return false;
+  }
   p.phi = rec.phi;
   p.alpha_tip = rec.alpha_tip;
   p.alpha_base = rec.alpha_base;
   p.p_BTip = Eigen::Vector3d(rec.tip[0], rec.tip[1], rec.tip[2]);
   p.d_col = rec.d_col;
   p.d_sta = rec.d_sta;
-  c.ev.centreline(p.phi.data(), p.alpha_tip.data(), c.cl_step, p.centreline);
   return true;
 }
 
@@ -201,23 +204,91 @@ double tipLength(const std::vector<ChainPoint>& pts, std::size_t from, std::size
   return l;
 }
 
+/// The checked segment's (9) and tip length from a through seg (seg.back() is b).
+void segmentTotals(const Context& c, const ChainPoint& a, const std::vector<ChainPoint>& seg,
+                   double& cost, double& tip) {
+  cost = weight9(c, a, seg.front());
+  tip = (seg.front().p_BTip - a.p_BTip).norm();
+  for (std::size_t k = 1; k < seg.size(); ++k) {
+    cost += weight9(c, seg[k - 1], seg[k]);
+    tip += (seg[k].p_BTip - seg[k - 1].p_BTip).norm();
+  }
+}
+
+/// Second pass: loops. Where the tip comes back within loop_max_gap of where it was more than
+/// loop_min_arc of travel before (a retract-and-return, a knot: what self_approach_mm measures),
+/// try the joint-space segment between the two chain points. Kept on the same terms as a
+/// shortcut (safe by (7) at the step rule, shorter tip path, (9) not raised); a loop the robot
+/// needs (the segment fails (7)) stays. The widest loop first; each start point tried once.
+void loopPass(Context& c, std::vector<ChainPoint>& chain) {
+  std::vector<Eigen::Vector3d> tips;
+  std::vector<double> s, cc;
+  std::vector<char> tried;
+  std::vector<ChainPoint> seg;
+  for (int attempt = 0; attempt < c.o.loop_attempts && !c.st.budget_exhausted; ++attempt) {
+    const std::size_t n = chain.size();
+    tips.resize(n);
+    for (std::size_t k = 0; k < n; ++k) tips[k] = chain[k].p_BTip;
+    // Cheap gate first (no loop: the common case costs one pass with skips).
+    if (!(selfApproach(tips, c.o.loop_min_arc) < c.o.loop_max_gap)) return;
+    s.assign(n, 0.0);
+    cc.assign(n, 0.0);
+    for (std::size_t k = 1; k < n; ++k) {
+      s[k] = s[k - 1] + (tips[k] - tips[k - 1]).norm();
+      cc[k] = cc[k - 1] + weight9(c, chain[k - 1], chain[k]);
+    }
+    if (tried.size() != n) tried.assign(n, 0);
+    std::size_t b1 = n, b2 = n;
+    double widest = 0;
+    for (std::size_t k1 = 0; k1 < n; ++k1) {
+      if (tried[k1]) continue;
+      for (std::size_t k2 = n - 1; k2 > k1 && s[k2] - s[k1] > c.o.loop_min_arc; --k2) {
+        if (s[k2] - s[k1] <= widest) break;
+        if ((tips[k2] - tips[k1]).norm() < c.o.loop_max_gap) {
+          widest = s[k2] - s[k1];
+          b1 = k1;
+          b2 = k2;
+          break;
+        }
+      }
+    }
+    if (b1 == n) return;
+    tried[b1] = 1;
+    ++c.st.tried;
+    if (!checkSegment(c, chain[b1], chain[b2], seg)) continue;
+    double cost = 0, tip = 0;
+    segmentTotals(c, chain[b1], seg, cost, tip);
+    if (!(tip < s[b2] - s[b1] && cost <= cc[b2] - cc[b1])) continue;
+    const std::uint32_t from = chain[b1].path_index, to = chain[b2].path_index;
+    for (auto& p : seg) p.path_index = from;
+    seg.back().path_index = to;
+    chain.erase(chain.begin() + static_cast<std::ptrdiff_t>(b1) + 1,
+                chain.begin() + static_cast<std::ptrdiff_t>(b2) + 1);
+    chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(b1) + 1,
+                 std::make_move_iterator(seg.begin()), std::make_move_iterator(seg.end()));
+    ++c.st.taken;
+    ++c.st.loops_removed;
+    c.st.improved = true;
+    tried.clear();  // indices moved
+  }
+}
+
 }  // namespace
 
-std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
-                                     const roadmap::AcceptThresholds& thr,
-                                     const std::vector<std::uint32_t>& path,
-                                     const ShortcutOptions& o, ShortcutStats* stats_out) {
-  ShortcutStats st;
-  Context c{r,  ev, thr, o, st, r.dims(), r.centrelineStep() > 0 ? r.centrelineStep() : 1e-3,
-            {}, {}};
-  // The path's vertices as chain points: their stored joints, tips and (7) values, centre
-  // lines recomputed (one shape pass each).
+static double chainStep(const roadmap::Roadmap& r) {
+  return r.centrelineStep() > 0 ? r.centrelineStep() : 1e-3;
+}
+
+std::vector<ChainPoint> vertexChain(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
+                                    const std::vector<std::uint32_t>& path) {
+  const roadmap::Dims dims = r.dims();
+  const double step = chainStep(r);
   std::vector<ChainPoint> verts(path.size());
   for (std::size_t i = 0; i < path.size(); ++i) {
     ChainPoint& p = verts[i];
     const std::uint32_t v = path[i];
-    for (int k = 0; k < c.dims.num_sections; ++k) p.phi[static_cast<std::size_t>(k)] = r.phi(v)[k];
-    for (int j = 0; j < c.dims.num_tubes; ++j) {
+    for (int k = 0; k < dims.num_sections; ++k) p.phi[static_cast<std::size_t>(k)] = r.phi(v)[k];
+    for (int j = 0; j < dims.num_tubes; ++j) {
       p.alpha_tip[static_cast<std::size_t>(j)] = r.alphaTip(v)[j];
       p.alpha_base[static_cast<std::size_t>(j)] = r.alphaBase(v)[j];
     }
@@ -226,8 +297,30 @@ std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleE
     p.d_sta = r.dSta(v);
     p.vertex = v;
     p.path_index = static_cast<std::uint32_t>(i);
-    ev.centreline(p.phi.data(), p.alpha_tip.data(), c.cl_step, p.centreline);
+    ev.centreline(p.phi.data(), p.alpha_tip.data(), step, p.centreline);
   }
+  return verts;
+}
+
+void removeLoops(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
+                 const roadmap::AcceptThresholds& thr, std::vector<ChainPoint>& chain,
+                 const ShortcutOptions& o, ShortcutStats* stats) {
+  ShortcutStats st;
+  if (stats) st = *stats;
+  Context c{r, ev, thr, o, st, r.dims(), chainStep(r), {}, {}};
+  loopPass(c, chain);
+  if (stats) *stats = st;
+}
+
+std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
+                                     const roadmap::AcceptThresholds& thr,
+                                     const std::vector<std::uint32_t>& path,
+                                     const ShortcutOptions& o, ShortcutStats* stats_out) {
+  ShortcutStats st;
+  Context c{r, ev, thr, o, st, r.dims(), chainStep(r), {}, {}};
+  // The path's vertices as chain points: their stored joints, tips and (7) values, centre
+  // lines recomputed (one shape pass each).
+  const std::vector<ChainPoint> verts = vertexChain(r, ev, path);
   std::vector<double> cum_cost(path.size(), 0.0);
   for (std::size_t i = 1; i < path.size(); ++i) {
     cum_cost[i] = cum_cost[i - 1] + weight9(c, verts[i - 1], verts[i]);
@@ -249,12 +342,8 @@ std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleE
         if (j == i + 2) break;
         continue;
       }
-      double cost = weight9(c, verts[i], seg.front());
-      double tip = (seg.front().p_BTip - verts[i].p_BTip).norm();
-      for (std::size_t k = 1; k < seg.size(); ++k) {
-        cost += weight9(c, seg[k - 1], seg[k]);
-        tip += (seg[k].p_BTip - seg[k - 1].p_BTip).norm();
-      }
+      double cost = 0, tip = 0;
+      segmentTotals(c, verts[i], seg, cost, tip);
       const bool better = tip < tipLength(verts, i, j) && cost <= cum_cost[j] - cum_cost[i];
       if (better) {
         for (auto& p : seg) {
@@ -275,6 +364,7 @@ std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleE
       ++i;
     }
   }
+  if (c.o.loop_attempts > 0) loopPass(c, chain);
   st.tip_after = 0;
   st.cost_after = 0;
   for (std::size_t k = 1; k < chain.size(); ++k) {

@@ -21,6 +21,36 @@ class SceneEvaluator final : public SampleEvaluator {
 
   bool evaluate(const double* phi, const double* alpha_tip, const AcceptThresholds& thr,
                 VertexRecord& out) override {
+    return test(phi, alpha_tip, thr, out);
+  }
+
+  // The shape of test()'s pass (with the Jacobian) is the shape centreline()'s pass (without)
+  // computes, bit for bit (SceneEvaluator.CentrelineOfTheTestIsTheCentreline); the stability
+  // sweep works on its own data and leaves kin_ as the pass left it.
+  bool evaluateWithCentreline(const double* phi, const double* alpha_tip,
+                              const AcceptThresholds& thr, VertexRecord& out, double step,
+                              std::vector<Eigen::Vector3d>& centreline_out) override {
+    if (!test(phi, alpha_tip, thr, out)) return false;
+    resamplePolyline(kin_.s.data(), kin_.p_BC.data(), kin_.num_points, step, centreline_out);
+    return true;
+  }
+
+  void centreline(const double* phi, const double* alpha_tip, double step,
+                  std::vector<Eigen::Vector3d>& out) override {
+    const int nt = robot_->numTubes();
+    for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
+    robot_->tubeEndsFromPhi(phi, s_end_.data());
+    kinematics::PassOptions po;
+    po.arc_step = th_.arc_step_fk;
+    po.jacobian = false;
+    po.shape = true;
+    kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
+    resamplePolyline(kin_.s.data(), kin_.p_BC.data(), kin_.num_points, step, out);
+  }
+
+ private:
+  bool test(const double* phi, const double* alpha_tip, const AcceptThresholds& thr,
+            VertexRecord& out) {
     const int nt = robot_->numTubes();
     for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
     robot_->tubeEndsFromPhi(phi, s_end_.data());
@@ -50,20 +80,6 @@ class SceneEvaluator final : public SampleEvaluator {
     return true;
   }
 
-  void centreline(const double* phi, const double* alpha_tip, double step,
-                  std::vector<Eigen::Vector3d>& out) override {
-    const int nt = robot_->numTubes();
-    for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
-    robot_->tubeEndsFromPhi(phi, s_end_.data());
-    kinematics::PassOptions po;
-    po.arc_step = th_.arc_step_fk;
-    po.jacobian = false;
-    po.shape = true;
-    kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
-    resamplePolyline(kin_.s.data(), kin_.p_BC.data(), kin_.num_points, step, out);
-  }
-
- private:
   std::shared_ptr<const kinematics::RobotModel> robot_;
   std::shared_ptr<const anatomy::Anatomy> anatomy_;
   Eigen::Isometry3d X_WB_;

@@ -60,4 +60,24 @@ rc=0
 "$bin" plan-quality --roadmap "$rmap" --queries 2 --heuristic-weight 0.5 >/dev/null 2>"$tmp/err" || rc=$?
 [ "$rc" = 2 ] && grep -q "heuristic-weight" "$tmp/err" ||
   fail "plan-quality --heuristic-weight 0.5: expected exit 2 naming the flag, got $rc: $(head -1 "$tmp/err")"
+# --queries-csv: one line per query (legs, then random), the header first; the post-processing
+# budget is reported, and a negative one is bad input (exit 2).
+"$bin" plan-quality --roadmap "$rmap" --queries 3 --seed 11 --improve-evaluations 50 \
+  --queries-csv "$tmp/q.csv" >"$tmp/pqc.json" 2>"$tmp/err" ||
+  fail "plan-quality --queries-csv: exit $?: $(head -2 "$tmp/err")"
+grep -q '"improve_evaluations": 50,' "$tmp/pqc.json" || fail "plan-quality: improve_evaluations not reported"
+head -1 "$tmp/q.csv" | grep -q '^set,target,path_vertices,raw_ms,improve_ms,evaluations,' ||
+  fail "plan-quality --queries-csv: header: $(head -1 "$tmp/q.csv")"
+csv_random=$(grep -c '^random,' "$tmp/q.csv" || true)
+json_random=$(grep -o '"random": {"paths": [0-9]*' "$tmp/pqc.json" | grep -o '[0-9]*$')
+[ "$csv_random" = "$json_random" ] ||
+  fail "plan-quality --queries-csv: $csv_random random lines against $json_random paths in the JSON"
+# No path spends more than the budget (a shortcut's walk stops at it).
+awk -F, 'NR > 1 && $6 > 50 { bad = 1 } END { exit bad }' "$tmp/q.csv" ||
+  fail "plan-quality --improve-evaluations 50: a path spent more"
+rc=0
+"$bin" plan-quality --roadmap "$rmap" --queries 2 --improve-evaluations -1 >/dev/null 2>"$tmp/err" || rc=$?
+[ "$rc" = 2 ] && grep -q "improve-evaluations" "$tmp/err" ||
+  fail "plan-quality --improve-evaluations -1: expected exit 2 naming the flag, got $rc: $(head -1 "$tmp/err")"
+echo "plan-quality --queries-csv: $csv_random random queries, budget kept"
 finish "plan default"

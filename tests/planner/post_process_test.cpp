@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ctr/core/units.h"
+#include "ctr/planner/path_quality.h"
 #include "ctr/planner/planner.h"
 #include "ctr/planner/shortcut.h"
 #include "ctr/planner/weight.h"
@@ -155,6 +156,86 @@ TEST(PlannerPostProcess, ProbesSpareEvaluations) {
               ev_probed, ev_walked, failed_probed, failed_walked);
   ASSERT_GT(ev_walked, 0);
   EXPECT_LT(ev_probed, ev_walked);
+}
+
+// (9) summed along a chain, from the public criteria (weight.h), apart from the pass's own sum.
+double chainCost(const roadmap::Roadmap& r, const std::vector<ChainPoint>& chain) {
+  double sum = 0;
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    ConfigView a{chain[k - 1].phi.data(), chain[k - 1].alpha_base.data(),
+                 chain[k - 1].p_BTip.data(), &chain[k - 1].centreline};
+    ConfigView b{chain[k].phi.data(), chain[k].alpha_base.data(), chain[k].p_BTip.data(),
+                 &chain[k].centreline};
+    PairTerms t = pairTerms(r.dims(), a, b);
+    addCentrelines(t, a, b);
+    sum += t.weight(r.edgeParams());
+  }
+  return sum;
+}
+
+double chainTip(const std::vector<ChainPoint>& chain) {
+  double l = 0;
+  for (std::size_t k = 1; k < chain.size(); ++k)
+    l += (chain[k].p_BTip - chain[k - 1].p_BTip).norm();
+  return l;
+}
+
+// The loop pass on chains that go out and come back (A*'s path a -> b, then b's end back to a's
+// tip, as roadmap edges, no shortcut): where the pass removes a loop, the chain is shorter in tip
+// length, not higher in (9), every point passes (7) re-evaluated, the ends stay. Over the
+// seeded queries at least one loop goes (the synthetic space is mostly free).
+TEST(PlannerPostProcess, LoopsAreRemovedSafely) {
+  const auto seed = test::testSeed();
+  roadmap::SamplingProblem problem = roadmap::syntheticProblem();
+  const roadmap::BuildRequest q = test::syntheticBuildRequest("loops", seed);
+  ASSERT_TRUE(roadmap::buildRoadmap(problem, q).complete);
+  const auto r = roadmap::Roadmap::open(q.out_path);
+  PlannerOptions o;
+  o.threads = 1;
+  o.target_radius = 6e-3;
+  Planner raw(r, problem, Eigen::Isometry3d::Identity(), o);
+  auto ev = problem.make_evaluator();
+  const roadmap::AcceptThresholds thr = strictestThresholds(*r);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::uint32_t> pick(
+      0, static_cast<std::uint32_t>(r->numVertices() - 1));
+  int looped = 0, removed = 0;
+  for (int k = 0; k < 25; ++k) {
+    const std::uint32_t a = pick(rng), b = pick(rng);
+    const PlanResult out = raw.plan(raw.vertexConfiguration(a), Eigen::Vector3d(r->tip(b)));
+    if (out.status != PlanStatus::kFound) continue;
+    const PlanResult back =
+        raw.plan(raw.vertexConfiguration(out.target_vertex), Eigen::Vector3d(r->tip(a)));
+    if (back.status != PlanStatus::kFound) continue;
+    std::vector<std::uint32_t> path = out.path_vertices;
+    path.insert(path.end(), back.path_vertices.begin() + 1, back.path_vertices.end());
+    std::vector<ChainPoint> chain = vertexChain(*r, *ev, path);
+    std::vector<Eigen::Vector3d> tips;
+    for (const ChainPoint& p : chain) tips.push_back(p.p_BTip);
+    if (!(selfApproach(tips, o.shortcut.loop_min_arc) < o.shortcut.loop_max_gap)) continue;
+    ++looped;
+    const double tip0 = chainTip(chain), cost0 = chainCost(*r, chain);
+    const Eigen::Vector3d first = chain.front().p_BTip, last = chain.back().p_BTip;
+    ShortcutStats st;
+    removeLoops(*r, *ev, thr, chain, o.shortcut, &st);
+    EXPECT_EQ(chain.front().p_BTip, first);
+    EXPECT_EQ(chain.back().p_BTip, last);
+    EXPECT_EQ(chain.back().vertex, path.back());
+    EXPECT_LE(chainTip(chain), tip0 * (1 + 1e-12)) << "query " << k;
+    EXPECT_LE(chainCost(*r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
+    for (const ChainPoint& p : chain) {
+      roadmap::VertexRecord rec;
+      ASSERT_TRUE(ev->evaluate(p.phi.data(), p.alpha_tip.data(), thr, rec)) << "query " << k;
+    }
+    if (st.loops_removed > 0) {
+      ++removed;
+      EXPECT_LT(chainTip(chain), tip0) << "query " << k;
+    }
+  }
+  std::printf("seed %llu: %d looped chains, %d with loops removed\n",
+              static_cast<unsigned long long>(seed), looped, removed);
+  ASSERT_GT(looped, 0);
+  EXPECT_GT(removed, 0);
 }
 
 }  // namespace

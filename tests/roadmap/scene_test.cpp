@@ -108,6 +108,47 @@ TEST(SceneRoadmap, EvaluatorAllocatesNothingPerSample) {
   std::printf("%d of %d accepted, %ld allocations\n", accepted, kSamples, allocations);
 }
 
+// evaluateWithCentreline reuses the test's shape pass (with the Jacobian) for the centre line:
+// the same decision, record and centre line, bit for bit, as evaluate() then centreline()
+// (a pass without the Jacobian), on accepted and rejected samples alike.
+TEST(SceneEvaluator, CentrelineOfTheTestIsTheCentreline) {
+  const std::uint64_t seed = test::testSeed();
+  const scene::Scene s = scene::defaultScene();
+  const SamplingProblem p = sceneProblem(s);
+  std::unique_ptr<SampleEvaluator> a = p.make_evaluator(), b = p.make_evaluator();
+  std::mt19937 engine(static_cast<std::uint32_t>(seed));
+  const AcceptThresholds thr = sceneThresholds(s);
+  int accepted = 0;
+  std::vector<Eigen::Vector3d> ca, cb;
+  constexpr int kSamples = 2000;
+  for (int i = 0; i < kSamples; ++i) {
+    VertexRecord ra, rb;
+    drawSample(engine, p, i % 2 ? 0.9 : 0.4, ra.phi.data(), ra.alpha_tip.data());
+    rb = ra;
+    // b first runs an unrelated sample: no state may carry over between calls.
+    VertexRecord other = ra;
+    other.phi[0] *= 0.5;
+    b->evaluate(other.phi.data(), other.alpha_tip.data(), thr, other);
+    const bool ok_a = a->evaluate(ra.phi.data(), ra.alpha_tip.data(), thr, ra);
+    if (ok_a) a->centreline(ra.phi.data(), ra.alpha_tip.data(), p.centreline_step, ca);
+    const bool ok_b = b->evaluateWithCentreline(rb.phi.data(), rb.alpha_tip.data(), thr, rb,
+                                                p.centreline_step, cb);
+    ASSERT_EQ(ok_a, ok_b) << "sample " << i << " (seed " << seed << ")";
+    if (!ok_a) continue;
+    ++accepted;
+    EXPECT_EQ(ra.d_col, rb.d_col);
+    EXPECT_EQ(ra.d_sta, rb.d_sta);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(ra.tip[k], rb.tip[k]);
+    ASSERT_EQ(ca.size(), cb.size()) << "sample " << i;
+    for (std::size_t k = 0; k < ca.size(); ++k) {
+      ASSERT_EQ(ca[k], cb[k]) << "sample " << i << " point " << k << " (seed " << seed << ")";
+    }
+  }
+  std::printf("seed %llu: %d of %d accepted, their centre lines identical\n",
+              static_cast<unsigned long long>(seed), accepted, kSamples);
+  EXPECT_GT(accepted, 10);
+}
+
 // The sampler's early-exit (7) and scene::checkAcceptance (every value, `ctrguide check`) give
 // one decision, except where d_sta lies within SPEC 1.4's 0.1 deg of the threshold (the sampler
 // sweeps with stabilityAtLeast, the check with the reference sweep).

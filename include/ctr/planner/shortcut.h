@@ -5,8 +5,10 @@
 // strictest thresholds of its stages) at a step adapted so that the centre line moves by less
 // than a fraction of the clearance left between two checks (docs/planner.md: why that step).
 // A shortcut is kept only when it shortens the tip's path and does not raise (9) summed along
-// it; a path that cannot be improved safely stays as A* found it. Deterministic: no random
-// choices (a greedy farthest-first order).
+// it; a path that cannot be improved safely stays as A* found it. A second pass removes loops
+// the first left (the tip returning near where it was: what self_approach_mm measures) on the
+// same terms. Deterministic: no random choices (a greedy farthest-first order, then the widest
+// loop first).
 
 #include <array>
 #include <cstdint>
@@ -37,6 +39,13 @@ struct ShortcutOptions {
   int probe_levels = 3;
   /// Evaluations of (7) allowed per path (the improvement stops, keeping what it has).
   int max_evaluations = 4000;
+  /// Loops (second pass): where the tip returns within loop_max_gap [m] of a point more than
+  /// loop_min_arc [m] of tip travel before it (self_approach_mm's definition, issue 20), the
+  /// joint-space segment between the two is tried, the widest loop first, at most
+  /// loop_attempts times (0: no second pass).
+  double loop_min_arc = 5e-3;
+  double loop_max_gap = 3e-3;
+  int loop_attempts = 8;
 };
 
 /// A configuration of the improved path, checked by (7).
@@ -53,7 +62,8 @@ struct ChainPoint {
 
 struct ShortcutStats {
   int evaluations = 0;                     ///< (7) evaluations
-  int tried = 0, taken = 0;                ///< shortcuts tried / kept
+  int tried = 0, taken = 0;                ///< shortcuts tried / kept (loops included)
+  int loops_removed = 0;                   ///< of those kept, by the loop pass
   double cost_before = 0, cost_after = 0;  ///< (9) summed along the path / the chain
   double tip_before = 0, tip_after = 0;    ///< tip polyline length [m]
   bool improved = false;                   ///< some shortcut was kept
@@ -68,6 +78,19 @@ std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& roadmap,
                                      const roadmap::AcceptThresholds& thresholds,
                                      const std::vector<std::uint32_t>& path,
                                      const ShortcutOptions& options, ShortcutStats* stats);
+
+/// The path's vertices as chain points: their stored joints, tips and (7) values, centre lines
+/// computed by `evaluator` (no shortcut).
+std::vector<ChainPoint> vertexChain(const roadmap::Roadmap& roadmap,
+                                    roadmap::SampleEvaluator& evaluator,
+                                    const std::vector<std::uint32_t>& path);
+
+/// shortcutPath's second pass alone, on any chain whose consecutive points obey the step rule
+/// or are roadmap edges: removes loops (ShortcutOptions::loop_*) where the segment across one
+/// passes (7) and is shorter at no higher (9); `stats` (if given) is added to.
+void removeLoops(const roadmap::Roadmap& roadmap, roadmap::SampleEvaluator& evaluator,
+                 const roadmap::AcceptThresholds& thresholds, std::vector<ChainPoint>& chain,
+                 const ShortcutOptions& options, ShortcutStats* stats);
 
 /// The strictest (7) thresholds over the roadmap's stages (what every vertex passed at least).
 roadmap::AcceptThresholds strictestThresholds(const roadmap::Roadmap& roadmap);

@@ -31,6 +31,16 @@ class SampleEvaluator {
   /// resampled every `step` metres of arc length, the last point being the tip.
   virtual void centreline(const double* phi, const double* alpha_tip, double step,
                           std::vector<Eigen::Vector3d>& out) = 0;
+  /// evaluate(), then on acceptance centreline() into `centreline_out`: the same values. An
+  /// evaluator whose test (7) already computed the shape reuses it (the post-processing's walk
+  /// needs both at every point).
+  virtual bool evaluateWithCentreline(const double* phi, const double* alpha_tip,
+                                      const AcceptThresholds& thresholds, VertexRecord& out,
+                                      double step, std::vector<Eigen::Vector3d>& centreline_out) {
+    if (!evaluate(phi, alpha_tip, thresholds, out)) return false;
+    centreline(phi, alpha_tip, step, centreline_out);
+    return true;
+  }
 };
 
 /// What the builder needs to know about a robot in an anatomy.
