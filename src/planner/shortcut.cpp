@@ -238,21 +238,9 @@ void loopPass(Context& c, std::vector<ChainPoint>& chain) {
       cc[k] = cc[k - 1] + weight9(c, chain[k - 1], chain[k]);
     }
     if (tried.size() != n) tried.assign(n, 0);
-    std::size_t b1 = n, b2 = n;
-    double widest = 0;
-    for (std::size_t k1 = 0; k1 < n; ++k1) {
-      if (tried[k1]) continue;
-      for (std::size_t k2 = n - 1; k2 > k1 && s[k2] - s[k1] > c.o.loop_min_arc; --k2) {
-        if (s[k2] - s[k1] <= widest) break;
-        if ((tips[k2] - tips[k1]).norm() < c.o.loop_max_gap) {
-          widest = s[k2] - s[k1];
-          b1 = k1;
-          b2 = k2;
-          break;
-        }
-      }
-    }
-    if (b1 == n) return;
+    const LoopPair loop = widestLoop(tips, s, c.o.loop_min_arc, c.o.loop_max_gap, &tried);
+    const std::size_t b1 = loop.first, b2 = loop.last;
+    if (b1 == n) return;  // none left untried
     tried[b1] = 1;
     ++c.st.tried;
     if (!checkSegment(c, chain[b1], chain[b2], seg)) continue;

@@ -62,6 +62,51 @@ TEST(PathQuality, RandomWalksMatchBruteForce) {
   }
 }
 
+// widestLoop against the double loop over every pair, on random walks that wander back (and
+// with some starts skipped).
+TEST(PathQuality, WidestLoopMatchesBruteForce) {
+  const auto seed = static_cast<std::uint32_t>(test_support::envSeed(21));
+  std::printf("seed %u (CTR_TEST_SEED overrides)\n", seed);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> step(0.0, 0.5e-3);
+  std::bernoulli_distribution skip(0.2);
+  int found = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<Eigen::Vector3d> p{Eigen::Vector3d::Zero()};
+    const int n = 40 + trial * 8;
+    // Every third walk drifts (few or no loops), the others wander back often.
+    const Eigen::Vector3d drift(trial % 3 == 0 ? 0.8e-3 : 0.0, 0, 0);
+    for (int i = 1; i < n; ++i)
+      p.push_back(p.back() + drift + Eigen::Vector3d(step(rng), step(rng), step(rng)));
+    std::vector<double> s(p.size(), 0.0);
+    for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
+    std::vector<char> skipped(p.size());
+    for (auto& x : skipped) x = trial % 2 ? static_cast<char>(skip(rng)) : 0;
+    for (double gap : {0.5e-3, 2e-3, 3e-3}) {
+      std::size_t b1 = p.size(), b2 = p.size();
+      double widest = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (skipped[i]) continue;
+        for (std::size_t j = p.size(); j-- > i + 1;) {
+          const double a = s[j] - s[i];
+          if (a > 5e-3 && a > widest && (p[j] - p[i]).norm() < gap) {
+            widest = a;
+            b1 = i;
+            b2 = j;
+          }
+        }
+      }
+      const LoopPair l = widestLoop(p, s, 5e-3, gap, &skipped);
+      EXPECT_EQ(l.first, b1) << "trial " << trial << " gap " << gap;
+      EXPECT_EQ(l.last, b2) << "trial " << trial << " gap " << gap;
+      found += b1 != p.size();
+    }
+  }
+  std::printf("%d of 180 cases had a loop\n", found);
+  EXPECT_GT(found, 30);
+  EXPECT_LT(found, 180);  // and some without one
+}
+
 TEST(PathQuality, HelixClosedForm) {
   for (const double pitch : {1e-3, 3e-3, 6e-3, 12e-3}) {
     const double R = 5e-3;
