@@ -305,35 +305,61 @@ PlanResult Planner::plan(const Configuration& cur, const Eigen::Vector3d& p_WTar
   return res;
 }
 
-PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_WTarget) const {
-  const auto t_start = Clock::now();
-  const roadmap::Roadmap& r = *roadmap_;
-  const roadmap::Dims dims = r.dims();
-  const roadmap::EdgeParams& ep = r.edgeParams();
-  if (cur.phi.size() != dims.num_sections || cur.alpha_base.size() != dims.num_tubes ||
-      cur.alpha_tip.size() != dims.num_tubes) {
-    throw std::invalid_argument("planner: configuration has the wrong number of joints");
+// One planRaw call: the roadmap, the planner's scratch (under its mutex, held by planRaw) and
+// the result being filled, with the four steps of the first stage as methods. Each step returns
+// false when the result is final (its status says why).
+struct Planner::Query {
+  const Planner& planner;
+  const roadmap::Roadmap& r;
+  const roadmap::Dims dims;
+  const roadmap::EdgeParams& ep;
+  Impl& im;
+  const PlannerOptions& options;
+  const Eigen::Isometry3d& X_WB;
+  const std::vector<std::uint32_t>& component;
+  const Clock::time_point t_start;
+  PlanResult& res;
+  const double cl_step;
+  const bool have_cl;             ///< the planner has an evaluator: h_cl in the source's (9)
+  std::uint32_t src = kNoVertex;  ///< the source vertex, once found
+
+  Query(const Planner& p, Clock::time_point start, PlanResult& result)
+      : planner(p),
+        r(*p.roadmap_),
+        dims(r.dims()),
+        ep(r.edgeParams()),
+        im(*p.impl_),
+        options(p.options_),
+        X_WB(p.X_WB_),
+        component(p.component_),
+        t_start(start),
+        res(result),
+        cl_step(r.centrelineStep() > 0 ? r.centrelineStep() : im.problem.centreline_step),
+        have_cl(im.evaluator != nullptr) {
+    if (im.cl.size() < 1) im.cl.resize(1);
   }
-  std::lock_guard<std::mutex> lock(impl_->mu);
-  Impl& im = *impl_;
-  PlanResult res;
-  const double cl_step = r.centrelineStep() > 0 ? r.centrelineStep() : im.problem.centreline_step;
-  auto vertexView = [&](std::uint32_t v, const std::vector<Eigen::Vector3d>* cl) {
+
+  ConfigView vertexView(std::uint32_t v, const std::vector<Eigen::Vector3d>* cl) const {
     ConfigView c;
     c.phi = r.phi(v).data();
     c.alpha_base = r.alphaBase(v).data();
     c.tip = r.tip(v).data();
     c.centreline = cl;
     return c;
-  };
-  auto vertexCentreline = [&](std::uint32_t v, std::vector<Eigen::Vector3d>& out) {
+  }
+  void vertexCentreline(std::uint32_t v, std::vector<Eigen::Vector3d>& out) const {
     im.evaluator->centreline(r.phi(v).data(), r.alphaTip(v).data(), cl_step, out);
-  };
-  if (im.cl.size() < 1) im.cl.resize(1);
+  }
 
+  bool source(const Configuration& cur);
+  bool targets(const Eigen::Vector3d& p_WTarget);
+  bool search();
+  void smooth();
+};
+
+bool Planner::Query::source(const Configuration& cur) {
   // --- Source (8)-(9).
-  const Eigen::Vector3d p_BCur = X_WB_.inverse() * cur.p_WTip;
-  const bool have_cl = im.evaluator != nullptr;
+  const Eigen::Vector3d p_BCur = X_WB.inverse() * cur.p_WTip;
   res.source_h_cl = have_cl;
   ConfigView cv;
   cv.phi = cur.phi.data();
@@ -378,9 +404,9 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   if (res.source_vertex != kNoVertex) {
     res.source_method =
         best_t.f_ee < ep.eps_min ? SourceMethod::kCoincident : SourceMethod::kCriteria8;
-  } else if (options_.allow_source_fallback) {
-    im.tip_index->nearest(p_BCur.data(), options_.source_fallback_radius,
-                          options_.source_fallback_count, im.found);
+  } else if (options.allow_source_fallback) {
+    im.tip_index->nearest(p_BCur.data(), options.source_fallback_radius,
+                          options.source_fallback_count, im.found);
     std::sort(im.found.begin(), im.found.end());
     for (std::uint32_t v : im.found) {
       PairTerms t = pairTerms(dims, cv, vertexView(v, nullptr));
@@ -401,34 +427,35 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   res.times.source_s = core::secondsSince(t_start);
   if (res.source_vertex == kNoVertex) {
     res.status = PlanStatus::kNoSource;
-    res.query_time_s = core::secondsSince(t_start);
-    return res;
+    return false;
   }
   res.source_weight = best_w;
   res.source_f_ee = best_t.f_ee;
-  const std::uint32_t src = res.source_vertex;
+  src = res.source_vertex;
+  return true;
+}
 
+bool Planner::Query::targets(const Eigen::Vector3d& p_WTarget) {
   // --- Candidates and the target set V^T (10).
   const auto t_targets = Clock::now();
-  const Eigen::Vector3d p_BT = X_WB_.inverse() * p_WTarget;
-  im.tip_index->radius(p_BT.data(), options_.target_radius, im.found);
+  const Eigen::Vector3d p_BT = X_WB.inverse() * p_WTarget;
+  im.tip_index->radius(p_BT.data(), options.target_radius, im.found);
   res.candidates = im.found.size();
   std::vector<std::pair<double, std::uint32_t>> near;
   near.reserve(im.found.size());
   for (std::uint32_t v : im.found) {
-    if (component_[v] == component_[src]) near.emplace_back((r.tip(v) - p_BT).norm(), v);
+    if (component[v] == component[src]) near.emplace_back((r.tip(v) - p_BT).norm(), v);
   }
   std::sort(near.begin(), near.end());
-  if (options_.max_target_candidates > 0 &&
-      near.size() > static_cast<std::size_t>(options_.max_target_candidates)) {
-    near.resize(static_cast<std::size_t>(options_.max_target_candidates));
+  if (options.max_target_candidates > 0 &&
+      near.size() > static_cast<std::size_t>(options.max_target_candidates)) {
+    near.resize(static_cast<std::size_t>(options.max_target_candidates));
   }
   res.reachable_candidates = near.size();
   if (res.candidates == 0 || near.empty()) {
     res.status = res.candidates == 0 ? PlanStatus::kNoCandidates : PlanStatus::kNotConnected;
     res.times.targets_s = core::secondsSince(t_targets);
-    res.query_time_s = core::secondsSince(t_start);
-    return res;
+    return false;
   }
   const std::size_t nc = near.size();
   if (have_cl) {
@@ -438,8 +465,7 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   auto candView = [&](std::size_t i) {
     return vertexView(near[i].second, have_cl ? &im.cl[i] : nullptr);
   };
-  const std::size_t want =
-      std::min(nc, static_cast<std::size_t>(std::max(1, options_.max_targets)));
+  const std::size_t want = std::min(nc, static_cast<std::size_t>(std::max(1, options.max_targets)));
   std::vector<double> summed(nc, 0.0);
   std::vector<char> chosen(nc, 0);
   std::size_t pick = 0;  // the candidate nearest p^T
@@ -460,23 +486,26 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
     pick = next;
   }
   res.times.targets_s = core::secondsSince(t_targets);
+  return true;
+}
 
+bool Planner::Query::search() {
   // --- A* (parallel per target, or one multi-goal search).
   const auto t_search = Clock::now();
-  const GraphView g = graph();
+  const GraphView g = planner.graph();
   SearchOptions so;
-  so.weight = options_.heuristic_weight;
-  so.heuristic = options_.heuristic;
-  so.active_landmarks = options_.active_landmarks;
+  so.weight = options.heuristic_weight;
+  so.heuristic = options.heuristic;
+  so.active_landmarks = options.active_landmarks;
   std::atomic<double> bound{std::numeric_limits<double>::infinity()};
-  if (options_.share_bound && so.weight == 1.0) so.bound = &bound;
+  if (options.share_bound && so.weight == 1.0) so.bound = &bound;
   // The searches run in search ids (SearchGraph); the result is mapped back.
   const std::uint32_t src_s = im.graph->searchId(src);
   std::vector<std::uint32_t> targets_s(res.targets.size());
   for (std::size_t i = 0; i < targets_s.size(); ++i)
     targets_s[i] = im.graph->searchId(res.targets[i]);
   std::vector<SearchResult> results;
-  if (options_.mode == SearchMode::kMultiTarget) {
+  if (options.mode == SearchMode::kMultiTarget) {
     results.push_back(astar(g, im.pool->data(0), src_s, targets_s.data(), targets_s.size(), so));
   } else {
     results.resize(targets_s.size());
@@ -493,15 +522,17 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   res.times.search_s = core::secondsSince(t_search);
   if (win == results.size()) {  // cannot happen within one component; never hang or lie
     res.status = PlanStatus::kNotConnected;
-    res.query_time_s = core::secondsSince(t_start);
-    return res;
+    return false;
   }
   res.status = PlanStatus::kFound;
   res.cost = results[win].cost;
   res.target_vertex = im.graph->roadmapId(results[win].goal);
   res.path_vertices = std::move(results[win].path);
   for (std::uint32_t& v : res.path_vertices) v = im.graph->roadmapId(v);
+  return true;
+}
 
+void Planner::Query::smooth() {
   // --- Smoothing: centripetal Catmull-Rom through the world-frame tips of the path's vertices
   // (smoothControls).
   const auto t_smooth = Clock::now();
@@ -509,11 +540,24 @@ PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_W
   ctl.reserve(res.path_vertices.size());
   for (std::size_t k = 0; k < res.path_vertices.size(); ++k) {
     const std::uint32_t v = res.path_vertices[k];
-    ctl.push_back({X_WB_ * Eigen::Vector3d(r.tip(v)), v, static_cast<std::uint32_t>(k),
+    ctl.push_back({X_WB * Eigen::Vector3d(r.tip(v)), v, static_cast<std::uint32_t>(k),
                    r.phi(v).data(), r.alphaTip(v).data(), r.alphaBase(v).data()});
   }
-  smoothControls(options_, dims, ctl, res.samples, res.path_length);
+  smoothControls(options, dims, ctl, res.samples, res.path_length);
   res.times.smooth_s = core::secondsSince(t_smooth);
+}
+
+PlanResult Planner::planRaw(const Configuration& cur, const Eigen::Vector3d& p_WTarget) const {
+  const auto t_start = Clock::now();
+  const roadmap::Dims dims = roadmap_->dims();
+  if (cur.phi.size() != dims.num_sections || cur.alpha_base.size() != dims.num_tubes ||
+      cur.alpha_tip.size() != dims.num_tubes) {
+    throw std::invalid_argument("planner: configuration has the wrong number of joints");
+  }
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  PlanResult res;
+  Query q(*this, t_start, res);
+  if (q.source(cur) && q.targets(p_WTarget) && q.search()) q.smooth();
   res.query_time_s = core::secondsSince(t_start);
   return res;
 }

@@ -221,6 +221,7 @@ class Planner {
 
  private:
   struct Impl;
+  struct Query;  ///< one planRaw call (planner.cpp)
   std::shared_ptr<const roadmap::Roadmap> roadmap_;
   PlannerOptions options_;
   Eigen::Isometry3d X_WB_;
