@@ -37,28 +37,27 @@ class SceneEvaluator final : public SampleEvaluator {
 
   void centreline(const double* phi, const double* alpha_tip, double step,
                   std::vector<Eigen::Vector3d>& out) override {
-    const int nt = robot_->numTubes();
-    for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
-    robot_->tubeEndsFromPhi(phi, s_end_.data());
-    kinematics::PassOptions po;
-    po.arc_step = th_.arc_step_fk;
-    po.jacobian = false;
-    po.shape = true;
-    kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
+    shapePass(phi, alpha_tip, false);
     resamplePolyline(kin_.s.data(), kin_.p_BC.data(), kin_.num_points, step, out);
   }
 
  private:
-  bool test(const double* phi, const double* alpha_tip, const AcceptThresholds& thr,
-            VertexRecord& out) {
+  /// One tip-to-base pass with the shape (and J_TB when asked) into kin_, at eps_Arc,FK.
+  void shapePass(const double* phi, const double* alpha_tip, bool jacobian) {
     const int nt = robot_->numTubes();
     for (int i = 0; i < nt; ++i) tip_[i] = alpha_tip[i];
     robot_->tubeEndsFromPhi(phi, s_end_.data());
     kinematics::PassOptions po;
     po.arc_step = th_.arc_step_fk;
-    po.jacobian = true;
+    po.jacobian = jacobian;
     po.shape = true;
     kinematics::solveTipToBase(*robot_, s_end_, tip_, po, kin_);
+  }
+
+  bool test(const double* phi, const double* alpha_tip, const AcceptThresholds& thr,
+            VertexRecord& out) {
+    const int nt = robot_->numTubes();
+    shapePass(phi, alpha_tip, true);
     if (!(kin_.S > 0)) return false;  // locally unstable: d_sta < 0 for sure
     anatomy::CollisionOptions co = scene::collisionOptions(th_, false);
     co.early_exit_below = thr.d_col;  // the stage's threshold (the coordinator may change it)

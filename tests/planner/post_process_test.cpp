@@ -5,7 +5,9 @@
 // finer than it checks); results are deterministic.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
+#include <stdexcept>
 
 #include "ctr/core/units.h"
 #include "ctr/planner/path_quality.h"
@@ -18,6 +20,28 @@
 
 namespace ctr::planner {
 namespace {
+
+// A roadmap built by the real builder on the synthetic scene, its raw planner (one thread,
+// 6 mm target radius), evaluator and strictest thresholds; `tag` names the build's files.
+struct SyntheticRig {
+  std::uint64_t seed = test::testSeed();
+  roadmap::SamplingProblem problem = roadmap::syntheticProblem();
+  std::shared_ptr<const roadmap::Roadmap> r;
+  PlannerOptions o;
+  std::unique_ptr<Planner> raw;
+  std::unique_ptr<roadmap::SampleEvaluator> ev;
+  roadmap::AcceptThresholds thr;
+  explicit SyntheticRig(const char* tag) {
+    const roadmap::BuildRequest q = test::syntheticBuildRequest(tag, seed);
+    if (!roadmap::buildRoadmap(problem, q).complete) throw std::runtime_error("build failed");
+    r = roadmap::Roadmap::open(q.out_path);
+    o.threads = 1;
+    o.target_radius = 6e-3;
+    raw = std::make_unique<Planner>(r, problem, Eigen::Isometry3d::Identity(), o);
+    ev = problem.make_evaluator();
+    thr = strictestThresholds(*r);
+  }
+};
 
 TEST(PlannerPostProcess, SafeShorterDeterministic) {
   const auto seed = test::testSeed();
@@ -119,17 +143,13 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
 // than walking every segment from its start (probe_levels 0), and every chain it returns still
 // passes (7) point by point (counts, not timings).
 TEST(PlannerPostProcess, ProbesSpareEvaluations) {
-  const auto seed = test::testSeed();
-  roadmap::SamplingProblem problem = roadmap::syntheticProblem();
-  const roadmap::BuildRequest q = test::syntheticBuildRequest("probe", seed);
-  ASSERT_TRUE(roadmap::buildRoadmap(problem, q).complete);
-  const auto r = roadmap::Roadmap::open(q.out_path);
-  PlannerOptions o;
-  o.threads = 1;
-  o.target_radius = 6e-3;
-  Planner raw(r, problem, Eigen::Isometry3d::Identity(), o);
-  auto ev = problem.make_evaluator();
-  const roadmap::AcceptThresholds thr = strictestThresholds(*r);
+  const SyntheticRig rig("probe");
+  const auto& r = rig.r;
+  const PlannerOptions& o = rig.o;
+  Planner& raw = *rig.raw;
+  auto& ev = rig.ev;
+  const roadmap::AcceptThresholds& thr = rig.thr;
+  const auto seed = rig.seed;
   ShortcutOptions probed = o.shortcut, walked = o.shortcut;
   walked.probe_levels = 0;
   std::mt19937_64 rng(seed);
@@ -185,17 +205,13 @@ double chainTip(const std::vector<ChainPoint>& chain) {
 // length, not higher in (9), every point passes (7) re-evaluated, the ends stay. Over the
 // seeded queries at least one loop goes (the synthetic space is mostly free).
 TEST(PlannerPostProcess, LoopsAreRemovedSafely) {
-  const auto seed = test::testSeed();
-  roadmap::SamplingProblem problem = roadmap::syntheticProblem();
-  const roadmap::BuildRequest q = test::syntheticBuildRequest("loops", seed);
-  ASSERT_TRUE(roadmap::buildRoadmap(problem, q).complete);
-  const auto r = roadmap::Roadmap::open(q.out_path);
-  PlannerOptions o;
-  o.threads = 1;
-  o.target_radius = 6e-3;
-  Planner raw(r, problem, Eigen::Isometry3d::Identity(), o);
-  auto ev = problem.make_evaluator();
-  const roadmap::AcceptThresholds thr = strictestThresholds(*r);
+  const SyntheticRig rig("loops");
+  const auto& r = rig.r;
+  const PlannerOptions& o = rig.o;
+  Planner& raw = *rig.raw;
+  auto& ev = rig.ev;
+  const roadmap::AcceptThresholds& thr = rig.thr;
+  const auto seed = rig.seed;
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::uint32_t> pick(
       0, static_cast<std::uint32_t>(r->numVertices() - 1));
