@@ -64,12 +64,33 @@ void checkPlyHeader(const std::string& path, bool ply_name) {
   const auto size = static_cast<std::uint64_t>(in.tellg());
   in.seekg(0);
   std::uint64_t total = 0;
+  int elements = 0;
   for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // The header is text: a control byte in it (NUL, vertical tab, ...) is a damaged or hostile
+    // file, and assimp's parser, which splits its lines its own way, spun for more than 10 s on
+    // one (the mesh fuzzer: tests/fuzz/regressions/mesh/ply_control_bytes_in_header). Bytes
+    // above ASCII only in comments (a UTF-8 comment is harmless).
+    bool high = false;
+    for (const char ch : line) {
+      const auto u = static_cast<unsigned char>(ch);
+      if ((u < 0x20 && ch != '\t') || u == 0x7f) {
+        fail(path, "PLY header line " + std::to_string(n + 1) + ": a control byte (" +
+                       std::to_string(static_cast<int>(u)) + ")");
+      }
+      high = high || u >= 0x80;
+    }
     std::istringstream ks(line);
     std::string keyword;
     ks >> keyword;
-    if (keyword == "end_header") return;
+    if (high && keyword != "comment" && keyword != "obj_info") {
+      fail(path,
+           "PLY header line " + std::to_string(n + 1) + ": a byte above ASCII outside a comment");
+    }
+    if (keyword == "end_header") {
+      if (elements == 0) fail(path, "PLY header declares no element");
+      return;
+    }
     // Only the PLY header keywords: assimp's parser loops without end on some malformed header
     // lines (found by the mesh fuzzer: tests/fuzz/regressions/mesh/ply_bad_header_keyword).
     if (n > 0 && keyword != "format" && keyword != "comment" && keyword != "obj_info" &&
@@ -107,6 +128,7 @@ void checkPlyHeader(const std::string& path, bool ply_name) {
       continue;
     }
     if (keyword != "element") continue;
+    ++elements;
     std::istringstream ls(line);
     std::string word, name, count;
     ls >> word >> name >> count;

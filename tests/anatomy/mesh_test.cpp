@@ -145,6 +145,28 @@ TEST(MeshLoad, BrokenFilesNameFileAndReason) {
   ply = cubePly();
   ply.replace(ply.find("ascii"), 5, "asci");
   expectRefusal(writeText("asci.ply", ply), LengthUnit::kMillimetre, "unknown format 'asci'");
+  // A control byte in the header (the fuzzer's find had NULs in the format line and a vertical
+  // tab after end_header), and a header without an element.
+  ply = cubePly();
+  ply.replace(ply.find("ascii"), 5, std::string("ascii\0\0", 7));
+  expectRefusal(writeText("nul.ply", ply), LengthUnit::kMillimetre, "line 2: a control byte (0)");
+  ply = cubePly();
+  ply.replace(ply.find("end_header"), 10, "end_header\v");
+  expectRefusal(writeText("vt.ply", ply), LengthUnit::kMillimetre, "a control byte (11)");
+  expectRefusal(writeText("noelement.ply", "ply\nformat ascii 1.0\nend_header\n"),
+                LengthUnit::kMillimetre, "declares no element");
+  ply = cubePly();
+  ply.replace(ply.find("element face"), 7, "element\xc3\xa9");
+  expectRefusal(writeText("latin.ply", ply), LengthUnit::kMillimetre,
+                "above ASCII outside a comment");
+  // A UTF-8 comment is fine.
+  ply = cubePly();
+  ply.insert(ply.find("element vertex"), "comment r\xc3\xa9sum\xc3\xa9 de la t\xc3\xaate\n");
+  {
+    MeshReport rep;
+    const TriangleMesh m = loadMesh(writeText("utf8.ply", ply), LengthUnit::kMillimetre, &rep);
+    EXPECT_EQ(m.triangles.size(), 12u);
+  }
   // Not a mesh at all.
   expectRefusal(writeText("garbage.obj", "this is not a mesh\n"), LengthUnit::kMillimetre, "");
   EXPECT_THROW(parseLengthUnit("cm"), std::invalid_argument);
