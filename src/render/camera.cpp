@@ -59,10 +59,12 @@ CameraPose cameraFromTip(CameraKind kind, const scene::Scene& scene, bool have_t
   switch (kind) {
     case CameraKind::kOverview: {
       // The working region, fixed for a scene (a video's camera does not move): the base, the
-      // targets and the robot at the scene's start; the whole anatomy when there is no robot.
+      // targets and the part of the robot at the scene's given start that lies inside the
+      // anatomy's bounds (the tubes' proximal lengths behind the base are outside the patient);
+      // a scene without a start begins retracted, at the base. The whole anatomy only for a
+      // scene with neither a robot nor targets.
       Eigen::AlignedBox3d box(base_W, base_W);
       for (const Eigen::Vector3d& t : scene.targets_W) box.extend(t);
-      bool robot = false;
       if (scene.robot && scene.start_phi.size() == scene.robot->numSections() &&
           scene.start_alpha_tip.size() == scene.robot->numTubes()) {
         Eigen::VectorXd q(scene.robot->numJoints());
@@ -70,11 +72,19 @@ CameraPose cameraFromTip(CameraKind kind, const scene::Scene& scene, bool have_t
         RobotShaper shaper(*scene.robot);
         RobotShape shape;
         if (shaper.compute(scene, q, shape)) {
-          for (const Eigen::Vector3d& p : shape.p_W) box.extend(p);
-          robot = true;
+          Eigen::AlignedBox3d inside;
+          if (scene.anatomy) {
+            const Eigen::AlignedBox3d b = scene.anatomy->bounds();
+            inside = Eigen::AlignedBox3d(b.min().array() - 0.005, b.max().array() + 0.005);
+          }
+          for (const Eigen::Vector3d& p : shape.p_W) {
+            if (!scene.anatomy || inside.contains(p)) box.extend(p);
+          }
         }
       }
-      if (!robot && scene.anatomy) box.extend(scene.anatomy->bounds());
+      if (!scene.robot && scene.targets_W.empty() && scene.anatomy) {
+        box.extend(scene.anatomy->bounds());
+      }
       const Eigen::Vector3d centre = box.center();
       const double radius = std::max(0.5 * box.diagonal().norm(), 0.01) * 1.1;
       const double side = base_W.x() >= centre.x() ? 1.0 : -1.0;
