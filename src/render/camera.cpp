@@ -61,10 +61,11 @@ CameraPose cameraFromTip(CameraKind kind, const scene::Scene& scene, bool have_t
       // The working region, fixed for a scene (a video's camera does not move): the base, the
       // targets and the part of the robot at the scene's given start that lies inside the
       // anatomy's bounds (the tubes' proximal lengths behind the base are outside the patient);
-      // a scene without a start begins retracted, at the base. The whole anatomy only for a
-      // scene with neither a robot nor targets.
+      // a scene without a start begins retracted, at the base. The whole anatomy for a scene
+      // with neither targets nor a start (nothing but the base to frame).
       Eigen::AlignedBox3d box(base_W, base_W);
       for (const Eigen::Vector3d& t : scene.targets_W) box.extend(t);
+      bool start = false;
       if (scene.robot && scene.start_phi.size() == scene.robot->numSections() &&
           scene.start_alpha_tip.size() == scene.robot->numTubes()) {
         Eigen::VectorXd q(scene.robot->numJoints());
@@ -80,9 +81,10 @@ CameraPose cameraFromTip(CameraKind kind, const scene::Scene& scene, bool have_t
           for (const Eigen::Vector3d& p : shape.p_W) {
             if (!scene.anatomy || inside.contains(p)) box.extend(p);
           }
+          start = true;
         }
       }
-      if (!scene.robot && scene.targets_W.empty() && scene.anatomy) {
+      if (!start && scene.targets_W.empty() && scene.anatomy) {
         box.extend(scene.anatomy->bounds());
       }
       const Eigen::Vector3d centre = box.center();
