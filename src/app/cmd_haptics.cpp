@@ -16,8 +16,8 @@
 #include "ctr/core/stop.h"
 #include "ctr/haptics/config.h"
 #include "ctr/haptics/device.h"
+#include "ctr/haptics/log_file.h"
 #include "ctr/haptics/loop.h"
-#include "ctr/haptics/session_log.h"
 #include "ctr/haptics/sim_device.h"
 #if defined(CTR_HAPTICS_HAS_ANATOMY)
 #include "ctr/anatomy/anatomy.h"
@@ -171,7 +171,9 @@ void runHaptics(const RunCli& c) {
   }
   haptics::HapticTick tick(cfg.tick, loadSurface(c.anatomy));
   auto channels = std::make_unique<haptics::HapticChannels>();
-  const std::string header = "device = " + std::string(dev->kind()) + " " + port +
+  const std::string header = "format = " + std::string(haptics::kHapticsLogFormat) + " " +
+                             std::to_string(haptics::kLogVersion) +
+                             "\ndevice = " + std::string(dev->kind()) + " " + port +
                              "\nconfig = " + cfg_path + "\nanatomy = " + c.anatomy + "\n";
   haptics::HapticLoop loop(*dev, tick, *channels, cfg.loop, c.log, header);
   loop.start();  // first: the loop must be sending FORCE before the device watchdog runs

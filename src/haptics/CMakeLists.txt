@@ -13,7 +13,7 @@ configure_file(default_haptics.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_haptic
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CTR_DEFAULT_HAPTICS_YAML})
 set(CTR_HAPTICS_SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/default_haptics.cpp crc32c.cpp cobs.cpp protocol.cpp friction.cpp constraints.cpp tick.cpp
-  serial_device.cpp sim_device.cpp sim_pty.cpp sim_protocol.cpp sim_tick.cpp fault_spec.cpp keyboard_device.cpp session_log.cpp loop.cpp config.cpp)
+  serial_device.cpp sim_device.cpp sim_pty.cpp sim_protocol.cpp sim_tick.cpp fault_spec.cpp keyboard_device.cpp log_record.cpp log_v1.cpp log_file.cpp loop.cpp config.cpp)
 set(CTR_HAPTICS_PUBLIC_DEPS ctr_core Eigen3::Eigen Threads::Threads)
 if(TARGET ctr_anatomy AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/anatomy_surface.cpp)
   list(APPEND CTR_HAPTICS_SOURCES anatomy_surface.cpp)

@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -186,7 +187,7 @@ class SessionLogger {
       }
     });
   }
-  HapticsLogWriter writer_;
+  LogWriter writer_;
   std::unique_ptr<Queue> queue_;
   std::atomic<bool> running_{true}, failed_{false};
   core::WorkerError error_;
@@ -299,28 +300,26 @@ void HapticLoop::tickOnce(double t_s, double latency_s) {
   ch_.set_point.store(sp);
 
   if (logger_) {
-    LogRecord r;
+    // The haptics log's record: the haptic and IK parts (no robot, no session: log_record.h).
+    LogRecord& r = log_record_;
     r.tick = n;
     r.t_s = t_s;
     r.latency_s = latency_s;
     r.device = state_.sample();
-    for (int i = 0; i < 3; ++i) {
-      r.p_W[i] = out_.p_W[i];
-      r.f_D[i] = out_.f_D[i];
-      r.f_gvf_D[i] = out_.f_gvf_D[i];
-      r.f_frvf_D[i] = out_.f_frvf_D[i];
-      r.ik_tip_W[i] = ik_.p_W_tip[i];
-    }
-    r.mode = out_.mode;
-    r.fault = static_cast<std::uint32_t>(fault);
-    r.d_path = out_.d_path;
-    r.d_wall = out_.d_wall;
-    r.ik_seq = ik_.seq;
-    r.ik_n_q = ik_.n_q;
-    r.ik_q = ik_.q_opt;
+    r.fault = static_cast<std::uint32_t>(fault_in);
+    r.armed = in.armed ? 1 : 0;
+    r.fresh = fresh ? 1 : 0;
+    setTickOutput(r, out_);
+    r.ik_improvements = ik_.improvements;
+    r.ik_age_s = ik_.seq != 0 ? std::max(0.0, sp.t_s - ik_.t_s) : 0.0;
+    r.ik_tip_W = ik_.p_W_tip;
+    r.ik_error = ik_.error;
     r.ik_cost = ik_.cost;
     r.ik_d_col = ik_.d_col;
     r.ik_d_sta = ik_.d_sta;
+    r.ik_safe = ik_.safe ? 1 : 0;
+    r.n_q = ik_.n_q;
+    r.ik_q = ik_.q_opt;
     logger_->push(r);
   }
   if (sink_) {

@@ -361,13 +361,7 @@ void SessionEngine::finish(const DeviceInput& in, bool device_ok, const IkView& 
   r.fault = in.fault;
   r.armed = in.armed ? 1 : 0;
   r.fresh = in.fresh ? 1 : 0;
-  copy3(out_.p_W, r.p_W);
-  copy3(out_.f_D, r.f_D);
-  copy3(out_.f_gvf_D, r.f_gvf_D);
-  copy3(out_.f_frvf_D, r.f_frvf_D);
-  r.d_path = out_.d_path;
-  r.d_wall = out_.d_wall;
-  r.haptic_mode = out_.mode;
+  haptics::setTickOutput(r, out_);
   r.ik_improvements = v.improvements;
   r.ik_age_s = v.age_s;
   copy3(v.tip_W, r.ik_tip_W);

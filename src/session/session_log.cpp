@@ -5,52 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "ctr/core/device_sample.h"
-#include "ctr/core/field_visitor.h"
-
 namespace ctr::session {
 namespace {
-
-// Every field in file order: f(name, value&). Names are built only when kNames (CSV header).
-template <bool kNames = false, class R, class F>
-void visitRecord(R& r, F&& fn) {
-  core::FieldVisitor<kNames, F> f{fn};
-  f("tick", r.tick);
-  f("t_s", r.t_s);
-  f("latency_s", r.latency_s);
-  core::visitDeviceSample(f, r.device);
-  f("fault", r.fault);
-  f("armed", r.armed);
-  f("fresh", r.fresh);
-  f.vec("p_W", r.p_W);
-  f.vec("f_D", r.f_D);
-  f.vec("f_gvf_D", r.f_gvf_D);
-  f.vec("f_frvf_D", r.f_frvf_D);
-  f("d_path", r.d_path);
-  f("d_wall", r.d_wall);
-  f("haptic_mode", r.haptic_mode);
-  f("ik_improvements", r.ik_improvements);
-  f("ik_age_s", r.ik_age_s);
-  f.vec("ik_tip_W", r.ik_tip_W);
-  f("ik_error", r.ik_error);
-  f("ik_cost", r.ik_cost);
-  f("ik_d_col", r.ik_d_col);
-  f("ik_d_sta", r.ik_d_sta);
-  f("ik_safe", r.ik_safe);
-  f("n_q", r.n_q);
-  f.arr("ik_q", r.ik_q, r.ik_q.size());
-  f.arr("robot_q", r.robot_q, r.robot_q.size());
-  f.vec("robot_tip_W", r.robot_tip_W);
-  f("robot_d_col", r.robot_d_col);
-  f("robot_d_sta", r.robot_d_sta);
-  f("robot_step", r.robot_step);
-  f("mode", r.mode);
-  f("target", r.target);
-  f("targets_done", r.targets_done);
-  f("supervisor", r.supervisor);
-  f("sp_in_workspace", r.sp_in_workspace);
-  f("path_id", r.path_id);
-}
 
 template <class T>
 void put(std::vector<std::uint8_t>& b, T v) {
@@ -75,13 +31,6 @@ struct Cursor {
     p += n;
   }
 };
-
-std::size_t computeBytes() {
-  SessionRecord r;
-  std::size_t n = 0;
-  visitRecord(r, [&](const char*, auto& v) { n += sizeof(v); });
-  return n;
-}
 
 void serialise(const Event& e, std::vector<std::uint8_t>& b) {
   put(b, e.tick);
@@ -168,28 +117,12 @@ const char* toString(ActionSource s) {
   return "unknown";
 }
 
-std::size_t sessionRecordBytes() {
-  static const std::size_t n = computeBytes();
-  return n;
-}
-
-bool sameRecord(const SessionRecord& a, const SessionRecord& b) {
-  std::vector<std::uint8_t> x, y;
-  x.reserve(sessionRecordBytes());
-  y.reserve(sessionRecordBytes());
-  visitRecord(a, [&](const char*, const auto& v) { put(x, v); });
-  visitRecord(b, [&](const char*, const auto& v) { put(y, v); });
-  return x == y;
-}
-
 SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
                                    double start_unix_s, std::uint32_t records_per_block)
     : path_(path),
-      w_(path, header_text,
-         haptics::LogContainer{kSessionLogVersion, static_cast<std::uint32_t>(sessionRecordBytes()),
-                               start_unix_s}),
+      w_(path, header_text, records_per_block, start_unix_s),
       per_block_(records_per_block ? records_per_block : 100) {
-  recs_.reserve(per_block_ * sessionRecordBytes());
+  recs_.reserve(per_block_ * haptics::logRecordBytes());
 }
 
 SessionLogWriter::~SessionLogWriter() {
@@ -200,7 +133,9 @@ SessionLogWriter::~SessionLogWriter() {
 }
 
 void SessionLogWriter::append(const SessionRecord& r) {
-  visitRecord(r, [&](const char*, const auto& v) { put(recs_, v); });
+  const std::size_t at = recs_.size();
+  recs_.resize(at + haptics::logRecordBytes());
+  haptics::encodeLogRecord(r, recs_.data() + at);
   ++records_;
   if (++n_recs_ >= per_block_) flush();
 }
@@ -266,40 +201,35 @@ void parseHeader(const std::string& text, std::map<std::string, std::string>& ke
 }
 
 std::uint32_t logVersion(const std::string& path) {
-  haptics::SessionLogReader r(path, kSessionLogVersion);
+  haptics::LogReader r(path);
   return r.info().version;
 }
 
-SessionLog readSessionLog(const std::string& path) {
-  haptics::SessionLogReader r(path, kSessionLogVersion);
+bool isSessionLog(const SessionLog& log) {
+  if (log.info.version < 2) return false;
+  const auto f = log.header.find("format");
+  return f == log.header.end() || f->second.rfind(haptics::kHapticsLogFormat, 0) != 0;
+}
+
+SessionLog readLog(const std::string& path) {
+  haptics::LogReader r(path);
   SessionLog log;
-  if (r.info().version == 1) {
-    throw std::runtime_error("session log " + path +
-                             ": version 1 (a haptics-only log of `ctrguide haptics`: no robot, "
-                             "IK or events); `log info` and `log export` read it, replay and "
-                             "metrics need a session log v2 (`ctrguide session --log`)");
-  }
-  if (r.info().record_bytes != sessionRecordBytes()) {
-    throw std::runtime_error("session log " + path + ": record size " +
-                             std::to_string(r.info().record_bytes) + ", this program writes " +
-                             std::to_string(sessionRecordBytes()));
-  }
   parseHeader(r.info().header_text, log.header, log.sections);
   std::uint16_t type;
   std::uint32_t count, bytes;
   const std::uint8_t* payload;
-  const std::size_t rb = sessionRecordBytes();
-  while (r.nextBlock(type, count, payload, bytes)) {
-    Cursor c{payload, payload + bytes};
-    try {
-      if (type == haptics::kLogBlockRecords) {
-        if (std::uint64_t{bytes} != std::uint64_t{count} * rb) throw std::runtime_error("size");
-        for (std::uint32_t i = 0; i < count; ++i) {
-          SessionRecord rec;
-          visitRecord(rec, [&](const char*, auto& v) { c.get(v); });
-          log.records.push_back(rec);
-        }
-      } else if (type == haptics::kLogBlockEvents) {
+  bool damaged = false;
+  while (!damaged && r.nextBlock(type, count, payload, bytes)) {
+    if (type == haptics::kLogBlockRecords) {  // its size is checked by the reader
+      const std::size_t at = log.records.size();
+      log.records.resize(at + count);
+      for (std::uint32_t i = 0; i < count; ++i) r.record(payload, i, log.records[at + i]);
+    } else if (type == haptics::kLogBlockEvents) {
+      // A block's events are taken whole or not at all: a malformed one is damage, which ends
+      // the log there with what came before it kept (as the reader does for records).
+      std::vector<Event> events;
+      Cursor c{payload, payload + bytes};
+      try {
         for (std::uint32_t i = 0; i < count; ++i) {
           Event e;
           std::uint16_t kind;
@@ -321,16 +251,21 @@ SessionLog readSessionLog(const std::string& path) {
           e.kind = static_cast<EventKind>(kind);
           e.action = static_cast<Action>(action);
           e.source = static_cast<ActionSource>(source);
-          log.events.push_back(std::move(e));
+          events.push_back(std::move(e));
         }
+      } catch (const std::runtime_error&) {
+        damaged = true;
+        continue;
       }
-    } catch (const std::runtime_error&) {
-      throw std::runtime_error("session log " + path + ": malformed block " +
-                               std::to_string(r.info().blocks) + " (type " + std::to_string(type) +
-                               ")");
+      for (Event& e : events) log.events.push_back(std::move(e));
     }
   }
   log.info = r.info();
+  if (damaged) {
+    log.info.clean_end = false;
+    log.info.end_detail = "damaged block " + std::to_string(log.info.blocks - 1) +
+                          ": malformed events (what came before it kept)";
+  }
   log.info.records = log.records.size();
   if (!log.records.empty()) {
     log.info.first_t_s = log.records.front().t_s;
@@ -340,15 +275,26 @@ SessionLog readSessionLog(const std::string& path) {
   return log;
 }
 
+SessionLog readSessionLog(const std::string& path) {
+  SessionLog log = readLog(path);
+  if (!isSessionLog(log)) {
+    throw std::runtime_error(
+        "session log " + path + ": " +
+        (log.info.version == 1 ? std::string("version 1, ") : std::string()) +
+        "a haptics-only log of `ctrguide haptics` (device and forces: no robot, no session); "
+        "`log info` and `log export` read it, replay and metrics need a session log "
+        "(`ctrguide session --log`)");
+  }
+  return log;
+}
+
 std::uint64_t exportSessionCsv(const SessionLog& log, const std::string& csv_path,
                                const std::string& events_csv) {
   std::ofstream out(csv_path);
   if (!out) throw std::runtime_error("cannot write " + csv_path);
-  core::writeCsvHeader<SessionRecord>(out, [](auto& r, auto&& f) { visitRecord<true>(r, f); });
+  haptics::writeLogRecordCsvHeader(out);
   out.precision(9);
-  for (const SessionRecord& r : log.records) {
-    core::writeCsvRow(out, r, [](auto& x, auto&& f) { visitRecord(x, f); });
-  }
+  for (const SessionRecord& r : log.records) haptics::writeLogRecordCsvRow(out, r);
   if (!out) throw std::runtime_error("writing " + csv_path + " failed");
   if (!events_csv.empty()) {
     std::ofstream ev(events_csv);

@@ -48,15 +48,15 @@ ctr_fuzz(haptics_yaml ctr_haptics)
 ctr_fuzz(mesh ctr_anatomy)
 ctr_fuzz(roadmap ctr_roadmap)
 ctr_fuzz(journal ctr_roadmap)
-ctr_fuzz(session_log ctr_haptics)
+ctr_fuzz(session_log ctr_haptics ctr_session)
 ctr_fuzz(wire ctr_haptics)
 ctr_fuzz(device_command ctr_haptics)
 
 # The seed corpora's generator (run by hand: fuzz_make_corpus <tests/fuzz/corpus>).
-if(TARGET ctr_roadmap AND TARGET ctr_haptics AND TARGET ctr_anatomy)
+if(TARGET ctr_roadmap AND TARGET ctr_haptics AND TARGET ctr_anatomy AND TARGET ctr_session)
   add_executable(fuzz_make_corpus ${CTR_FUZZ_DIR}/make_corpus.cpp)
   # matio: the MAT-file seeds of the mesh corpus (written with tests/anatomy/mat_writer.h).
-  target_link_libraries(fuzz_make_corpus PRIVATE ctr_roadmap ctr_haptics ctr_anatomy
+  target_link_libraries(fuzz_make_corpus PRIVATE ctr_roadmap ctr_haptics ctr_anatomy ctr_session
                                                  PkgConfig::CTR_MATIO)
   ctr_target_defaults(fuzz_make_corpus)
 endif()

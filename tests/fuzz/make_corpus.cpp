@@ -9,12 +9,13 @@
 
 #include "../anatomy/mat_writer.h"
 #include "ctr/anatomy/anatomy.h"
+#include "ctr/haptics/log_file.h"
 #include "ctr/haptics/protocol.h"
-#include "ctr/haptics/session_log.h"
 #include "ctr/roadmap/builder.h"
 #include "ctr/roadmap/local_planner.h"
 #include "ctr/roadmap/roadmap.h"
 #include "ctr/roadmap/synthetic.h"
+#include "ctr/session/session_log.h"
 
 using namespace ctr;
 
@@ -101,14 +102,15 @@ int main(int argc, char** argv) {
     save(dir + "/mesh/cube_v5_compressed.mat", 7, slurp(tmp + ".mat"));
   }
 
-  // Session log: 250 records in blocks of 100, and a summary (mode 1: CRCs fixed by the harness).
+  // Logs (version 2): 25 records in a block and a summary (mode 1: CRCs fixed by the harness).
+  // The v1 seeds small_v1*.ctrlog were written by the v1 writer (until 2026-12-25) and stay.
   {
-    haptics::HapticsLogWriter w(tmp + ".ctrlog", "device = fuzz seed\n", 100);
+    haptics::LogWriter w(tmp + ".ctrlog", "format = ctrguide haptics log 2\n", 100);
     for (int i = 0; i < 25; ++i) {
       haptics::LogRecord r;
       r.tick = static_cast<std::uint64_t>(i);
       r.t_s = i * 1e-3;
-      r.ik_n_q = 7;
+      r.n_q = 7;
       w.append(r);
     }
     w.flush();
@@ -116,6 +118,33 @@ int main(int argc, char** argv) {
   }
   save(dir + "/session_log/small.ctrlog", 1, slurp(tmp + ".ctrlog"));
   save(dir + "/session_log/small_strict.ctrlog", 0, slurp(tmp + ".ctrlog"));
+  // A session log with events (a plan with its path, an action) between record blocks.
+  {
+    session::SessionLogWriter w(tmp + ".ctrlog", "format = ctrguide session log 2\nseed = 1\n", 0.0,
+                                10);
+    for (int i = 0; i < 12; ++i) {
+      if (i == 3) {
+        session::Event e;
+        e.tick = 3;
+        e.kind = session::EventKind::kPlan;
+        e.text = "found";
+        e.path = {{0.0, 0.0, 0.01}, {0.001, 0.0, 0.02}};
+        w.event(e);
+        e.kind = session::EventKind::kAction;
+        e.action = session::Action::kRequestPlan;
+        e.source = session::ActionSource::kKey;
+        e.path.clear();
+        w.event(e);
+      }
+      session::SessionRecord r;
+      r.tick = static_cast<std::uint64_t>(i);
+      r.t_s = i * 1e-3;
+      r.target = 0;
+      w.append(r);
+    }
+    w.writeSummary("ticks = 12\n");
+  }
+  save(dir + "/session_log/session_events.ctrlog", 1, slurp(tmp + ".ctrlog"));
 
   // Roadmap: a tiny one on the synthetic scene (mode 1: checksums fixed by the harness).
   const roadmap::SamplingProblem problem = roadmap::syntheticProblem();

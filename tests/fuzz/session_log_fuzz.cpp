@@ -1,5 +1,6 @@
-// Session logs (every version the reader knows: 1): reading a file to its end and exporting it
-// never crashes and never allocates more than the file holds. With the first byte odd, the
+// Logs (every version the readers know: 1 and 2, haptics and session logs with their events):
+// reading a file to its end, record by record and whole with its events, never crashes and never
+// allocates more than the file holds. With the first byte odd, the
 // harness rewrites the header and block CRCs so that mutations reach the block parser.
 #include <cstdint>
 #include <cstring>
@@ -7,7 +8,8 @@
 #include <vector>
 
 #include "ctr/haptics/crc32c.h"
-#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/log_file.h"
+#include "ctr/session/session_log.h"
 #include "fuzz_util.h"
 
 namespace {
@@ -39,8 +41,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (data[0] & 1) fixCrcs(b);
   const std::string p = ctr::fuzz::writeTemp(b.data(), b.size(), ".ctrlog");
   try {
-    ctr::haptics::SessionLogReader r(p);
+    ctr::haptics::LogReader r(p);
     r.readAll();
+  } catch (const std::runtime_error&) {
+  }
+  try {
+    const ctr::session::SessionLog log = ctr::session::readLog(p);
+    (void)log;
   } catch (const std::runtime_error&) {
   }
   return 0;

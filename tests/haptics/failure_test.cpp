@@ -20,8 +20,8 @@
 #include "ctr/core/worker_error.h"
 #include "ctr/haptics/config.h"
 #include "ctr/haptics/device.h"
+#include "ctr/haptics/log_file.h"
 #include "ctr/haptics/loop.h"
-#include "ctr/haptics/session_log.h"
 #include "ctr/haptics/sim_device.h"
 
 using namespace ctr::haptics;
@@ -218,7 +218,7 @@ TEST(LoopFailure, DiskFullEndsTheSessionWithAValidLog) {
   if (WEXITSTATUS(status) == 20)
     GTEST_SKIP() << "the file system of " << log << " does not enforce RLIMIT_FSIZE";
   ASSERT_EQ(WEXITSTATUS(status), 0);
-  SessionLogReader r(log);
+  LogReader r(log);
   const LogInfo info = r.readAll();
   EXPECT_TRUE(info.clean_end) << info.end_detail;
   EXPECT_GT(info.records, 0u);

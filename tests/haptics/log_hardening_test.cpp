@@ -15,7 +15,7 @@
 
 #include "../support/temp_dir.h"
 #include "ctr/haptics/crc32c.h"
-#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/log_file.h"
 
 using namespace ctr::haptics;
 
@@ -72,7 +72,7 @@ TEST(SessionLogHardening, CountTimesRecordSizeWrapping32BitsIsNotRecords) {
   block(b, 1, static_cast<std::uint32_t>(count), bytes, bytes);
   const std::string p = tmp("wrap.ctrlog");
   save(p, b);
-  SessionLogReader r(p);
+  LogReader r(p);
   const LogInfo info = r.readAll();
   EXPECT_EQ(info.records, 0u);
   EXPECT_FALSE(info.clean_end) << "a block that is not its records is damage";
@@ -85,7 +85,7 @@ TEST(SessionLogHardening, CountTimesRecordSizeWrapping32BitsIsNotRecords) {
 TEST(SessionLogHardening, ALastBlockClaimingRecordsInZeroBytesIsDamage) {
   const std::string p = tmp("claims.ctrlog");
   {
-    HapticsLogWriter w(p, "h", 10);
+    LogWriter w(p, "h", 10);
     for (int i = 0; i < 25; ++i) {
       LogRecord r;
       r.tick = static_cast<std::uint64_t>(i);
@@ -97,7 +97,7 @@ TEST(SessionLogHardening, ALastBlockClaimingRecordsInZeroBytesIsDamage) {
   std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(in)), {});
   block(b, 1, 536870912u, 0, 0);
   save(p, b);
-  SessionLogReader r(p);
+  LogReader r(p);
   const LogInfo info = r.readAll();
   EXPECT_EQ(info.records, 25u);
   EXPECT_FALSE(info.clean_end);
@@ -108,13 +108,13 @@ TEST(SessionLogHardening, SizesBeyondTheFileAreRefusedBeforeAllocation) {
   // Header text claims 1 MiB in a 40-byte file.
   const std::string p = tmp("bigtext.ctrlog");
   save(p, header(1u << 20, "abcd"));
-  EXPECT_THROW(SessionLogReader r(p), std::runtime_error);
+  EXPECT_THROW(LogReader r(p), std::runtime_error);
   // A block claims 60 MiB of payload; the file holds 24 bytes of it.
   auto b = header(0, "");
   block(b, 1, 1, 60u << 20, 0);
   const std::string q = tmp("bigblock.ctrlog");
   save(q, b);
-  SessionLogReader r(q);
+  LogReader r(q);
   const LogInfo info = r.readAll();
   EXPECT_EQ(info.records, 0u);
   EXPECT_FALSE(info.clean_end);
@@ -136,7 +136,7 @@ TEST(SessionLogHardening, FileSizeLimitLeavesAValidLogUpToItsLastBlock) {
     rlimit rl{limit, limit};
     if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
     try {
-      HapticsLogWriter w(p, std::string(4000, 'h'), 10);
+      LogWriter w(p, std::string(4000, 'h'), 10);
       for (int i = 0; i < 1000; ++i) {
         LogRecord r;
         r.tick = static_cast<std::uint64_t>(i);
@@ -152,7 +152,7 @@ TEST(SessionLogHardening, FileSizeLimitLeavesAValidLogUpToItsLastBlock) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "child died of signal " << WTERMSIG(status);
   ASSERT_EQ(WEXITSTATUS(status), 0);
-  SessionLogReader r(p);
+  LogReader r(p);
   const LogInfo info = r.readAll();
   EXPECT_TRUE(info.clean_end) << info.end_detail;
   EXPECT_EQ(info.records, 30u);  // three complete blocks of ten
@@ -184,7 +184,7 @@ TEST(SessionLogHardening, RefusedFilesLeaveNoDescriptorOpen) {
   ::close(fd);
   const int before = openDescriptors();
   for (int i = 0; i < 200; ++i) {
-    EXPECT_THROW(SessionLogReader r(tmpl), std::runtime_error);
+    EXPECT_THROW(LogReader r(tmpl), std::runtime_error);
   }
   EXPECT_EQ(openDescriptors(), before);
   ::unlink(tmpl);

@@ -63,7 +63,7 @@ TEST_F(SessionE2e, TheSameSeedsWriteByteIdenticalLogs) {
   EXPECT_EQ(r1.ticks, 3000);
   EXPECT_EQ(r1.ticks, r2.ticks);
   const std::string ba = bytes(a);
-  EXPECT_GT(ba.size(), 3000u * sessionRecordBytes());
+  EXPECT_GT(ba.size(), 3000u * haptics::logRecordBytes());
   EXPECT_EQ(ba, bytes(b)) << "two deterministic runs with the same seeds differ";
   const SessionLog log = readSessionLog(a);
   EXPECT_EQ(log.info.start_unix_s, 0.0);  // no wall-clock value

@@ -1,17 +1,22 @@
 // Session logs v2 and the metrics (APP.md 4, 6), against values computed by hand: a log round
-// trip (every field, events with paths), a crash-cut file that keeps its complete blocks, a v1
-// log refused with a one-line reason, the inter-quartile mean against its definition, and the
+// trip (every field, events with paths), a crash-cut file that keeps its complete blocks, a
+// haptics log (v1 or today's) read but refused as a session with a one-line reason, a malformed
+// events block kept as damage, the inter-quartile mean against its definition, and the
 // metrics of synthetic logs (a straight line at constant speed, a known tracking error).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
-#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/crc32c.h"
+#include "ctr/haptics/log_file.h"
 #include "ctr/session/metrics.h"
 #include "ctr/session/session_log.h"
 
@@ -105,32 +110,72 @@ TEST(SessionLogV2, ACutFileKeepsItsCompleteBlocks) {
   std::filesystem::remove(path);
 }
 
-TEST(SessionLogV2, AVersion1LogIsRefusedWithAOneLineReason) {
-  const std::string path = tmpPath("v1.ctrlog");
+// Replay and metrics need a session: a haptics log (today's, or a v1 file of the last v1
+// writer) is refused with a one-line reason, and readLog() reads both.
+TEST(SessionLogV2, AHapticsLogIsReadButRefusedAsASession) {
+  const std::string path = tmpPath("haptics.ctrlog");
   {
-    haptics::HapticsLogWriter w(path, "device = sim\n");
-    w.append(haptics::LogRecord{});
+    haptics::LogWriter w(path, std::string("format = ") + haptics::kHapticsLogFormat + " 2\n");
+    haptics::LogRecord r;
+    r.tick = 7;
+    w.append(r);
   }
-  EXPECT_EQ(logVersion(path), 1u);
-  try {
-    readSessionLog(path);
-    FAIL() << "a v1 log was read as v2";
-  } catch (const std::runtime_error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("version 1"), std::string::npos) << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  const std::string v1 = std::string(CTR_SOURCE_DIR) + "/tests/data/logs/haptics_v1.ctrlog";
+  EXPECT_EQ(logVersion(path), 2u);
+  EXPECT_EQ(logVersion(v1), 1u);
+  for (const std::string& p : {path, v1}) {
+    const SessionLog any = readLog(p);
+    EXPECT_FALSE(isSessionLog(any)) << p;
+    EXPECT_FALSE(any.records.empty()) << p;
+    try {
+      readSessionLog(p);
+      FAIL() << "a haptics log was read as a session: " << p;
+    } catch (const std::runtime_error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("haptics-only log"), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
   }
-  // ... and the v1 reader refuses a v2 log, naming what reads it.
-  const std::string p2 = tmpPath("v2.ctrlog");
-  { SessionLogWriter w(p2, "format = 2\n", 0.0); }
-  try {
-    haptics::SessionLogReader r(p2);
-    FAIL() << "a v2 log was read as v1";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(readLog(path).records.at(0).tick, 7u);
+  EXPECT_EQ(readLog(v1).records.size(), 200u);
   std::filesystem::remove(path);
-  std::filesystem::remove(p2);
+}
+
+// An events block that does not parse is damage: the log ends there, what came before is kept.
+TEST(SessionLogV2, AMalformedEventsBlockEndsTheLogKeepingWhatCameBefore) {
+  const std::string path = tmpPath("events.ctrlog");
+  {
+    SessionLogWriter w(path, "format = ctrguide session log 2\n", 0.0, 10);
+    for (std::uint64_t k = 0; k < 20; ++k) w.append(makeRecord(k));
+    Event e;
+    e.tick = 20;
+    e.text = "a note";
+    w.event(e);
+    w.flush();
+  }
+  // The events block is the last block: claim 2 events where it holds 1 and fix its CRC.
+  std::vector<std::uint8_t> b;
+  {
+    std::ifstream f(path, std::ios::binary);
+    b.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  const std::size_t event_bytes = 8 + 2 + 1 + 1 + 4 + 4 + 4 + 6 + 4;
+  const std::size_t at = b.size() - 4 - event_bytes - 20;
+  std::uint32_t count = 0;
+  std::memcpy(&count, b.data() + at + 12, 4);
+  ASSERT_EQ(count, 1u);
+  count = 2;
+  std::memcpy(b.data() + at + 12, &count, 4);
+  const std::uint32_t crc = haptics::crc32c(b.data() + at, 20 + event_bytes);
+  std::memcpy(b.data() + b.size() - 4, &crc, 4);
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  const SessionLog log = readSessionLog(path);
+  EXPECT_FALSE(log.info.clean_end);
+  EXPECT_NE(log.info.end_detail.find("malformed events"), std::string::npos) << log.info.end_detail;
+  EXPECT_EQ(log.records.size(), 20u);
+  EXPECT_TRUE(log.events.empty());
+  std::filesystem::remove(path);
 }
 
 TEST(Metrics, InterquartileMeanMatchesItsDefinition) {

@@ -2,8 +2,9 @@
 // The 1 kHz haptic loop (docs/HAPTICS.md "The loop"): an absolute-deadline timer is the one
 // clock master and device I/O is asynchronous (the driver's own thread). Each tick reads the
 // device state and the snapshots, runs HapticTick, sends the force, publishes the set-point and
-// pushes a LogRecord into a lock-free SPSC queue drained by the session-log thread, and, when a
-// tick sink is set (the real-time session, session/realtime.h), a LoopTick into another.
+// pushes a LogRecord (haptics/log_record.h) into a lock-free SPSC queue drained by the log-writer
+// thread, and, when a tick sink is set (the real-time session, session/realtime.h), a LoopTick
+// into another.
 // It asks for SCHED_FIFO, mlockall and a CPU, and reports what it got.
 
 #include <atomic>
@@ -16,7 +17,8 @@
 #include "ctr/core/device_sample.h"
 #include "ctr/haptics/channels.h"
 #include "ctr/haptics/device.h"
-#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/log_file.h"
+#include "ctr/haptics/log_record.h"
 #include "ctr/haptics/tick.h"
 
 namespace ctr::haptics {
@@ -156,7 +158,8 @@ class HapticLoop {
   Histogram period_, latency_, compute_;
   std::atomic<std::uint64_t> ticks_{0}, overruns_{0}, stale_{0};
   TickOutput out_;
-  LoopTick sink_tick_;  // loop thread: filled in place, copied into the sink
+  LoopTick sink_tick_;    // loop thread: filled in place, copied into the sink
+  LogRecord log_record_;  // loop thread: filled in place, copied into the log queue
   DeviceState state_;
   IkSnapshot ik_;
   std::uint64_t last_count_ = 0;

@@ -1,16 +1,18 @@
 #pragma once
-// Session logs, version 2 (APP.md 4): everything needed to replay a session and to compute its
-// metrics, on the crash-safe block container of the haptic log (haptics/session_log.h).
+// Session logs (APP.md 4): everything needed to replay a session and to compute its metrics, in
+// the crash-safe log file every log uses (haptics/log_file.h) with its one record
+// (haptics/log_record.h).
 //
 //   header : the container's header; start_unix_s is 0 in deterministic sessions; the text is
 //            "key = value" lines (program, build, hashes, seeds, options) and then sections
 //            "--- <name>" holding configuration texts (scene YAML, haptics YAML, operator).
-//   type 1 : `count` SessionRecords (one per 1 kHz tick; field order of visitSessionRecord)
+//   type 1 : `count` records (haptics::LogRecord, one per 1 kHz tick)
 //   type 3 : `count` Events (actions, plans with their path, faults, supervisor, targets)
 //   type 2 : the summary (key = value), last
 // Events of a tick are written before (or in the same flush as) the records of that tick, so a
-// reader that takes blocks in order sees them first. v1 logs (`ctrguide haptics`) stay readable
-// by haptics::SessionLogReader; `ctrguide log` tells the two apart.
+// reader that takes blocks in order sees them first. The haptics log of `ctrguide haptics` is the
+// same file with records only ("format = ctrguide haptics log 2"); readLog() reads it and v1 logs
+// too, readSessionLog() refuses them (replay and metrics need a session).
 
 #include <array>
 #include <cstdint>
@@ -23,16 +25,12 @@
 #include "ctr/core/device_sample.h"
 #include "ctr/core/limits.h"
 #include "ctr/core/snapshots.h"
-#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/log_file.h"
 
 namespace ctr::session {
 
-constexpr std::uint32_t kSessionLogVersion = 2;
+constexpr std::uint32_t kSessionLogVersion = haptics::kLogVersion;
 using core::Vec3;
-// A record holds core::kMaxJoints joint values; the v2 format's record size depends on it.
-static_assert(core::kMaxJoints == 16,
-              "session log v2 records hold 16 joints: a new capacity "
-              "is a new log version");
 
 /// Supervisor bits (APP.md 2), per tick.
 enum SupervisorBits : std::uint32_t {
@@ -44,40 +42,8 @@ enum SupervisorBits : std::uint32_t {
   kSupRobotHeld = 1u << 5,    ///< the robot did not move towards q_opt this tick
 };
 
-/// One tick. Inputs first (what replay feeds back), then what the session computed.
-struct SessionRecord {
-  std::uint64_t tick = 0;
-  double t_s = 0;             ///< session time [s] (tick * dt in deterministic sessions)
-  double latency_s = 0;       ///< wake-up latency of the haptic tick [s] (0: deterministic)
-  core::DeviceSample device;  ///< input: the device state as received
-  std::uint32_t fault = 0;
-  std::uint8_t armed = 0, fresh = 0;
-  // haptic tick
-  Vec3 p_W{};                         ///< set-point [m]
-  Vec3 f_D{}, f_gvf_D{}, f_frvf_D{};  ///< [N]
-  double d_path = -1, d_wall = -1;    ///< [m]
-  std::uint32_t haptic_mode = 0;      ///< haptics::SetPointMode bits
-  // the IK output used this tick
-  std::uint64_t ik_improvements = 0;  ///< cost improvements so far (metric vi)
-  double ik_age_s = 0;                ///< age of the IK output [s]
-  Vec3 ik_tip_W{};                    ///< tip of q_opt [m]
-  double ik_error = 0, ik_cost = 0, ik_d_col = 0, ik_d_sta = 0;
-  std::uint8_t ik_safe = 0;
-  std::int32_t n_q = 0;
-  std::array<double, core::kMaxJoints> ik_q{};
-  // the robot of record
-  std::array<double, core::kMaxJoints> robot_q{};
-  Vec3 robot_tip_W{};
-  double robot_d_col = 0, robot_d_sta = 0;
-  std::uint8_t robot_step = 0;  ///< session::RobotStep
-  // the session
-  std::uint8_t mode = 0;             ///< 0 free, 1 guided
-  std::int32_t target = -1;          ///< current target index; -1: none left
-  std::int32_t targets_done = 0;     ///< reached so far
-  std::uint32_t supervisor = 0;      ///< SupervisorBits
-  std::uint8_t sp_in_workspace = 0;  ///< set-point within 2 mm of a roadmap tip (metric v)
-  std::uint64_t path_id = 0;         ///< published guidance path (0: none)
-};
+/// One tick of a session: the log's one record, whose robot and session parts the engine fills.
+using SessionRecord = haptics::LogRecord;
 
 enum class EventKind : std::uint16_t {
   kAction = 1,         ///< an input action (action, source)
@@ -115,11 +81,6 @@ struct Event {
   std::vector<Vec3> path;  ///< kPlan: the smoothed samples [m]
 };
 
-/// Bytes of one serialised SessionRecord.
-std::size_t sessionRecordBytes();
-/// Whether two records serialise to the same bytes (every field bit for bit; no padding).
-bool sameRecord(const SessionRecord& a, const SessionRecord& b);
-
 /// Writes a v2 log. Not thread safe: one writer thread (the session's).
 class SessionLogWriter {
  public:
@@ -138,7 +99,7 @@ class SessionLogWriter {
 
  private:
   std::string path_;
-  haptics::HapticsLogWriter w_;
+  haptics::LogWriter w_;
   std::uint32_t per_block_;
   std::vector<std::uint8_t> recs_, evs_;
   std::uint32_t n_recs_ = 0, n_evs_ = 0;
@@ -155,10 +116,16 @@ struct SessionLog {
   std::vector<Event> events;
 };
 
-/// Reads a v2 log (std::runtime_error with a one-line reason: not a log, a v1 log, a newer
-/// version, bad header). A truncated or corrupt end keeps what came before (info.clean_end).
+/// Reads any log: a session log, a haptics log of `ctrguide haptics`, or a v1 log (its records
+/// converted; haptics/log_record.h). std::runtime_error with a one-line reason: not a log, a
+/// newer version, bad header. A truncated or damaged end keeps what came before
+/// (info.clean_end false, info.end_detail says what ended it).
+SessionLog readLog(const std::string& path);
+/// readLog() of a session log; a haptics log (v1 or 2) is refused with a one-line reason.
 SessionLog readSessionLog(const std::string& path);
-/// The container version of a log file (1 or 2), or throws as readSessionLog.
+/// Whether a log read by readLog() is a session log (not a haptics log).
+bool isSessionLog(const SessionLog& log);
+/// The container version of a log file (1 or 2), or throws as readLog.
 std::uint32_t logVersion(const std::string& path);
 
 /// Header text helpers: "key = value" lines, then sections.

@@ -1,4 +1,4 @@
-#include "ctr/haptics/session_log.h"
+#include "ctr/haptics/log_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,10 +10,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "ctr/core/device_sample.h"
-#include "ctr/core/field_visitor.h"
 #include "ctr/core/write_all.h"
 #include "ctr/haptics/crc32c.h"
+#include "log_v1.h"
 
 namespace ctr::haptics {
 namespace {
@@ -22,31 +21,6 @@ constexpr char kMagic[8] = {'C', 'T', 'R', 'H', 'L', 'O', 'G', '1'};
 constexpr std::uint32_t kBlockMagic = 0x314B4C42;  // "BLK1"
 constexpr std::uint16_t kBlockRecords = 1, kBlockSummary = 2;
 constexpr std::size_t kBlockHeader = 20;
-
-// Every field of a record, in file order: f(name, value&) for scalars (core::FieldVisitor).
-template <bool kNames = false, class R, class F>
-void visitRecord(R& r, F&& fn) {
-  core::FieldVisitor<kNames, F> f{fn};
-  f("tick", r.tick);
-  f("t_s", r.t_s);
-  f("latency_s", r.latency_s);
-  core::visitDeviceSample(f, r.device);
-  f("mode", r.mode);
-  f("fault", r.fault);
-  f.vec("p_W", r.p_W);
-  f.vec("f_D", r.f_D);
-  f.vec("f_gvf_D", r.f_gvf_D);
-  f.vec("f_frvf_D", r.f_frvf_D);
-  f("d_path", r.d_path);
-  f("d_wall", r.d_wall);
-  f("ik_seq", r.ik_seq);
-  f.vec("ik_tip_W", r.ik_tip_W);
-  f("ik_n_q", r.ik_n_q);
-  f.arr("ik_q", r.ik_q, kMaxJoints);
-  f("ik_cost", r.ik_cost);
-  f("ik_d_col", r.ik_d_col);
-  f("ik_d_sta", r.ik_d_sta);
-}
 
 template <class T>
 void putLe(std::uint8_t*& p, T v) {
@@ -61,36 +35,18 @@ void getLe(const std::uint8_t*& p, T& v) {
   p += sizeof(T);
 }
 
-std::size_t computeRecordBytes() {
-  LogRecord r;
-  std::size_t n = 0;
-  visitRecord(r, [&](const char*, auto& v) { n += sizeof(v); });
-  return n;
-}
-
 }  // namespace
 
-std::size_t logRecordBytes() {
-  static const std::size_t n = computeRecordBytes();
-  return n;
-}
-
-HapticsLogWriter::HapticsLogWriter(const std::string& path, const std::string& header_text,
-                                   std::uint32_t records_per_block)
+LogWriter::LogWriter(const std::string& path, const std::string& header_text,
+                     std::uint32_t records_per_block, double start_unix_s)
     : path_(path),
       what_("session log " + path),
       per_block_(records_per_block ? records_per_block : 100) {
   buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
-  writeHeader(header_text, LogContainer{});
+  writeHeader(header_text, start_unix_s);
 }
 
-HapticsLogWriter::HapticsLogWriter(const std::string& path, const std::string& header_text,
-                                   const LogContainer& container)
-    : path_(path), what_("session log " + path), per_block_(0) {
-  writeHeader(header_text, container);
-}
-
-void HapticsLogWriter::writeHeader(const std::string& header_text, const LogContainer& cont) {
+void LogWriter::writeHeader(const std::string& header_text, double start_unix_s) {
   const std::string& path = path_;
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) {
@@ -100,9 +56,9 @@ void HapticsLogWriter::writeHeader(const std::string& header_text, const LogCont
   std::uint8_t* p = h.data();
   std::memcpy(p, kMagic, 8);
   p += 8;
-  putLe(p, cont.version);
-  putLe(p, static_cast<std::uint32_t>(cont.record_bytes ? cont.record_bytes : logRecordBytes()));
-  double start = cont.start_unix_s;
+  putLe(p, kLogVersion);
+  putLe(p, static_cast<std::uint32_t>(logRecordBytes()));
+  double start = start_unix_s;
   if (start < 0) {
     timespec ts;
     clock_gettime(CLOCK_REALTIME, &ts);
@@ -124,28 +80,27 @@ void HapticsLogWriter::writeHeader(const std::string& header_text, const LogCont
   good_end_ = h.size();
 }
 
-HapticsLogWriter::~HapticsLogWriter() {
+LogWriter::~LogWriter() {
   try {
     close();
   } catch (...) {
   }
 }
 
-void HapticsLogWriter::append(const LogRecord& r) {
+void LogWriter::append(const LogRecord& r) {
   if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
-  std::uint8_t* p = buf_.data() + kBlockHeader + in_buf_ * logRecordBytes();
-  visitRecord(r, [&](const char*, const auto& v) { putLe(p, v); });
+  encodeLogRecord(r, buf_.data() + kBlockHeader + in_buf_ * logRecordBytes());
   ++records_;
   if (++in_buf_ == per_block_) flush();
 }
 
-void HapticsLogWriter::flush() {
+void LogWriter::flush() {
   if (in_buf_ == 0 || fd_ < 0) return;
   writeBuffered(kBlockRecords, in_buf_, in_buf_ * logRecordBytes());
   in_buf_ = 0;
 }
 
-void HapticsLogWriter::writeSummary(const std::string& text) {
+void LogWriter::writeSummary(const std::string& text) {
   flush();
   if (fd_ < 0) return;
   std::vector<std::uint8_t> b(kBlockHeader + text.size() + 4);
@@ -155,8 +110,8 @@ void HapticsLogWriter::writeSummary(const std::string& text) {
   std::swap(b, buf_);
 }
 
-void HapticsLogWriter::writeBlock(std::uint16_t type, std::uint32_t count,
-                                  const std::uint8_t* payload, std::size_t n) {
+void LogWriter::writeBlock(std::uint16_t type, std::uint32_t count, const std::uint8_t* payload,
+                           std::size_t n) {
   flush();
   if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
   std::vector<std::uint8_t> b(kBlockHeader + n + 4);
@@ -172,7 +127,7 @@ void HapticsLogWriter::writeBlock(std::uint16_t type, std::uint32_t count,
 }
 
 // The payload is already in buf_ after the header.
-void HapticsLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n) {
+void LogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, std::size_t n) {
   std::uint8_t* p = buf_.data();
   putLe(p, kBlockMagic);
   putLe(p, type);
@@ -200,7 +155,7 @@ void HapticsLogWriter::writeBuffered(std::uint16_t type, std::uint32_t count, st
   good_end_ += kBlockHeader + n + 4;
 }
 
-void HapticsLogWriter::close() {
+void LogWriter::close() {
   if (fd_ < 0) return;
   flush();
   ::fsync(fd_);
@@ -208,14 +163,9 @@ void HapticsLogWriter::close() {
   fd_ = -1;
 }
 
-SessionLogReader::SessionLogReader(const std::string& path) : path_(path) { open(); }
+LogReader::LogReader(const std::string& path) : path_(path) { open(); }
 
-SessionLogReader::SessionLogReader(const std::string& path, std::uint32_t max_version)
-    : path_(path), max_version_(max_version), raw_(true) {
-  open();
-}
-
-void SessionLogReader::open() {
+void LogReader::open() {
   const std::string& path = path_;
   f_ = std::fopen(path.c_str(), "rb");
   if (!f_)
@@ -238,7 +188,7 @@ void SessionLogReader::open() {
   }
 }
 
-void SessionLogReader::readHeader() {
+void LogReader::readHeader() {
   const std::string& path = path_;
   std::uint8_t fixed[28];
   if (std::fread(fixed, 1, sizeof(fixed), f_) != sizeof(fixed) || std::memcmp(fixed, kMagic, 8)) {
@@ -250,20 +200,15 @@ void SessionLogReader::readHeader() {
   getLe(p, info_.start_unix_s);
   std::uint32_t text_len = 0;
   getLe(p, text_len);
-  if (!raw_ && info_.version != kLogVersion) {
-    throw std::runtime_error(
-        "session log " + path + ": version " + std::to_string(info_.version) +
-        ", this reader takes version " + std::to_string(kLogVersion) +
-        (info_.version == 2 ? " (a session log v2: `ctrguide log` reads it)" : ""));
-  }
-  if (raw_ && (info_.version < 1 || info_.version > max_version_)) {
+  if (info_.version < 1 || info_.version > kLogVersion) {
     throw std::runtime_error("session log " + path + ": version " + std::to_string(info_.version) +
-                             ", this program reads versions 1 to " + std::to_string(max_version_));
+                             ", this program reads versions 1 to " + std::to_string(kLogVersion));
   }
-  if (!raw_ && info_.record_bytes != logRecordBytes()) {
+  const std::size_t want = info_.version == 1 ? v1::recordBytes() : logRecordBytes();
+  if (info_.record_bytes != want) {
     throw std::runtime_error("session log " + path + ": bad header (record size " +
-                             std::to_string(info_.record_bytes) + ", expected " +
-                             std::to_string(logRecordBytes()) + ")");
+                             std::to_string(info_.record_bytes) + ", version " +
+                             std::to_string(info_.version) + " has " + std::to_string(want) + ")");
   }
   // Sizes from the file are checked against what the file holds before any read or allocation.
   if (text_len > (1u << 20) || sizeof(fixed) + std::uint64_t{text_len} + 4 > file_size_) {
@@ -286,12 +231,12 @@ void SessionLogReader::readHeader() {
   pos_ = sizeof(fixed) + std::uint64_t{text_len} + 4;
 }
 
-SessionLogReader::~SessionLogReader() {
+LogReader::~LogReader() {
   if (f_) std::fclose(f_);
 }
 
 // One block into block_ (header, payload, CRC checked); false at the end or a bad block.
-bool SessionLogReader::readBlock(std::uint16_t& type, std::uint32_t& count, std::uint32_t& bytes) {
+bool LogReader::readBlock(std::uint16_t& type, std::uint32_t& count, std::uint32_t& bytes) {
   std::uint8_t h[kBlockHeader];
   const std::size_t got = std::fread(h, 1, sizeof(h), f_);
   if (got == 0) return false;
@@ -338,49 +283,55 @@ bool SessionLogReader::readBlock(std::uint16_t& type, std::uint32_t& count, std:
     return false;
   }
   ++info_.blocks;
+  // 64-bit product: a 32-bit count * record_bytes can wrap around to `bytes` (a crafted log
+  // would then have a reader read far past the block). A records block whose size is not its
+  // count of records is damage, not an end: reading stops there, the records before it kept.
+  if (type == kBlockRecords && std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes) {
+    info_.clean_end = false;
+    info_.end_detail = "damaged block " + std::to_string(info_.blocks - 1) + ": claims " +
+                       std::to_string(count) + " records of " + std::to_string(info_.record_bytes) +
+                       " bytes in " + std::to_string(bytes) + " bytes (records before it kept)";
+    return false;
+  }
   if (type == kBlockSummary) {
     info_.summary.assign(reinterpret_cast<const char*>(block_.data() + kBlockHeader), bytes);
   }
   return true;
 }
 
-bool SessionLogReader::nextBlock(std::uint16_t& type, std::uint32_t& count,
-                                 const std::uint8_t*& payload, std::uint32_t& bytes) {
+bool LogReader::nextBlock(std::uint16_t& type, std::uint32_t& count, const std::uint8_t*& payload,
+                          std::uint32_t& bytes) {
   if (!readBlock(type, count, bytes)) return false;
   payload = block_.data() + kBlockHeader;
   return true;
 }
 
-bool SessionLogReader::loadBlock() {
-  if (raw_) return false;
+void LogReader::record(const std::uint8_t* payload, std::uint32_t i, LogRecord& r) const {
+  const std::uint8_t* p = payload + std::size_t{i} * info_.record_bytes;
+  if (info_.version == 1) {
+    v1::decodeRecord(p, r);
+  } else {
+    decodeLogRecord(p, r);
+  }
+}
+
+bool LogReader::loadBlock() {
   for (;;) {
     std::uint16_t type;
     std::uint32_t count, bytes;
     if (!readBlock(type, count, bytes)) return false;
     if (type != kBlockRecords) continue;
-    // 64-bit product: a 32-bit count * record_bytes can wrap around to `bytes` (a crafted log
-    // would then have next() read far past the block). A records block whose size is not its
-    // count of records is damage, not an end: reading stops there, the records before it kept.
-    if (std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes) {
-      info_.clean_end = false;
-      info_.end_detail = "damaged block " + std::to_string(info_.blocks - 1) + ": claims " +
-                         std::to_string(count) + " records of " +
-                         std::to_string(info_.record_bytes) + " bytes in " + std::to_string(bytes) +
-                         " bytes (records before it kept)";
-      return false;
-    }
     block_count_ = count;
     block_pos_ = 0;
     return true;
   }
 }
 
-bool SessionLogReader::next(LogRecord& r) {
+bool LogReader::next(LogRecord& r) {
   while (block_pos_ >= block_count_) {
     if (!loadBlock()) return false;
   }
-  const std::uint8_t* p = block_.data() + kBlockHeader + block_pos_ * info_.record_bytes;
-  visitRecord(r, [&](const char*, auto& v) { getLe(p, v); });
+  record(block_.data() + kBlockHeader, block_pos_, r);
   ++block_pos_;
   if (info_.records == 0) info_.first_t_s = r.t_s;
   info_.last_t_s = r.t_s;
@@ -388,14 +339,7 @@ bool SessionLogReader::next(LogRecord& r) {
   return true;
 }
 
-LogInfo SessionLogReader::readAll() {
-  if (raw_) {
-    std::uint16_t type;
-    std::uint32_t count, bytes;
-    while (readBlock(type, count, bytes)) {
-    }
-    return info_;
-  }
+LogInfo LogReader::readAll() {
   LogRecord r;
   while (next(r)) {
   }
@@ -403,15 +347,15 @@ LogInfo SessionLogReader::readAll() {
 }
 
 std::uint64_t exportCsv(const std::string& log_path, const std::string& csv_path) {
-  SessionLogReader reader(log_path);
+  LogReader reader(log_path);
   std::ofstream out(csv_path);
   if (!out) throw std::runtime_error("cannot write " + csv_path);
-  core::writeCsvHeader<LogRecord>(out, [](auto& x, auto&& f) { visitRecord<true>(x, f); });
+  writeLogRecordCsvHeader(out);
   out.precision(9);
   LogRecord r;
   std::uint64_t rows = 0;
   while (reader.next(r)) {
-    core::writeCsvRow(out, r, [](auto& x, auto&& f) { visitRecord(x, f); });
+    writeLogRecordCsvRow(out, r);
     ++rows;
   }
   if (!out) throw std::runtime_error("writing " + csv_path + " failed");
