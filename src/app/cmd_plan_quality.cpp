@@ -4,8 +4,10 @@
 // largest component. Prints JSON: per set, the median and p95 of route_ratio, the smallest
 // self_approach_mm among paths longer than 10 mm, and the query times (raw stage and whole).
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -48,10 +50,9 @@ struct Row {
 };
 
 /// One line per query (--queries-csv): which query holds a tail, and what its post-processing did.
-void writeQueriesCsv(const std::string& path, const std::vector<Row>& legs,
+/// The file is opened before the queries run (a bad path costs no minutes of queries).
+void writeQueriesCsv(std::FILE* f, const std::string& path, const std::vector<Row>& legs,
                      const std::vector<Row>& random) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + path);
   std::fprintf(f,
                "set,target,path_vertices,raw_ms,improve_ms,evaluations,tried,taken,"
                "budget_exhausted,raw_path_mm,path_mm,tip_route_mm,route_ratio,self_approach_mm\n");
@@ -163,6 +164,14 @@ void runQuality(const QualityOptions& o) {
     throw UsageError{"--heuristic-weight: expected a number >= 1"};
   }
   if (o.improve_evaluations < 0) throw UsageError{"--improve-evaluations: must be >= 0"};
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, &std::fclose);
+  if (!o.queries_csv.empty()) {
+    csv.reset(std::fopen(o.queries_csv.c_str(), "w"));
+    if (!csv) {
+      throw UsageError{"--queries-csv " + o.queries_csv +
+                       ": cannot write: " + std::strerror(errno)};
+    }
+  }
   const scene::Scene s = loadSceneFor(o.scene, o.roadmap);
   const std::shared_ptr<const roadmap::Roadmap> rm = openRoadmapFor(s, o.roadmap);
   planner::PlannerOptions po;
@@ -264,7 +273,7 @@ void runQuality(const QualityOptions& o) {
   printSet("random", random, true);
   std::printf("}\n");
   std::fflush(stdout);
-  if (!o.queries_csv.empty()) writeQueriesCsv(o.queries_csv, legs, random);
+  if (csv) writeQueriesCsv(csv.release(), o.queries_csv, legs, random);
 }
 
 const CommandRegistrar kRegisterPlanQuality("plan-quality", [](CLI::App& root) {

@@ -79,5 +79,11 @@ rc=0
 "$bin" plan-quality --roadmap "$rmap" --queries 2 --improve-evaluations -1 >/dev/null 2>"$tmp/err" || rc=$?
 [ "$rc" = 2 ] && grep -q "improve-evaluations" "$tmp/err" ||
   fail "plan-quality --improve-evaluations -1: expected exit 2 naming the flag, got $rc: $(head -1 "$tmp/err")"
+# A CSV that cannot be written is refused before any query runs: exit 2, no JSON printed.
+rc=0
+"$bin" plan-quality --roadmap "$rmap" --queries 2 --queries-csv "$tmp/no/such/dir/q.csv" \
+  >"$tmp/out" 2>"$tmp/err" || rc=$?
+[ "$rc" = 2 ] && grep -q "queries-csv" "$tmp/err" && [ ! -s "$tmp/out" ] ||
+  fail "plan-quality --queries-csv into a missing folder: expected exit 2 and no JSON, got $rc: $(head -1 "$tmp/err")"
 echo "plan-quality --queries-csv: $csv_random random queries, budget kept"
 finish "plan default"
