@@ -144,32 +144,28 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
 // passes (7) point by point (counts, not timings).
 TEST(PlannerPostProcess, ProbesSpareEvaluations) {
   const SyntheticRig rig("probe");
-  const auto& r = rig.r;
-  const PlannerOptions& o = rig.o;
-  Planner& raw = *rig.raw;
-  auto& ev = rig.ev;
-  const roadmap::AcceptThresholds& thr = rig.thr;
-  const auto seed = rig.seed;
-  ShortcutOptions probed = o.shortcut, walked = o.shortcut;
+  ShortcutOptions probed = rig.o.shortcut, walked = rig.o.shortcut;
   walked.probe_levels = 0;
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng(rig.seed);
   std::uniform_int_distribution<std::uint32_t> pick(
-      0, static_cast<std::uint32_t>(r->numVertices() - 1));
+      0, static_cast<std::uint32_t>(rig.r->numVertices() - 1));
   long ev_probed = 0, ev_walked = 0, failed_probed = 0, failed_walked = 0;
   for (int k = 0; k < 25; ++k) {
     const std::uint32_t a = pick(rng), b = pick(rng);
-    const PlanResult p = raw.plan(raw.vertexConfiguration(a), Eigen::Vector3d(r->tip(b)));
+    const PlanResult p =
+        rig.raw->plan(rig.raw->vertexConfiguration(a), Eigen::Vector3d(rig.r->tip(b)));
     if (p.status != PlanStatus::kFound || p.path_vertices.size() < 3) continue;
     ShortcutStats sp, sw;
-    const auto chain = shortcutPath(*r, *ev, thr, p.path_vertices, probed, &sp);
-    shortcutPath(*r, *ev, thr, p.path_vertices, walked, &sw);
+    const auto chain = shortcutPath(*rig.r, *rig.ev, rig.thr, p.path_vertices, probed, &sp);
+    shortcutPath(*rig.r, *rig.ev, rig.thr, p.path_vertices, walked, &sw);
     ev_probed += sp.evaluations;
     ev_walked += sw.evaluations;
     failed_probed += sp.tried - sp.taken;
     failed_walked += sw.tried - sw.taken;
     for (const ChainPoint& cp : chain) {
       roadmap::VertexRecord rec;
-      ASSERT_TRUE(ev->evaluate(cp.phi.data(), cp.alpha_tip.data(), thr, rec)) << "query " << k;
+      ASSERT_TRUE(rig.ev->evaluate(cp.phi.data(), cp.alpha_tip.data(), rig.thr, rec))
+          << "query " << k;
     }
   }
   std::printf("evaluations of (7): %ld with probes, %ld walking (%ld / %ld shortcuts not taken)\n",
@@ -206,50 +202,46 @@ double chainTip(const std::vector<ChainPoint>& chain) {
 // seeded queries at least one loop goes (the synthetic space is mostly free).
 TEST(PlannerPostProcess, LoopsAreRemovedSafely) {
   const SyntheticRig rig("loops");
-  const auto& r = rig.r;
-  const PlannerOptions& o = rig.o;
-  Planner& raw = *rig.raw;
-  auto& ev = rig.ev;
-  const roadmap::AcceptThresholds& thr = rig.thr;
-  const auto seed = rig.seed;
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng(rig.seed);
   std::uniform_int_distribution<std::uint32_t> pick(
-      0, static_cast<std::uint32_t>(r->numVertices() - 1));
+      0, static_cast<std::uint32_t>(rig.r->numVertices() - 1));
   int looped = 0, removed = 0;
   for (int k = 0; k < 25; ++k) {
     const std::uint32_t a = pick(rng), b = pick(rng);
-    const PlanResult out = raw.plan(raw.vertexConfiguration(a), Eigen::Vector3d(r->tip(b)));
+    const PlanResult out =
+        rig.raw->plan(rig.raw->vertexConfiguration(a), Eigen::Vector3d(rig.r->tip(b)));
     if (out.status != PlanStatus::kFound) continue;
-    const PlanResult back =
-        raw.plan(raw.vertexConfiguration(out.target_vertex), Eigen::Vector3d(r->tip(a)));
+    const PlanResult back = rig.raw->plan(rig.raw->vertexConfiguration(out.target_vertex),
+                                          Eigen::Vector3d(rig.r->tip(a)));
     if (back.status != PlanStatus::kFound) continue;
     std::vector<std::uint32_t> path = out.path_vertices;
     path.insert(path.end(), back.path_vertices.begin() + 1, back.path_vertices.end());
-    std::vector<ChainPoint> chain = vertexChain(*r, *ev, path);
+    std::vector<ChainPoint> chain = vertexChain(*rig.r, *rig.ev, path);
     std::vector<Eigen::Vector3d> tips;
     for (const ChainPoint& p : chain) tips.push_back(p.p_BTip);
-    if (!(selfApproach(tips, o.shortcut.loop_min_arc) < o.shortcut.loop_max_gap)) continue;
+    if (!(selfApproach(tips, rig.o.shortcut.loop_min_arc) < rig.o.shortcut.loop_max_gap)) continue;
     ++looped;
-    const double tip0 = chainTip(chain), cost0 = chainCost(*r, chain);
+    const double tip0 = chainTip(chain), cost0 = chainCost(*rig.r, chain);
     const Eigen::Vector3d first = chain.front().p_BTip, last = chain.back().p_BTip;
     ShortcutStats st;
-    removeLoops(*r, *ev, thr, chain, o.shortcut, &st);
+    removeLoops(*rig.r, *rig.ev, rig.thr, chain, rig.o.shortcut, &st);
     EXPECT_EQ(chain.front().p_BTip, first);
     EXPECT_EQ(chain.back().p_BTip, last);
     EXPECT_EQ(chain.back().vertex, path.back());
     EXPECT_LE(chainTip(chain), tip0 * (1 + 1e-12)) << "query " << k;
-    EXPECT_LE(chainCost(*r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
+    EXPECT_LE(chainCost(*rig.r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
     for (const ChainPoint& p : chain) {
       roadmap::VertexRecord rec;
-      ASSERT_TRUE(ev->evaluate(p.phi.data(), p.alpha_tip.data(), thr, rec)) << "query " << k;
+      ASSERT_TRUE(rig.ev->evaluate(p.phi.data(), p.alpha_tip.data(), rig.thr, rec))
+          << "query " << k;
     }
     if (st.loops_removed > 0) {
       ++removed;
       EXPECT_LT(chainTip(chain), tip0) << "query " << k;
     }
   }
-  std::printf("seed %llu: %d looped chains, %d with loops removed\n",
-              static_cast<unsigned long long>(seed), looped, removed);
+  std::printf("rig.seed %llu: %d looped chains, %d with loops removed\n",
+              static_cast<unsigned long long>(rig.seed), looped, removed);
   ASSERT_GT(looped, 0);
   EXPECT_GT(removed, 0);
 }
