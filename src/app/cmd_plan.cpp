@@ -181,8 +181,8 @@ void runPlan(const PlanOptions& o) {
     auto id = [](std::uint32_t v) {
       return v == planner::kNoVertex ? std::string("null") : std::to_string(v);
     };
-    std::printf("  \"source_vertex\": %s,\n  \"target_vertex\": %s,\n", id(r.source_vertex).c_str(),
-                id(r.target_vertex).c_str());
+    std::printf("  \"source_vertex\": %s,\n  \"target_vertex\": %s,\n  \"end_vertex\": %s,\n",
+                id(r.source_vertex).c_str(), id(r.target_vertex).c_str(), id(r.end_vertex).c_str());
     std::printf("  \"source_method\": %s,\n  \"candidates\": %zu,\n",
                 jsonString(planner::toString(r.source_method)).c_str(), r.candidates);
     std::printf("  \"target_mm\": %s,\n  \"start_tip_mm\": %s,\n", jsonArray(p_WT * 1e3).c_str(),

@@ -35,6 +35,7 @@ struct QualityOptions {
   int seed = 11;
   double heuristic_weight = planner::kGuidanceHeuristicWeight;  // the sessions'
   int improve_evaluations = planner::ShortcutOptions{}.max_evaluations;
+  int loop_goal_attempts = planner::ShortcutOptions{}.loop_goal_attempts;
   bool legs = true;
 };
 
@@ -55,13 +56,14 @@ void writeQueriesCsv(std::FILE* f, const std::string& path, const std::vector<Ro
                      const std::vector<Row>& random) {
   std::fprintf(f,
                "set,target,path_vertices,raw_ms,improve_ms,evaluations,tried,taken,"
-               "budget_exhausted,raw_path_mm,path_mm,tip_route_mm,route_ratio,self_approach_mm\n");
+               "budget_exhausted,raw_path_mm,path_mm,tip_route_mm,route_ratio,self_approach_mm,"
+               "loops_removed,goal_changes\n");
   auto put = [&](const char* set, const Row& r) {
-    std::fprintf(f, "%s,%d,%zu,%.4f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.5f,%.4f\n", set, r.target,
-                 r.vertices, r.raw_ms, r.total_ms - r.raw_ms, r.shortcut.evaluations,
+    std::fprintf(f, "%s,%d,%zu,%.4f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.5f,%.4f,%d,%d\n", set,
+                 r.target, r.vertices, r.raw_ms, r.total_ms - r.raw_ms, r.shortcut.evaluations,
                  r.shortcut.tried, r.shortcut.taken, r.shortcut.budget_exhausted ? 1 : 0,
                  r.raw_len * 1e3, r.post_len * 1e3, r.route_len * 1e3, r.post_ratio,
-                 r.post_self * 1e3);
+                 r.post_self * 1e3, r.shortcut.loops_removed, r.shortcut.goal_changes);
   };
   for (const Row& r : legs) put("legs", r);
   for (const Row& r : random) put("random", r);
@@ -164,6 +166,7 @@ void runQuality(const QualityOptions& o) {
     throw UsageError{"--heuristic-weight: expected a number >= 1"};
   }
   if (o.improve_evaluations < 0) throw UsageError{"--improve-evaluations: must be >= 0"};
+  if (o.loop_goal_attempts < 0) throw UsageError{"--loop-goal-attempts: must be >= 0"};
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, &std::fclose);
   if (!o.queries_csv.empty()) {
     csv.reset(std::fopen(o.queries_csv.c_str(), "w"));
@@ -179,6 +182,7 @@ void runQuality(const QualityOptions& o) {
   po.threads = 1;
   po.heuristic_weight = o.heuristic_weight;
   po.shortcut.max_evaluations = o.improve_evaluations;
+  po.shortcut.loop_goal_attempts = o.loop_goal_attempts;
   std::unique_ptr<planner::Planner> pl;
   try {
     pl = std::make_unique<planner::Planner>(rm, roadmap::sceneProblem(s), s.X_WB, po);
@@ -239,7 +243,7 @@ void runQuality(const QualityOptions& o) {
       const planner::PlanResult r = pl->plan(c, s.targets_W[t]);
       row.target = static_cast<int>(t) + 1;
       if (measure(r, row)) legs.push_back(row);
-      if (r.status == planner::PlanStatus::kFound) c = pl->vertexConfiguration(r.target_vertex);
+      if (r.status == planner::PlanStatus::kFound) c = pl->vertexConfiguration(r.end_vertex);
     }
   }
   // Random queries between vertices of the largest component (seeded).
@@ -268,6 +272,7 @@ void runQuality(const QualityOptions& o) {
   std::printf("  \"seed\": %d,\n", o.seed);
   std::printf("  \"heuristic_weight\": %.6g,\n", o.heuristic_weight);
   std::printf("  \"improve_evaluations\": %d,\n", o.improve_evaluations);
+  std::printf("  \"loop_goal_attempts\": %d,\n", o.loop_goal_attempts);
   printSet("legs", legs, false);
   printLegs(legs);
   printSet("random", random, true);
@@ -293,6 +298,9 @@ const CommandRegistrar kRegisterPlanQuality("plan-quality", [](CLI::App& root) {
   sub->add_option("--improve-evaluations", opts->improve_evaluations,
                   "evaluations of (7) the post-processing may spend per path (default: the "
                   "sessions')");
+  sub->add_option("--loop-goal-attempts", opts->loop_goal_attempts,
+                  "goals of V^T the loop pass may end a path at instead, per loop near the end "
+                  "(default: the sessions'; 0: A*'s target only)");
   sub->add_option("--queries-csv", opts->queries_csv,
                   "also write one CSV line per query (times, post-processing evaluations, "
                   "lengths, route_ratio, self_approach_mm)");

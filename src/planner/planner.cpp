@@ -527,6 +527,7 @@ bool Planner::Query::search() {
   res.status = PlanStatus::kFound;
   res.cost = results[win].cost;
   res.target_vertex = im.graph->roadmapId(results[win].goal);
+  res.end_vertex = res.target_vertex;
   res.path_vertices = std::move(results[win].path);
   for (std::uint32_t& v : res.path_vertices) v = im.graph->roadmapId(v);
   return true;
@@ -566,8 +567,9 @@ void Planner::improve(PlanResult& res, roadmap::SampleEvaluator& evaluator) cons
   if (res.status != PlanStatus::kFound || res.path_vertices.size() < 3) return;
   const auto t_improve = Clock::now();
   const roadmap::Roadmap& r = *roadmap_;
-  const std::vector<ChainPoint> chain = shortcutPath(
-      r, evaluator, strictestThresholds(r), res.path_vertices, options_.shortcut, &res.shortcut);
+  const std::vector<ChainPoint> chain =
+      shortcutPath(r, evaluator, strictestThresholds(r), res.path_vertices, options_.shortcut,
+                   &res.shortcut, &res.targets);
   if (res.shortcut.improved) {
     res.raw_samples = std::move(res.samples);
     res.raw_path_length = res.path_length;
@@ -593,6 +595,7 @@ void Planner::improve(PlanResult& res, roadmap::SampleEvaluator& evaluator) cons
       res.samples = std::move(improved);
       res.path_length = improved_length;
       res.improved = true;
+      res.end_vertex = chain.back().vertex;
     } else {
       res.samples = res.raw_samples;
     }

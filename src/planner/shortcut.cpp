@@ -47,6 +47,10 @@ struct Context {
   /// The probes of the segment being checked (their centre lines' storage reused).
   std::vector<ChainPoint> probes;
   std::vector<double> probe_t;
+  /// Where the path may end instead (V^T; null: only where it ends), as chain points once
+  /// needed.
+  const std::vector<std::uint32_t>* goal_vertices = nullptr;
+  std::vector<ChainPoint> goals;
 };
 
 /// Evaluates (7) at (phi, alpha_tip); fills p with the record and its centre line.
@@ -215,6 +219,46 @@ void segmentTotals(const Context& c, const ChainPoint& a, const std::vector<Chai
   }
 }
 
+/// A loop near the path's end whose own segment failed: the path may end at any goal of V^T,
+/// so try the segments from chain[b1] to the goals, cheapest in (9) first, at most
+/// loop_goal_attempts; the first that passes (7) and makes the tail shorter in tip length at no
+/// higher (9) replaces chain[b1 + 1, n). s, cc: cumulative tip length and (9) along the chain.
+bool goalTail(Context& c, std::vector<ChainPoint>& chain, std::size_t b1,
+              const std::vector<double>& s, const std::vector<double>& cc,
+              std::vector<ChainPoint>& seg) {
+  if (!c.goal_vertices || c.o.loop_goal_attempts <= 0) return false;
+  if (c.goals.empty()) c.goals = vertexChain(c.r, c.ev, *c.goal_vertices);
+  const std::size_t n = chain.size();
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t g = 0; g < c.goals.size(); ++g) {
+    order.emplace_back(weight9(c, chain[b1], c.goals[g]), g);
+  }
+  std::sort(order.begin(), order.end());
+  int attempts = 0;
+  for (const auto& [w, g] : order) {
+    if (attempts++ >= c.o.loop_goal_attempts || c.st.budget_exhausted) break;
+    ++c.st.tried;
+    ChainPoint goal = c.goals[g];
+    goal.path_index = chain.back().path_index;
+    if (!checkSegment(c, chain[b1], goal, seg)) continue;
+    double cost = 0, tip = 0;
+    segmentTotals(c, chain[b1], seg, cost, tip);
+    if (!(tip < s[n - 1] - s[b1] && cost <= cc[n - 1] - cc[b1])) continue;
+    const std::uint32_t from = chain[b1].path_index, end_before = chain.back().vertex;
+    for (auto& p : seg) p.path_index = from;
+    seg.back().path_index = goal.path_index;
+    chain.erase(chain.begin() + static_cast<std::ptrdiff_t>(b1) + 1, chain.end());
+    chain.insert(chain.end(), std::make_move_iterator(seg.begin()),
+                 std::make_move_iterator(seg.end()));
+    ++c.st.taken;
+    ++c.st.loops_removed;
+    if (chain.back().vertex != end_before) ++c.st.goal_changes;
+    c.st.improved = true;
+    return true;
+  }
+  return false;
+}
+
 /// Second pass: loops. Where the tip comes back within loop_max_gap of where it was more than
 /// loop_min_arc of travel before (a retract-and-return, a knot: what self_approach_mm measures),
 /// try the joint-space segment between the two chain points. Kept on the same terms as a
@@ -243,10 +287,23 @@ void loopPass(Context& c, std::vector<ChainPoint>& chain) {
     if (b1 == n) return;  // none left untried
     tried[b1] = 1;
     ++c.st.tried;
-    if (!checkSegment(c, chain[b1], chain[b2], seg)) continue;
+    // The loop's own segment; where it fails or does not pay and the loop ends near the path's
+    // end, another goal may (goalTail).
+    auto viaGoal = [&] {
+      if (s[n - 1] - s[b2] <= c.o.loop_min_arc && goalTail(c, chain, b1, s, cc, seg)) {
+        tried.clear();  // indices moved
+      }
+    };
+    if (!checkSegment(c, chain[b1], chain[b2], seg)) {
+      viaGoal();
+      continue;
+    }
     double cost = 0, tip = 0;
     segmentTotals(c, chain[b1], seg, cost, tip);
-    if (!(tip < s[b2] - s[b1] && cost <= cc[b2] - cc[b1])) continue;
+    if (!(tip < s[b2] - s[b1] && cost <= cc[b2] - cc[b1])) {
+      viaGoal();
+      continue;
+    }
     const std::uint32_t from = chain[b1].path_index, to = chain[b2].path_index;
     for (auto& p : seg) p.path_index = from;
     seg.back().path_index = to;
@@ -292,10 +349,11 @@ std::vector<ChainPoint> vertexChain(const roadmap::Roadmap& r, roadmap::SampleEv
 
 void removeLoops(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
                  const roadmap::AcceptThresholds& thr, std::vector<ChainPoint>& chain,
-                 const ShortcutOptions& o, ShortcutStats* stats) {
+                 const ShortcutOptions& o, ShortcutStats* stats,
+                 const std::vector<std::uint32_t>* goals) {
   ShortcutStats st;
   if (stats) st = *stats;
-  Context c{r, ev, thr, o, st, r.dims(), chainStep(r), {}, {}};
+  Context c{r, ev, thr, o, st, r.dims(), chainStep(r), {}, {}, goals, {}};
   loopPass(c, chain);
   if (stats) *stats = st;
 }
@@ -303,9 +361,10 @@ void removeLoops(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
 std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& r, roadmap::SampleEvaluator& ev,
                                      const roadmap::AcceptThresholds& thr,
                                      const std::vector<std::uint32_t>& path,
-                                     const ShortcutOptions& o, ShortcutStats* stats_out) {
+                                     const ShortcutOptions& o, ShortcutStats* stats_out,
+                                     const std::vector<std::uint32_t>* goals) {
   ShortcutStats st;
-  Context c{r, ev, thr, o, st, r.dims(), chainStep(r), {}, {}};
+  Context c{r, ev, thr, o, st, r.dims(), chainStep(r), {}, {}, goals, {}};
   // The path's vertices as chain points: their stored joints, tips and (7) values, centre
   // lines recomputed (one shape pass each).
   const std::vector<ChainPoint> verts = vertexChain(r, ev, path);

@@ -5,6 +5,7 @@
 // finer than it checks); results are deterministic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -61,7 +62,7 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::uint32_t> pick(
       0, static_cast<std::uint32_t>(r->numVertices() - 1));
-  int found = 0, improved = 0, between = 0;
+  int found = 0, improved = 0, between = 0, goal_changes = 0;
   for (int k = 0; k < 25; ++k) {
     const std::uint32_t a = pick(rng), b = pick(rng);
     const Eigen::Vector3d target = Eigen::Vector3d(r->tip(b));
@@ -86,11 +87,23 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
       roadmap::VertexRecord rec;
       ASSERT_TRUE(ev->evaluate(s.phi.data(), s.alpha_tip.data(), thr, rec));
     }
+    // The path ends at a vertex of V^T (A*'s target unless the loop pass chose another goal),
+    // at that vertex's tip.
+    EXPECT_NE(std::find(p1.targets.begin(), p1.targets.end(), p1.end_vertex), p1.targets.end());
+    EXPECT_LT((p1.samples.back().p_W - Eigen::Vector3d(r->tip(p1.end_vertex))).norm(), 1e-12);
+    EXPECT_LE((Eigen::Vector3d(r->tip(p1.end_vertex)) - target).norm(), o.target_radius + 1e-12);
+    if (!p1.improved) {
+      EXPECT_EQ(p1.end_vertex, p1.target_vertex);
+    }
+    goal_changes += p1.shortcut.goal_changes;
     // The chain itself, and eight configurations between each two of its points.
     ShortcutStats st;
-    const auto chain = shortcutPath(*r, *ev, thr, p1.path_vertices, o.shortcut, &st);
+    const auto chain = shortcutPath(*r, *ev, thr, p1.path_vertices, o.shortcut, &st, &p1.targets);
     EXPECT_EQ(st.improved, p1.shortcut.improved);
-    EXPECT_EQ(chain.back().vertex, p1.path_vertices.back());
+    EXPECT_EQ(st.goal_changes, p1.shortcut.goal_changes);
+    if (p1.improved) {
+      EXPECT_EQ(chain.back().vertex, p1.end_vertex);
+    }
     for (std::size_t c = 0; c < chain.size(); ++c) {
       roadmap::VertexRecord rec;
       ASSERT_TRUE(ev->evaluate(chain[c].phi.data(), chain[c].alpha_tip.data(), thr, rec));
@@ -132,8 +145,10 @@ TEST(PlannerPostProcess, SafeShorterDeterministic) {
       ASSERT_EQ(p2.samples[s].phi, p1.samples[s].phi);
     }
   }
-  std::printf("%d found, %d improved, %d configurations between chain points re-checked\n", found,
-              improved, between);
+  std::printf(
+      "%d found, %d improved, %d configurations between chain points re-checked, "
+      "%d paths ended at another goal\n",
+      found, improved, between, goal_changes);
   EXPECT_GT(found, 10);
   EXPECT_GT(improved, 0);
 }
@@ -240,10 +255,158 @@ TEST(PlannerPostProcess, LoopsAreRemovedSafely) {
       EXPECT_LT(chainTip(chain), tip0) << "query " << k;
     }
   }
-  std::printf("rig.seed %llu: %d looped chains, %d with loops removed\n",
+  std::printf("seed %llu: %d looped chains, %d with loops removed\n",
               static_cast<unsigned long long>(rig.seed), looped, removed);
   ASSERT_GT(looped, 0);
   EXPECT_GT(removed, 0);
+}
+
+// (7) as the synthetic scene's, with a wall across one joint-space segment: every configuration
+// strictly between a and b (within 1e-9 of the segment, as the pass interpolates it: phi
+// linearly, alpha^T along the shorter way round) fails. A loop whose own segment is that one can
+// then only be cut by ending elsewhere.
+class WalledEvaluator : public roadmap::SampleEvaluator {
+ public:
+  WalledEvaluator(roadmap::SampleEvaluator& inner, const ChainPoint& a, const ChainPoint& b,
+                  const roadmap::Dims& dims)
+      : inner_(inner), a_(a), dims_(dims) {
+    for (int k = 0; k < dims.num_sections; ++k) {
+      d_.push_back(b.phi[static_cast<std::size_t>(k)] - a.phi[static_cast<std::size_t>(k)]);
+    }
+    for (int i = 0; i < dims.num_tubes; ++i) {
+      d_.push_back(core::wrapPiRound(b.alpha_tip[static_cast<std::size_t>(i)] -
+                                     a.alpha_tip[static_cast<std::size_t>(i)]));
+    }
+  }
+  bool evaluate(const double* phi, const double* alpha_tip, const roadmap::AcceptThresholds& thr,
+                roadmap::VertexRecord& out) override {
+    if (onWall(phi, alpha_tip)) {
+      ++refused;
+      return false;
+    }
+    return inner_.evaluate(phi, alpha_tip, thr, out);
+  }
+  void centreline(const double* phi, const double* alpha_tip, double step,
+                  std::vector<Eigen::Vector3d>& out) override {
+    inner_.centreline(phi, alpha_tip, step, out);
+  }
+  int refused = 0;
+
+ private:
+  bool onWall(const double* phi, const double* alpha_tip) const {
+    std::vector<double> x;  // the offset from a
+    for (int k = 0; k < dims_.num_sections; ++k) {
+      x.push_back(phi[k] - a_.phi[static_cast<std::size_t>(k)]);
+    }
+    for (int i = 0; i < dims_.num_tubes; ++i) {
+      x.push_back(core::wrapPiRound(alpha_tip[i] - a_.alpha_tip[static_cast<std::size_t>(i)]));
+    }
+    double dd = 0, dx = 0;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      dd += d_[j] * d_[j];
+      dx += x[j] * d_[j];
+    }
+    if (dd <= 0) return false;
+    const double t = dx / dd;
+    if (t <= 1e-9 || t >= 1 - 1e-9) return false;
+    double off = 0;
+    for (std::size_t j = 0; j < x.size(); ++j) off += (x[j] - t * d_[j]) * (x[j] - t * d_[j]);
+    return off < 1e-18;
+  }
+  roadmap::SampleEvaluator& inner_;
+  ChainPoint a_;
+  roadmap::Dims dims_;
+  std::vector<double> d_;
+};
+
+// The goal choice: chains that go out and come back to where they began (as above), whose
+// widest loop ends at the chain's end, with the loop's own segment walled off. The pass may end
+// the chain at another goal (the roadmap vertices within 6 mm of the end's tip, the end among
+// them): where it does, the chain ends at one of them, is shorter in tip length, not higher in
+// (9), and every point passes the scene's own (7) re-evaluated. Over the seeded queries at least
+// one goal is changed.
+TEST(PlannerPostProcess, ALoopAtTheEndIsCutByAnotherGoal) {
+  const SyntheticRig rig("goals");
+  PlannerOptions to = rig.o;
+  to.target_radius = 0.1e-3;  // ends at the vertex asked for
+  Planner tight(rig.r, rig.problem, Eigen::Isometry3d::Identity(), to);
+  std::mt19937_64 rng(rig.seed);
+  std::uniform_int_distribution<std::uint32_t> pick(
+      0, static_cast<std::uint32_t>(rig.r->numVertices() - 1));
+  int walled = 0, changed = 0;
+  for (int k = 0; k < 25; ++k) {
+    const std::uint32_t a = pick(rng), b = pick(rng);
+    const PlanResult out =
+        rig.raw->plan(rig.raw->vertexConfiguration(a), Eigen::Vector3d(rig.r->tip(b)));
+    if (out.status != PlanStatus::kFound) continue;
+    // Back to another vertex whose tip is within 3 mm of a's (the nearest), so that the chain
+    // ends elsewhere than it began.
+    std::uint32_t c = a;
+    double best = 3e-3;
+    for (std::uint32_t v = 0; v < rig.r->numVertices(); ++v) {
+      const double d = (Eigen::Vector3d(rig.r->tip(v)) - Eigen::Vector3d(rig.r->tip(a))).norm();
+      if (v != a && d < best) best = d, c = v;
+    }
+    if (c == a) continue;
+    const PlanResult back =
+        tight.plan(tight.vertexConfiguration(out.target_vertex), Eigen::Vector3d(rig.r->tip(c)));
+    if (back.status != PlanStatus::kFound || back.target_vertex == a) continue;
+    std::vector<std::uint32_t> path = out.path_vertices;
+    path.insert(path.end(), back.path_vertices.begin() + 1, back.path_vertices.end());
+    std::vector<ChainPoint> chain = vertexChain(*rig.r, *rig.ev, path);
+    std::vector<Eigen::Vector3d> tips;
+    std::vector<double> arc(1, 0.0);
+    for (const ChainPoint& p : chain) tips.push_back(p.p_BTip);
+    for (std::size_t i = 1; i < tips.size(); ++i)
+      arc.push_back(arc.back() + (tips[i] - tips[i - 1]).norm());
+    const ShortcutOptions& so = rig.o.shortcut;
+    const LoopPair loop = widestLoop(tips, arc, so.loop_min_arc, so.loop_max_gap, nullptr);
+    if (loop.first >= chain.size() || loop.last + 1 != chain.size()) continue;
+    // A chain back at the vertex it began at has a loop of no length in joint space: the pass
+    // removes it whole, no goal needed.
+    if (chain[loop.first].vertex == chain[loop.last].vertex) continue;
+    // The goals: every vertex within 6 mm of the end's tip, by brute force (the end among them),
+    // but the loop's start (ending there would not move at all).
+    std::vector<std::uint32_t> goals;
+    for (std::uint32_t v = 0; v < rig.r->numVertices(); ++v) {
+      if (v != chain[loop.first].vertex &&
+          (Eigen::Vector3d(rig.r->tip(v)) - tips.back()).norm() <= 6e-3) {
+        goals.push_back(v);
+      }
+    }
+    ASSERT_NE(std::find(goals.begin(), goals.end(), path.back()), goals.end());
+    ++walled;
+    WalledEvaluator wall(*rig.ev, chain[loop.first], chain[loop.last], rig.r->dims());
+    const double tip0 = chainTip(chain), cost0 = chainCost(*rig.r, chain);
+    const Eigen::Vector3d first = chain.front().p_BTip;
+    ShortcutStats st;
+    ShortcutOptions one = so;
+    one.loop_attempts = 1;  // the widest loop only: the walled one
+    removeLoops(*rig.r, wall, rig.thr, chain, one, &st, &goals);
+    EXPECT_GT(wall.refused, 0) << "query " << k << ": the loop's own segment was not tried (tried "
+                               << st.tried << ", evaluations " << st.evaluations << ", pair "
+                               << loop.first << "-" << loop.last << " of " << tips.size() << ")";
+    EXPECT_EQ(chain.front().p_BTip, first);
+    EXPECT_NE(std::find(goals.begin(), goals.end(), chain.back().vertex), goals.end());
+    EXPECT_LE(chainTip(chain), tip0 * (1 + 1e-12)) << "query " << k;
+    EXPECT_LE(chainCost(*rig.r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
+    for (const ChainPoint& p : chain) {
+      roadmap::VertexRecord rec;
+      ASSERT_TRUE(rig.ev->evaluate(p.phi.data(), p.alpha_tip.data(), rig.thr, rec))
+          << "query " << k;
+    }
+    if (st.loops_removed > 0) {
+      EXPECT_LT(chainTip(chain), tip0) << "query " << k;
+    }
+    if (st.goal_changes > 0) {
+      ++changed;
+      EXPECT_NE(chain.back().vertex, path.back());
+    }
+  }
+  std::printf("seed %llu: %d walled loops at the end, %d cut at another goal\n",
+              static_cast<unsigned long long>(rig.seed), walled, changed);
+  ASSERT_GT(walled, 0);
+  EXPECT_GT(changed, 0);
 }
 
 }  // namespace

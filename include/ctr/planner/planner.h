@@ -139,7 +139,11 @@ struct PlanTimes {
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoSource;
   std::uint32_t source_vertex = kNoVertex;
-  std::uint32_t target_vertex = kNoVertex;   ///< the target of V^T the cheapest path reaches
+  std::uint32_t target_vertex = kNoVertex;  ///< the target of V^T the cheapest path reaches
+  /// The vertex the guidance path (samples) ends at: target_vertex, or after post-processing
+  /// another vertex of V^T where the loop pass ended the path there (ShortcutStats::
+  /// goal_changes). A next leg starts here.
+  std::uint32_t end_vertex = kNoVertex;
   std::vector<std::uint32_t> path_vertices;  ///< source ... target (consecutive: edges)
   std::vector<PathSample> samples;           ///< smoothed, every sample_step
   double path_length = 0;                    ///< polyline length of the samples [m]

@@ -46,6 +46,11 @@ struct ShortcutOptions {
   double loop_min_arc = 5e-3;
   double loop_max_gap = 3e-3;
   int loop_attempts = 8;
+  /// A loop that ends within loop_min_arc of the path's end (the tip overshoots the target
+  /// and turns back) and whose own segment fails may be cut by ending the path at another goal
+  /// of V^T (any of them reaches the target): the segments from the loop's start to at most
+  /// this many goals, cheapest in (9) first, are tried on the same terms (0: never).
+  int loop_goal_attempts = 3;
 };
 
 /// A configuration of the improved path, checked by (7).
@@ -64,6 +69,7 @@ struct ShortcutStats {
   int evaluations = 0;                     ///< (7) evaluations
   int tried = 0, taken = 0;                ///< shortcuts tried / kept (loops included)
   int loops_removed = 0;                   ///< of those kept, by the loop pass
+  int goal_changes = 0;                    ///< loops cut by ending at another goal
   double cost_before = 0, cost_after = 0;  ///< (9) summed along the path / the chain
   double tip_before = 0, tip_after = 0;    ///< tip polyline length [m]
   bool improved = false;                   ///< some shortcut was kept
@@ -72,12 +78,15 @@ struct ShortcutStats {
 
 /// The improved chain for `path` (roadmap vertices, consecutive: edges). Every returned point
 /// passed (7) under `thresholds`; consecutive points obey the step rule above. Without an
-/// improvement the chain holds the path's vertices themselves (re-evaluated).
+/// improvement the chain holds the path's vertices themselves (re-evaluated). `goals` (may be
+/// null): the vertices the path may end at instead of its last (V^T, which holds it); the
+/// chain may then end at another of them (ShortcutOptions::loop_goal_attempts).
 std::vector<ChainPoint> shortcutPath(const roadmap::Roadmap& roadmap,
                                      roadmap::SampleEvaluator& evaluator,
                                      const roadmap::AcceptThresholds& thresholds,
                                      const std::vector<std::uint32_t>& path,
-                                     const ShortcutOptions& options, ShortcutStats* stats);
+                                     const ShortcutOptions& options, ShortcutStats* stats,
+                                     const std::vector<std::uint32_t>* goals = nullptr);
 
 /// The path's vertices as chain points: their stored joints, tips and (7) values, centre lines
 /// computed by `evaluator` (no shortcut).
@@ -90,7 +99,8 @@ std::vector<ChainPoint> vertexChain(const roadmap::Roadmap& roadmap,
 /// passes (7) and is shorter at no higher (9); `stats` (if given) is added to.
 void removeLoops(const roadmap::Roadmap& roadmap, roadmap::SampleEvaluator& evaluator,
                  const roadmap::AcceptThresholds& thresholds, std::vector<ChainPoint>& chain,
-                 const ShortcutOptions& options, ShortcutStats* stats);
+                 const ShortcutOptions& options, ShortcutStats* stats,
+                 const std::vector<std::uint32_t>* goals = nullptr);
 
 /// The strictest (7) thresholds over the roadmap's stages (what every vertex passed at least).
 roadmap::AcceptThresholds strictestThresholds(const roadmap::Roadmap& roadmap);
