@@ -16,6 +16,10 @@ for i in 1 7; do
   grep -q '"status": "found"' "$tmp/def.json" || fail "target $i: no path"
   grep -q '"improved": ' "$tmp/def.json" || fail "target $i: default is not post-processed"
   grep -q '"improved": ' "$tmp/raw.json" && fail "target $i: --raw was post-processed"
+  # Where the guidance path ends: A*'s target in a raw plan, a vertex in either.
+  [ "$(num target_vertex "$tmp/raw.json")" = "$(num end_vertex "$tmp/raw.json")" ] ||
+    fail "target $i: --raw ends elsewhere than A*'s target"
+  [ -n "$(num end_vertex "$tmp/def.json")" ] || fail "target $i: no end_vertex"
   d=$(num path_length_mm "$tmp/def.json") r=$(num raw_path_length_mm "$tmp/def.json")
   a=$(num path_length_mm "$tmp/raw.json")
   echo "target $i: post-processed $d mm, raw $r mm, --raw $a mm"
