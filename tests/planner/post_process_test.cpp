@@ -44,6 +44,21 @@ struct SyntheticRig {
   }
 };
 
+// A chain that goes out and comes back, as roadmap edges: A*'s path from vertex a towards b's
+// tip, then from where it ended towards back_to's tip (by `back`). Empty where either fails.
+std::vector<std::uint32_t> outAndBack(const SyntheticRig& rig, const Planner& back, std::uint32_t a,
+                                      std::uint32_t b, std::uint32_t back_to) {
+  const PlanResult out =
+      rig.raw->plan(rig.raw->vertexConfiguration(a), Eigen::Vector3d(rig.r->tip(b)));
+  if (out.status != PlanStatus::kFound) return {};
+  const PlanResult home =
+      back.plan(back.vertexConfiguration(out.target_vertex), Eigen::Vector3d(rig.r->tip(back_to)));
+  if (home.status != PlanStatus::kFound) return {};
+  std::vector<std::uint32_t> path = out.path_vertices;
+  path.insert(path.end(), home.path_vertices.begin() + 1, home.path_vertices.end());
+  return path;
+}
+
 TEST(PlannerPostProcess, SafeShorterDeterministic) {
   const auto seed = test::testSeed();
   roadmap::SamplingProblem problem = roadmap::syntheticProblem();
@@ -211,6 +226,18 @@ double chainTip(const std::vector<ChainPoint>& chain) {
   return l;
 }
 
+// The loop pass's promise for one chain: not longer in tip length, not higher in (9), and every
+// point passes (7) re-evaluated by the scene's own evaluator.
+void expectKeptPromise(const SyntheticRig& rig, const std::vector<ChainPoint>& chain, double tip0,
+                       double cost0, int k) {
+  EXPECT_LE(chainTip(chain), tip0 * (1 + 1e-12)) << "query " << k;
+  EXPECT_LE(chainCost(*rig.r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
+  for (const ChainPoint& p : chain) {
+    roadmap::VertexRecord rec;
+    EXPECT_TRUE(rig.ev->evaluate(p.phi.data(), p.alpha_tip.data(), rig.thr, rec)) << "query " << k;
+  }
+}
+
 // The loop pass on chains that go out and come back (A*'s path a -> b, then b's end back to a's
 // tip, as roadmap edges, no shortcut): where the pass removes a loop, the chain is shorter in tip
 // length, not higher in (9), every point passes (7) re-evaluated, the ends stay. Over the
@@ -223,14 +250,8 @@ TEST(PlannerPostProcess, LoopsAreRemovedSafely) {
   int looped = 0, removed = 0;
   for (int k = 0; k < 25; ++k) {
     const std::uint32_t a = pick(rng), b = pick(rng);
-    const PlanResult out =
-        rig.raw->plan(rig.raw->vertexConfiguration(a), Eigen::Vector3d(rig.r->tip(b)));
-    if (out.status != PlanStatus::kFound) continue;
-    const PlanResult back = rig.raw->plan(rig.raw->vertexConfiguration(out.target_vertex),
-                                          Eigen::Vector3d(rig.r->tip(a)));
-    if (back.status != PlanStatus::kFound) continue;
-    std::vector<std::uint32_t> path = out.path_vertices;
-    path.insert(path.end(), back.path_vertices.begin() + 1, back.path_vertices.end());
+    const std::vector<std::uint32_t> path = outAndBack(rig, *rig.raw, a, b, a);
+    if (path.empty()) continue;
     std::vector<ChainPoint> chain = vertexChain(*rig.r, *rig.ev, path);
     std::vector<Eigen::Vector3d> tips;
     for (const ChainPoint& p : chain) tips.push_back(p.p_BTip);
@@ -243,13 +264,7 @@ TEST(PlannerPostProcess, LoopsAreRemovedSafely) {
     EXPECT_EQ(chain.front().p_BTip, first);
     EXPECT_EQ(chain.back().p_BTip, last);
     EXPECT_EQ(chain.back().vertex, path.back());
-    EXPECT_LE(chainTip(chain), tip0 * (1 + 1e-12)) << "query " << k;
-    EXPECT_LE(chainCost(*rig.r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
-    for (const ChainPoint& p : chain) {
-      roadmap::VertexRecord rec;
-      ASSERT_TRUE(rig.ev->evaluate(p.phi.data(), p.alpha_tip.data(), rig.thr, rec))
-          << "query " << k;
-    }
+    expectKeptPromise(rig, chain, tip0, cost0, k);
     if (st.loops_removed > 0) {
       ++removed;
       EXPECT_LT(chainTip(chain), tip0) << "query " << k;
@@ -336,9 +351,6 @@ TEST(PlannerPostProcess, ALoopAtTheEndIsCutByAnotherGoal) {
   int walled = 0, changed = 0;
   for (int k = 0; k < 25; ++k) {
     const std::uint32_t a = pick(rng), b = pick(rng);
-    const PlanResult out =
-        rig.raw->plan(rig.raw->vertexConfiguration(a), Eigen::Vector3d(rig.r->tip(b)));
-    if (out.status != PlanStatus::kFound) continue;
     // Back to another vertex whose tip is within 3 mm of a's (the nearest), so that the chain
     // ends elsewhere than it began.
     std::uint32_t c = a;
@@ -348,11 +360,8 @@ TEST(PlannerPostProcess, ALoopAtTheEndIsCutByAnotherGoal) {
       if (v != a && d < best) best = d, c = v;
     }
     if (c == a) continue;
-    const PlanResult back =
-        tight.plan(tight.vertexConfiguration(out.target_vertex), Eigen::Vector3d(rig.r->tip(c)));
-    if (back.status != PlanStatus::kFound || back.target_vertex == a) continue;
-    std::vector<std::uint32_t> path = out.path_vertices;
-    path.insert(path.end(), back.path_vertices.begin() + 1, back.path_vertices.end());
+    const std::vector<std::uint32_t> path = outAndBack(rig, tight, a, b, c);
+    if (path.empty() || path.back() == a) continue;
     std::vector<ChainPoint> chain = vertexChain(*rig.r, *rig.ev, path);
     std::vector<Eigen::Vector3d> tips;
     std::vector<double> arc(1, 0.0);
@@ -388,13 +397,7 @@ TEST(PlannerPostProcess, ALoopAtTheEndIsCutByAnotherGoal) {
                                << loop.first << "-" << loop.last << " of " << tips.size() << ")";
     EXPECT_EQ(chain.front().p_BTip, first);
     EXPECT_NE(std::find(goals.begin(), goals.end(), chain.back().vertex), goals.end());
-    EXPECT_LE(chainTip(chain), tip0 * (1 + 1e-12)) << "query " << k;
-    EXPECT_LE(chainCost(*rig.r, chain), cost0 * (1 + 1e-12) + 1e-15) << "query " << k;
-    for (const ChainPoint& p : chain) {
-      roadmap::VertexRecord rec;
-      ASSERT_TRUE(rig.ev->evaluate(p.phi.data(), p.alpha_tip.data(), rig.thr, rec))
-          << "query " << k;
-    }
+    expectKeptPromise(rig, chain, tip0, cost0, k);
     if (st.loops_removed > 0) {
       EXPECT_LT(chainTip(chain), tip0) << "query " << k;
     }
