@@ -19,7 +19,6 @@ namespace {
 
 constexpr char kMagic[8] = {'C', 'T', 'R', 'H', 'L', 'O', 'G', '1'};
 constexpr std::uint32_t kBlockMagic = 0x314B4C42;  // "BLK1"
-constexpr std::uint16_t kBlockRecords = 1, kBlockSummary = 2;
 constexpr std::size_t kBlockHeader = 20;
 
 template <class T>
@@ -39,10 +38,9 @@ void getLe(const std::uint8_t*& p, T& v) {
 
 LogWriter::LogWriter(const std::string& path, const std::string& header_text,
                      std::uint32_t records_per_block, double start_unix_s)
-    : path_(path),
-      what_("session log " + path),
-      per_block_(records_per_block ? records_per_block : 100) {
-  buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
+    : path_(path), what_("session log " + path), per_block_(records_per_block) {
+  // No record buffer for a writer whose blocks come whole through writeBlock().
+  if (per_block_ > 0) buf_.resize(kBlockHeader + per_block_ * logRecordBytes() + 4);
   writeHeader(header_text, start_unix_s);
 }
 
@@ -88,6 +86,7 @@ LogWriter::~LogWriter() {
 }
 
 void LogWriter::append(const LogRecord& r) {
+  if (per_block_ == 0) throw std::logic_error("LogWriter::append: a blocks-only writer");
   if (fd_ < 0) throw std::runtime_error("session log " + path_ + ": " + failure_);
   encodeLogRecord(r, buf_.data() + kBlockHeader + in_buf_ * logRecordBytes());
   ++records_;
@@ -96,7 +95,7 @@ void LogWriter::append(const LogRecord& r) {
 
 void LogWriter::flush() {
   if (in_buf_ == 0 || fd_ < 0) return;
-  writeBuffered(kBlockRecords, in_buf_, in_buf_ * logRecordBytes());
+  writeBuffered(kLogBlockRecords, in_buf_, in_buf_ * logRecordBytes());
   in_buf_ = 0;
 }
 
@@ -106,7 +105,7 @@ void LogWriter::writeSummary(const std::string& text) {
   std::vector<std::uint8_t> b(kBlockHeader + text.size() + 4);
   std::memcpy(b.data() + kBlockHeader, text.data(), text.size());
   std::swap(b, buf_);
-  writeBuffered(kBlockSummary, 1, text.size());
+  writeBuffered(kLogBlockSummary, 1, text.size());
   std::swap(b, buf_);
 }
 
@@ -286,14 +285,15 @@ bool LogReader::readBlock(std::uint16_t& type, std::uint32_t& count, std::uint32
   // 64-bit product: a 32-bit count * record_bytes can wrap around to `bytes` (a crafted log
   // would then have a reader read far past the block). A records block whose size is not its
   // count of records is damage, not an end: reading stops there, the records before it kept.
-  if (type == kBlockRecords && std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes) {
+  if (type == kLogBlockRecords &&
+      std::uint64_t{bytes} != std::uint64_t{count} * info_.record_bytes) {
     info_.clean_end = false;
     info_.end_detail = "damaged block " + std::to_string(info_.blocks - 1) + ": claims " +
                        std::to_string(count) + " records of " + std::to_string(info_.record_bytes) +
                        " bytes in " + std::to_string(bytes) + " bytes (records before it kept)";
     return false;
   }
-  if (type == kBlockSummary) {
+  if (type == kLogBlockSummary) {
     info_.summary.assign(reinterpret_cast<const char*>(block_.data() + kBlockHeader), bytes);
   }
   return true;
@@ -320,7 +320,7 @@ bool LogReader::loadBlock() {
     std::uint16_t type;
     std::uint32_t count, bytes;
     if (!readBlock(type, count, bytes)) return false;
-    if (type != kBlockRecords) continue;
+    if (type != kLogBlockRecords) continue;
     block_count_ = count;
     block_pos_ = 0;
     return true;

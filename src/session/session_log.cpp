@@ -120,7 +120,7 @@ const char* toString(ActionSource s) {
 SessionLogWriter::SessionLogWriter(const std::string& path, const std::string& header_text,
                                    double start_unix_s, std::uint32_t records_per_block)
     : path_(path),
-      w_(path, header_text, records_per_block, start_unix_s),
+      w_(path, header_text, 0, start_unix_s),  // blocks only: records and events come whole
       per_block_(records_per_block ? records_per_block : 100) {
   recs_.reserve(per_block_ * haptics::logRecordBytes());
 }

@@ -43,8 +43,9 @@ enum LogBlockType : std::uint16_t {
 /// it assembles itself through writeBlock(). One writer thread.
 class LogWriter {
  public:
-  /// Creates the file (throws std::runtime_error naming it). records_per_block: 100 = 0.1 s
-  /// (0: 100). start_unix_s < 0: now (CLOCK_REALTIME); deterministic logs give 0.
+  /// Creates the file (throws std::runtime_error naming it). records_per_block: 100 = 0.1 s;
+  /// 0: a blocks-only writer (append() refused, no record buffer: the session log assembles
+  /// its blocks itself). start_unix_s < 0: now (CLOCK_REALTIME); deterministic logs give 0.
   LogWriter(const std::string& path, const std::string& header_text,
             std::uint32_t records_per_block = 100, double start_unix_s = -1);
   ~LogWriter();

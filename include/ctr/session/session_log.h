@@ -14,18 +14,15 @@
 // same file with records only ("format = ctrguide haptics log 2"); readLog() reads it and v1 logs
 // too, readSessionLog() refuses them (replay and metrics need a session).
 
-#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "ctr/core/device_sample.h"
-#include "ctr/core/limits.h"
 #include "ctr/core/snapshots.h"
 #include "ctr/haptics/log_file.h"
+#include "ctr/haptics/log_record.h"
 
 namespace ctr::session {
 
