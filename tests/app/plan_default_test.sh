@@ -83,6 +83,11 @@ rc=0
 "$bin" plan-quality --roadmap "$rmap" --queries 2 --improve-evaluations -1 >/dev/null 2>"$tmp/err" || rc=$?
 [ "$rc" = 2 ] && grep -q "improve-evaluations" "$tmp/err" ||
   fail "plan-quality --improve-evaluations -1: expected exit 2 naming the flag, got $rc: $(head -1 "$tmp/err")"
+rc=0
+"$bin" plan-quality --roadmap "$rmap" --queries 2 --loop-goal-attempts -1 >/dev/null 2>"$tmp/err" || rc=$?
+[ "$rc" = 2 ] && grep -q "loop-goal-attempts" "$tmp/err" ||
+  fail "plan-quality --loop-goal-attempts -1: expected exit 2 naming the flag, got $rc: $(head -1 "$tmp/err")"
+grep -q '"loop_goal_attempts": 3,' "$tmp/pqc.json" || fail "plan-quality: loop_goal_attempts not reported"
 # A CSV that cannot be written is refused before any query runs: exit 2, no JSON printed.
 rc=0
 "$bin" plan-quality --roadmap "$rmap" --queries 2 --queries-csv "$tmp/no/such/dir/q.csv" \
