@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "../support/temp_dir.h"
@@ -154,75 +155,102 @@ TEST(LoopFailure, LogWriterFailureForcesOffAndHolds) {
   EXPECT_NO_THROW(rig.loop->stop());
 }
 
+namespace {
+constexpr rlim_t kDiskLimit = 64 * 1024;
+
+// Whether this file system refuses a write past RLIMIT_FSIZE (a FUSE or sandbox file system may
+// not): the disk-full test's premise, probed in the calling process with the soft limit lowered
+// for the probe and restored after it.
+bool fileSizeLimitEnforced(const std::string& dir_file) {
+  rlimit old{};
+  if (getrlimit(RLIMIT_FSIZE, &old) != 0) return false;
+  if (old.rlim_max != RLIM_INFINITY && old.rlim_max < kDiskLimit) return false;
+  struct sigaction ign {
+  }, prev{};
+  ign.sa_handler = SIG_IGN;
+  sigaction(SIGXFSZ, &ign, &prev);
+  rlimit low = old;
+  low.rlim_cur = kDiskLimit;
+  bool refused = false;
+  if (setrlimit(RLIMIT_FSIZE, &low) == 0) {
+    const int fd = ::open(dir_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd >= 0) {
+      static char zeros[4096];
+      for (rlim_t done = 0; done <= kDiskLimit && !refused; done += sizeof zeros)
+        refused = ::write(fd, zeros, sizeof zeros) < 0 && errno == EFBIG;
+      ::close(fd);
+    }
+    setrlimit(RLIMIT_FSIZE, &old);
+  }
+  ::unlink(dir_file.c_str());
+  sigaction(SIGXFSZ, &prev, nullptr);
+  return refused;
+}
+
+// The disk-full session, in its own process (it ends with _exit): the loop under RLIMIT_FSIZE
+// until its log writer fails, then forces off. Exit 0 when all held; the other codes say what
+// did not, with a line on stderr.
+[[noreturn]] void diskFullChild(const std::string& log) {
+  signal(SIGXFSZ, SIG_IGN);
+  rlimit rl{kDiskLimit, kDiskLimit};
+  if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
+  LoopRig rig(log);
+  int t = 0;
+  // The writer thread finds the full disk when it next drains the queue. Tick in batches of
+  // 50 and give it the processor between batches until it has failed, bounded at 60 s of wall
+  // time. The test asserts the state and never the time.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  bool failed = false;
+  while (!failed && std::chrono::steady_clock::now() < give_up) {
+    for (int i = 0; i < 50 && !failed; ++i) {
+      rig.loop->tickOnce(1e-3 * t++, 0);
+      failed = rig.loop->failed();
+    }
+    if (!failed) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!failed) {
+    struct stat st {};
+    const long size = ::stat(log.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
+    std::fprintf(stderr, "child: no failure after %d ticks; log %ld bytes (limit %ld)\n", t, size,
+                 static_cast<long>(kDiskLimit));
+    _exit(11);
+  }
+  if (rig.loop->failure().find(log) == std::string::npos) _exit(12);
+  for (int i = 0; i < 10; ++i) {
+    rig.loop->tickOnce(1e-3 * t++, 0);
+    if (rig.dev.last != Vector3d::Zero()) _exit(13);
+  }
+  rig.loop->stop();
+  _exit(0);
+}
+}  // namespace
+
 // Disk full during a session: a child process runs the loop under RLIMIT_FSIZE (SIGXFSZ
 // ignored: write() fails with EFBIG as a full disk fails with ENOSPC). Forces go off, the
 // set-point holds, and the log reads back clean up to its last complete block.
+//
+// The child is a fresh process (gtest's "threadsafe" death-test style re-executes this binary),
+// not a fork that goes on running: this process has threads of its own before the test starts
+// (a library's thread pool, started when it is loaded), and a fork's child inherits the locks
+// they held at that moment without the threads that would release them. In CI's ASan stage the
+// child's log-writer thread hung in the allocator's lock at its start (gdb, 2026-12-25): the
+// loop then ticked for 60 s and the log stayed a bare header.
 TEST(LoopFailure, DiskFullEndsTheSessionWithAValidLog) {
-  const std::string log = ctr::test_support::uniqueTempPath("loop_disk_full.ctrlog");
+  const std::string log =
+      ctr::test_support::pathSharedWithChild("CTR_TEST_DISK_FULL_LOG", "loop_disk_full.ctrlog");
   ::unlink(log.c_str());
-  const rlim_t limit = 64 * 1024;
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    signal(SIGXFSZ, SIG_IGN);
-    rlimit rl{limit, limit};
-    if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
-    // The test's premise: this file system refuses a write past the limit (a FUSE or
-    // sandbox file system may not). Exit 20 says it does not, and the parent skips.
-    {
-      const std::string probe = log + ".probe";
-      const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-      if (fd < 0) _exit(14);
-      static char zeros[4096];
-      bool refused = false;
-      for (rlim_t done = 0; done <= limit && !refused; done += sizeof zeros)
-        refused = ::write(fd, zeros, sizeof zeros) < 0 && errno == EFBIG;
-      ::close(fd);
-      ::unlink(probe.c_str());
-      if (!refused) _exit(20);
-    }
-    LoopRig rig(log);
-    int t = 0;
-    // The writer thread finds the full disk when it next drains the queue. Tick in batches of
-    // 50 and give it the processor between batches until it has failed. The bound is generous
-    // (60 s of wall time), so a loaded machine (CI's ASan stage on 2 cores) cannot starve the
-    // writer past it. The test asserts the state and never the time. One CI run failed with
-    // the old bound of 200,000 ticks, about 5 s under ASan.
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    bool failed = false;
-    while (!failed && std::chrono::steady_clock::now() < give_up) {
-      for (int i = 0; i < 50 && !failed; ++i) {
-        rig.loop->tickOnce(1e-3 * t++, 0);
-        failed = rig.loop->failed();
-      }
-      if (!failed) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    if (!failed) {
-      struct stat st {};
-      const long size = ::stat(log.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
-      std::fprintf(stderr, "child: no failure after %d ticks; log %ld bytes (limit %ld)\n", t, size,
-                   static_cast<long>(limit));
-      _exit(11);
-    }
-    if (rig.loop->failure().find(log) == std::string::npos) _exit(12);
-    for (int i = 0; i < 10; ++i) {
-      rig.loop->tickOnce(1e-3 * t++, 0);
-      if (rig.dev.last != Vector3d::Zero()) _exit(13);
-    }
-    rig.loop->stop();
-    _exit(0);
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "child died of signal " << WTERMSIG(status);
-  if (WEXITSTATUS(status) == 20)
+  if (!fileSizeLimitEnforced(log + ".probe")) {
     GTEST_SKIP() << "the file system of " << log << " does not enforce RLIMIT_FSIZE";
-  ASSERT_EQ(WEXITSTATUS(status), 0);
+  }
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(diskFullChild(log), ::testing::ExitedWithCode(0), "");
+  unsetenv("CTR_TEST_DISK_FULL_LOG");
   LogReader r(log);
   const LogInfo info = r.readAll();
   EXPECT_TRUE(info.clean_end) << info.end_detail;
   EXPECT_GT(info.records, 0u);
   EXPECT_EQ(info.records % 100, 0u);  // whole blocks only
+  ::unlink(log.c_str());
 }
 
 TEST(DeviceFailure, SimulatedDeviceThreadHandsItsErrorOver) {

@@ -121,37 +121,40 @@ TEST(SessionLogHardening, SizesBeyondTheFileAreRefusedBeforeAllocation) {
   EXPECT_NE(info.end_detail.find("truncated"), std::string::npos) << info.end_detail;
 }
 
+// The disk-full writer, in its own process (it ends with _exit): exit 0 when the writer threw
+// naming the file.
+[[noreturn]] static void fullDiskChild(const std::string& p, rlim_t limit) {
+  signal(SIGXFSZ, SIG_IGN);
+  rlimit rl{limit, limit};
+  if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
+  try {
+    LogWriter w(p, std::string(4000, 'h'), 10);
+    for (int i = 0; i < 1000; ++i) {
+      LogRecord r;
+      r.tick = static_cast<std::uint64_t>(i);
+      w.append(r);
+    }
+    _exit(11);  // never ran out of room
+  } catch (const std::runtime_error& e) {
+    const bool named = std::strstr(e.what(), p.c_str()) != nullptr;
+    _exit(named ? 0 : 12);
+  }
+}
+
 // Disk full: a child process writes under RLIMIT_FSIZE (SIGXFSZ ignored, so write() fails with
 // EFBIG, as on a full disk it fails with ENOSPC). The writer throws naming the file, cuts the
-// torn block, and the log reads back cleanly up to its last complete block.
+// torn block, and the log reads back cleanly up to its last complete block. The child is a
+// fresh process (gtest's "threadsafe" death tests), not a fork of this one, which has a
+// library's threads: a fork's child can inherit the allocator's lock held by one of them
+// (failure_test.cpp, LoopFailure.DiskFullEndsTheSessionWithAValidLog, says how it was found).
 TEST(SessionLogHardening, FileSizeLimitLeavesAValidLogUpToItsLastBlock) {
-  const std::string p = tmp("full.ctrlog");
+  const std::string p = ctr::test_support::pathSharedWithChild("CTR_TEST_FULL_LOG", "full.ctrlog");
   ::unlink(p.c_str());
   const std::size_t block_bytes = 20 + 10 * logRecordBytes() + 4;
   const rlim_t limit = 4096 + 3 * block_bytes + block_bytes / 2;  // room for 3.5 blocks
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    signal(SIGXFSZ, SIG_IGN);
-    rlimit rl{limit, limit};
-    if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(10);
-    try {
-      LogWriter w(p, std::string(4000, 'h'), 10);
-      for (int i = 0; i < 1000; ++i) {
-        LogRecord r;
-        r.tick = static_cast<std::uint64_t>(i);
-        w.append(r);
-      }
-      _exit(11);  // never ran out of room
-    } catch (const std::runtime_error& e) {
-      const bool named = std::strstr(e.what(), p.c_str()) != nullptr;
-      _exit(named ? 0 : 12);
-    }
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status)) << "child died of signal " << WTERMSIG(status);
-  ASSERT_EQ(WEXITSTATUS(status), 0);
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(fullDiskChild(p, limit), ::testing::ExitedWithCode(0), "");
+  unsetenv("CTR_TEST_FULL_LOG");
   LogReader r(p);
   const LogInfo info = r.readAll();
   EXPECT_TRUE(info.clean_end) << info.end_detail;

@@ -23,4 +23,14 @@ inline std::string uniqueTempPath(const std::string& name) {
   return std::string(base ? base : "/tmp") + "/ctr_" + std::to_string(::getpid()) + "_" + name;
 }
 
+/// uniqueTempPath(name) that a death test's re-executed child shares with its parent: gtest's
+/// "threadsafe" style runs the test body again in a fresh process (another pid, so another
+/// uniqueTempPath), and the parent passes its path down in the environment variable `var`.
+inline std::string pathSharedWithChild(const char* var, const std::string& name) {
+  const char* given = std::getenv(var);
+  const std::string p = given ? std::string(given) : uniqueTempPath(name);
+  ::setenv(var, p.c_str(), 1);
+  return p;
+}
+
 }  // namespace ctr::test_support
